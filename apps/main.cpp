@@ -1,0 +1,51 @@
+// avatar: command-line front end of the avatar library. `avatar help` lists the verbs.
+#include "cli_args.h"
+#include "verbs.h"
+
+#include "avatar/version.h"
+
+#include <cstring>
+#include <iostream>
+
+namespace {
+
+void usage(std::ostream& out) {
+  out << "avatar " << avatar::version() << " - level-set avatars of grains\n"
+      << "usage: avatar <verb> [flags]\n"
+      << "  demo  [-o DIR]                      build a few avatars, write .vdb files, print properties\n"
+      << "  build SHAPE --voxel-size M [--density KG_M3] [--node-spacing VOX] [--seed N] -o OUT\n"
+      << "        SHAPE: --sphere D_VOX | --ellipsoid A B C (semi-axes, voxels)\n"
+      << "               | --superquadric A B C E1 E2 | --mesh FILE.stl|obj [--mesh-unit-m M]\n"
+      << "               | --morphology FILE.txt\n"
+      << "        OUT: .vdb (avatar file) or .txt (morphology text format)\n"
+      << "  info  FILE.vdb|FILE.txt [--voxel-size M --density KG_M3]   print an avatar's properties\n"
+      << "  version                             print the version\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help")) {
+    usage(std::cout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string verb = argv[1];
+  try {
+    if (verb == "version") {
+      std::cout << avatar::version() << "\n";
+      return 0;
+    }
+    if (verb == "demo") return avatar::cli::runDemo(argc, argv);
+    if (verb == "build") return avatar::cli::runBuild(argc, argv);
+    if (verb == "info") return avatar::cli::runInfo(argc, argv);
+    std::cerr << "avatar: unknown verb '" << verb << "'\n";
+    usage(std::cerr);
+    return 2;
+  } catch (const avatar::cli::UsageError& e) {
+    std::cerr << "avatar " << verb << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "avatar " << verb << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,10 @@
+// The verbs of the avatar command line; each returns the process exit status.
+#pragma once
+
+namespace avatar::cli {
+
+int runDemo(int argc, char** argv);
+int runBuild(int argc, char** argv);
+int runInfo(int argc, char** argv);
+
+}  // namespace avatar::cli

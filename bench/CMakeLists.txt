@@ -1,0 +1,4 @@
+# Benchmarks: separate programs, never run by the test suite. `avatar-bench vdb` runs the vdb suite.
+add_executable(avatar_bench avatar_bench.cpp vdb_bench.cpp)
+set_target_properties(avatar_bench PROPERTIES OUTPUT_NAME avatar-bench)
+target_link_libraries(avatar_bench PRIVATE avatar_vdb avatar_warnings)

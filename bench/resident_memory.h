@@ -1,0 +1,17 @@
+// Resident memory of this process, from /proc/self/statm (Linux).
+#pragma once
+
+#include <cstddef>
+#include <fstream>
+#include <unistd.h>
+
+namespace avatar::bench {
+
+inline std::size_t residentBytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t size = 0, resident = 0;
+  statm >> size >> resident;
+  return resident * std::size_t(::sysconf(_SC_PAGESIZE));
+}
+
+}  // namespace avatar::bench

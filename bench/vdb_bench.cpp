@@ -1,0 +1,162 @@
+// The vdb suite: memory per avatar, phi + grad sampling speed against a dense float array,
+// normal accuracy and mass properties. Prints one `BENCH <name> key=value ...` line each.
+#include "resident_memory.h"
+
+#include "avatar/vdb/avatar_builders.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <vector>
+
+namespace avatar::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+/// The same 20-value stencil on a dense float array: the baseline the sparse field is held to.
+struct DenseSampler {
+  DenseSdf dense;
+  PhiGrad sample(float x, float y, float z) const {
+    return sampleStencil(
+        [this](int i, int j, int k, float& v) {
+          if (!dense.contains(i, j, k)) { v = 5.f; return false; }
+          v = dense.values[dense.linear(i, j, k)];
+          return true;
+        },
+        x, y, z);
+  }
+};
+
+/// Query points: another grain's nodes pressed 0.3 voxel into this one, in node order.
+std::vector<Eigen::Vector3f> contactQueries(const Avatar& a) {
+  std::vector<Eigen::Vector3f> q;
+  for (const Eigen::Vector3f& n : a.nodes()) q.push_back(n * (1.f - 0.3f / n.norm()) + a.originIndex());
+  return q;
+}
+
+void memory(double diameter, int count) {
+  // Distinct avatar objects: `unique` shapes built (diameters spread by +-2 %), then copied so
+  // that every avatar owns its memory as a simulation of `count` distinct grains would.
+  const int unique = 40;
+  std::vector<AvatarPtr> built;
+  for (int u = 0; u < unique; ++u) built.push_back(makeSphereAvatar(diameter * (0.98 + 0.04 * u / unique)));
+  std::size_t structureBytes = 0;
+  for (const AvatarPtr& a : built) structureBytes += a->memoryBytes();
+  const std::size_t before = residentBytes();
+  std::vector<std::unique_ptr<Avatar>> copies;
+  copies.reserve(std::size_t(count));
+  for (int i = 0; i < count; ++i) copies.push_back(std::make_unique<Avatar>(*built[std::size_t(i % unique)]));
+  const std::size_t after = residentBytes();
+  std::printf("BENCH avatar_memory diameter_vox=%g bytes_per_avatar=%zu rss_bytes_per_avatar=%zu avatars=%d\n",
+              diameter, structureBytes / unique, (after - before) / std::size_t(count), count);
+}
+
+template <class Sampler>
+double nsPerSample(const Sampler& s, const std::vector<Eigen::Vector3f>& q, int repeats, double& sink) {
+  const auto t0 = Clock::now();
+  for (int r = 0; r < repeats; ++r)
+    for (const Eigen::Vector3f& p : q) {
+      const PhiGrad g = s.sample(p.x(), p.y(), p.z());
+      sink += g.phi + g.grad[0];
+    }
+  return seconds(t0, Clock::now()) * 1e9 / double(q.size() * std::size_t(repeats));
+}
+
+struct SparseSampler {
+  const SparseSdf* field;
+  PhiGrad sample(float x, float y, float z) const { return field->sample(x, y, z); }
+};
+
+void sampleSpeed() {
+  const AvatarPtr a = makeSphereAvatar(23.0);
+  const std::vector<Eigen::Vector3f> q = contactQueries(*a);
+  DenseSampler dense{a->field().toDense()};
+  // Restore the decoded values inside the band (toDense clamps unstored ones; both see the same).
+  SparseSampler sparse{&a->field()};
+  double sink = 0.0;
+  double vdbNs = 1e9, denseNs = 1e9;
+  for (int trial = 0; trial < 5; ++trial) {  // minimum of 5: the machine is noisy
+    vdbNs = std::min(vdbNs, nsPerSample(sparse, q, 2000, sink));
+    denseNs = std::min(denseNs, nsPerSample(dense, q, 2000, sink));
+  }
+  std::printf("BENCH sample_speed order=coherent vdb_ns=%.1f dense_ns=%.1f ratio=%.2f\n", vdbNs, denseNs, vdbNs / denseNs);
+
+  // Cache-cold: 10,000 avatars (copies of 40 shapes, own memory), one node each, random order.
+  const int count = 10000;
+  std::vector<AvatarPtr> built;
+  for (int u = 0; u < 40; ++u) built.push_back(makeSphereAvatar(23.0 * (0.98 + 0.001 * u)));
+  std::vector<std::unique_ptr<Avatar>> avatars;
+  std::vector<std::unique_ptr<DenseSampler>> denses;
+  for (int i = 0; i < count; ++i) {
+    avatars.push_back(std::make_unique<Avatar>(*built[std::size_t(i % 40)]));
+    denses.push_back(std::make_unique<DenseSampler>(DenseSampler{avatars.back()->field().toDense()}));
+  }
+  std::mt19937 rng(5);
+  std::vector<std::pair<int, Eigen::Vector3f>> work;
+  const std::vector<Eigen::Vector3f> nodes = contactQueries(*built[0]);
+  for (int s = 0; s < 400000; ++s)
+    work.emplace_back(int(rng() % count), nodes[rng() % nodes.size()]);
+  double coldVdb = 1e9, coldDense = 1e9;
+  for (int trial = 0; trial < 3; ++trial) {
+    auto t0 = Clock::now();
+    for (const auto& w : work) sink += avatars[std::size_t(w.first)]->field().sample(w.second.x(), w.second.y(), w.second.z()).phi;
+    auto t1 = Clock::now();
+    for (const auto& w : work) sink += denses[std::size_t(w.first)]->sample(w.second.x(), w.second.y(), w.second.z()).phi;
+    auto t2 = Clock::now();
+    coldVdb = std::min(coldVdb, seconds(t0, t1) * 1e9 / double(work.size()));
+    coldDense = std::min(coldDense, seconds(t1, t2) * 1e9 / double(work.size()));
+  }
+  std::printf("BENCH sample_speed order=cold vdb_ns=%.1f dense_ns=%.1f ratio=%.2f avatars=%d\n", coldVdb, coldDense,
+              coldVdb / coldDense, count);
+  if (sink == 42.0) std::printf("#\n");
+}
+
+void normalAccuracy() {
+  const AvatarPtr a = makeSphereAvatar(23.0);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> depth(-1.0, 0.0);
+  double phiSum = 0.0, angSum = 0.0, angMax = 0.0;
+  const int samples = 200000;
+  for (int s = 0; s < samples; ++s) {
+    const Eigen::Vector3d u = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    const double d = depth(rng);
+    const Eigen::Vector3d p = (11.5 + d) * u;
+    const PhiGrad g = a->sampleFrame(float(p.x()), float(p.y()), float(p.z()));
+    phiSum += std::abs(g.phi - d);
+    const double c = std::clamp(Eigen::Vector3d(g.grad[0], g.grad[1], g.grad[2]).normalized().dot(u), -1.0, 1.0);
+    const double ang = std::acos(c) * 180.0 / M_PI;
+    angSum += ang;
+    angMax = std::max(angMax, ang);
+  }
+  std::printf("BENCH normal_accuracy diameter_vox=23 phi_mean_vox=%.4f normal_mean_deg=%.4f normal_max_deg=%.4f\n",
+              phiSum / samples, angSum / samples, angMax);
+}
+
+void massProperties() {
+  const AvatarPtr a = makeSphereAvatar(23.0);
+  const double r = 11.5, V = 4.0 / 3.0 * M_PI * r * r * r, I = 0.4 * V * r * r;
+  double inertiaErr = 0.0;
+  for (int i = 0; i < 3; ++i) inertiaErr = std::max(inertiaErr, std::abs(a->massProperties().principalMoments_vox5[i] / I - 1.0));
+  std::printf("BENCH mass_properties diameter_vox=23 volume_rel_err=%.2e inertia_rel_err=%.2e\n",
+              std::abs(a->volume_vox3() / V - 1.0), inertiaErr);
+}
+
+}  // namespace
+
+void runVdbSuite() {
+  memory(23.0, 10000);
+  memory(46.0, 10000);
+  sampleSpeed();
+  normalAccuracy();
+  massProperties();
+}
+
+}  // namespace avatar::bench

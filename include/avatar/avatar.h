@@ -1,0 +1,12 @@
+// Umbrella header of the avatar library: #include <avatar/avatar.h> and link avatar::avatar.
+#pragma once
+
+#include "avatar/version.h"
+#include "avatar/vdb/avatar.h"
+#include "avatar/vdb/avatar_builders.h"
+#include "avatar/vdb/avatar_io.h"
+#include "avatar/vdb/morphology_io.h"
+#include "avatar/vdb/mesh_io.h"
+
+#include "avatar/dem/scene.h"
+#include "avatar/imaging/labels_to_avatars.h"

@@ -1,0 +1,20 @@
+# Catch2 v2 suite, mirroring the source tree; tags: [vdb] [dem] [imaging] [tools] [slow] [data].
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+add_executable(avatar_tests
+  test_main.cpp
+  vdb/test_sparse_sdf.cpp
+  vdb/test_sampling.cpp
+  vdb/test_mass_properties.cpp
+  vdb/test_nodes.cpp
+  vdb/test_avatar_io.cpp
+  vdb/test_morphology.cpp
+  vdb/test_mesh.cpp
+  dem/test_scene.cpp
+  imaging/test_labels.cpp)
+target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_dem avatar_vdb Catch2::Catch2 avatar_warnings)
+catch_discover_tests(avatar_tests)
+add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_errors.sh $<TARGET_FILE:avatar_cli>)
+add_test(NAME downstream_find_package
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(downstream_find_package PROPERTIES RUN_SERIAL TRUE)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The avatar app refuses bad input with a message naming the problem, a non-zero exit status and
+# no output file. Usage: cli_errors.sh PATH/TO/avatar
+set -u
+app="$1"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+fail=0
+expect_error() {  # expect_error "message fragment" args...
+  local fragment="$1"; shift
+  local out
+  out=$("$app" "$@" 2>&1); local rc=$?
+  if [[ $rc -eq 0 ]]; then echo "FAIL: '$*' exited 0"; fail=1; return; fi
+  if [[ "$out" != *"$fragment"* ]]; then echo "FAIL: '$*' said '$out', expected '$fragment'"; fail=1; fi
+}
+expect_error "voxel-size" build --sphere 20 --voxel-size 0 -o "$dir/a.vdb"
+expect_error "voxel-size" build --sphere 20 --voxel-size -1e-5 -o "$dir/a.vdb"
+expect_error "density" build --sphere 20 --voxel-size 1e-5 --density 0 -o "$dir/a.vdb"
+expect_error "missing --voxel-size" build --sphere 20 -o "$dir/a.vdb"
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\n' > "$dir/open.obj"
+expect_error "not closed" build --mesh "$dir/open.obj" --voxel-size 1e-5 -o "$dir/a.vdb"
+printf 'not a vdb file at all' > "$dir/junk.vdb"
+expect_error "junk.vdb" info "$dir/junk.vdb"
+expect_error "unknown verb" frobnicate
+if [[ -e "$dir/a.vdb" ]]; then echo "FAIL: a partial output file was left behind"; fail=1; fi
+# And the good path writes a file that info reads back.
+"$app" build --sphere 16 --voxel-size 2e-5 -o "$dir/s.vdb" > /dev/null || { echo "FAIL: build"; fail=1; }
+"$app" info "$dir/s.vdb" | grep -q "nodes=" || { echo "FAIL: info"; fail=1; }
+"$app" build --morphology "$dir/none.txt" --voxel-size 2e-5 -o "$dir/m.vdb" 2>&1 | grep -q "none.txt" || { echo "FAIL: missing morphology file not named"; fail=1; }
+[[ $fail -eq 0 ]] && echo "cli_errors: all checks passed"
+exit $fail

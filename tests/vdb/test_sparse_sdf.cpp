@@ -1,0 +1,72 @@
+#include "avatar/vdb/sparse_sdf.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace avatar;
+
+namespace {
+DenseSdf sphereDense(double r, int half, double off) {
+  DenseSdf d(Eigen::Vector3i::Constant(-half), Eigen::Vector3i::Constant(2 * half + 1), 0.f);
+  for (int k = -half; k <= half; ++k)
+    for (int j = -half; j <= half; ++j)
+      for (int i = -half; i <= half; ++i)
+        d.at(i, j, k) = float(std::sqrt((i - off) * (i - off) + j * j + (k + off) * (k + off)) - r);
+  return d;
+}
+}  // namespace
+
+TEST_CASE("sparse SDF stores every band voxel to 1/512 voxel", "[vdb]") {
+  const DenseSdf dense = sphereDense(11.5, 18, 0.3);
+  const SparseSdf f = SparseSdf::fromDense(dense);
+  int bandVoxels = 0, missing = 0;
+  double maxErr = 0.0;
+  for (int k = -18; k <= 18; ++k)
+    for (int j = -18; j <= 18; ++j)
+      for (int i = -18; i <= 18; ++i) {
+        const float exact = dense.at(i, j, k);
+        float v;
+        const bool stored = f.value(i, j, k, v);
+        if (exact < -f.band().interior_vox || exact > f.band().exterior_vox) {
+          // Beyond the band only the sign must survive.
+          CHECK((v < 0.f) == (exact < 0.f));
+          continue;
+        }
+        ++bandVoxels;
+        if (!stored) ++missing;
+        else maxErr = std::max(maxErr, double(std::abs(v - exact)));
+      }
+  CHECK(bandVoxels > 5000);
+  CHECK(missing == 0);
+  // Rounding to a 1/256 grid: at most half a step.
+  CHECK(maxErr <= 0.5 / 256.0 + 1e-6);
+}
+
+TEST_CASE("sparse SDF is much smaller than a dense box at D = 23", "[vdb]") {
+  const SparseSdf f = SparseSdf::fromDense(sphereDense(11.5, 18, 0.0));
+  const std::size_t denseFloatBytes = std::size_t(26 * 26 * 26) * sizeof(float);  // tight box
+  CHECK(f.memoryBytes() < 16000);
+  CHECK(f.memoryBytes() * 4 < denseFloatBytes * 2);
+}
+
+TEST_CASE("sparse SDF bytes round trip exactly and reject corruption", "[vdb]") {
+  const SparseSdf f = SparseSdf::fromDense(sphereDense(7.0, 12, 0.1));
+  const std::vector<uint8_t> bytes = f.toBytes();
+  CHECK(SparseSdf::fromBytes(bytes) == f);
+  CHECK(SparseSdf::fromBytes(bytes).toBytes() == bytes);
+  std::vector<uint8_t> truncated(bytes.begin(), bytes.end() - 10);
+  CHECK_THROWS_WITH(SparseSdf::fromBytes(truncated), Catch::Contains("truncated"));
+  std::vector<uint8_t> badMagic = bytes;
+  badMagic[0] ^= 0xFF;
+  CHECK_THROWS_WITH(SparseSdf::fromBytes(badMagic), Catch::Contains("magic"));
+}
+
+TEST_CASE("sparse SDF refuses NaN values and bad bands", "[vdb]") {
+  DenseSdf d = sphereDense(5.0, 9, 0.0);
+  d.at(0, 0, 5) = std::nanf("");
+  CHECK_THROWS_WITH(SparseSdf::fromDense(d), Catch::Contains("NaN"));
+  BandWidth bad;
+  bad.interior_vox = 0.f;
+  CHECK_THROWS(SparseSdf::fromDense(sphereDense(5.0, 9, 0.0), bad));
+}

@@ -1,0 +1,75 @@
+#include "avatar/vdb/avatar.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace avatar {
+
+void validate(const AvatarMaterial& m) {
+  auto positive = [](double v, const char* field, const char* fix) {
+    if (!(std::isfinite(v) && v > 0.0))
+      throw std::invalid_argument(std::string(field) + " must be a positive number (got " +
+                                  std::to_string(v) + "); " + fix);
+  };
+  positive(m.voxelSize_m, "voxel size (voxel_size_m)", "give the voxel edge in metres, e.g. 1.47e-5");
+  positive(m.density_kg_m3, "density (density_kg_m3)", "give the grain density in kg/m3, e.g. 2650");
+}
+
+Avatar::Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
+               const std::vector<Eigen::Vector3f>& nodesFrame_vox, const AvatarMaterial& material)
+    : field_(std::move(field)), originIndex_(originIndex), material_(material) {
+  validate(material_);
+  nodes_.reserve(nodesFrame_vox.size() * 3);
+  for (const Eigen::Vector3f& n : nodesFrame_vox)
+    for (int a = 0; a < 3; ++a) {
+      const long q = std::lround(double(n[a]) / kNodeStep_vox);
+      if (q < -32767 || q > 32767)
+        throw std::length_error("Avatar: a surface node lies more than 255 voxels from the "
+                                "centroid; use a coarser voxel size");
+      nodes_.push_back(int16_t(q));
+    }
+  nodes_.shrink_to_fit();
+  const DenseSdf dense = field_.toDense();
+  MassProperties mp = computeMassProperties(dense);
+  if (mp.volume_vox3 <= 0.0)
+    throw std::invalid_argument("Avatar: the level set has no inside (no negative values)");
+  // Report mass properties in the avatar frame.
+  mp.centroid_vox -= originIndex_.cast<double>();
+  mass_ = mp;
+  // Every surface point lies within sqrt(3)/2 of a voxel centre whose |phi| <= sqrt(3)/2.
+  const float halfDiagonal = 0.8660254f;
+  float r2max = 0.f;
+  for (int k = 0; k < dense.dims.z(); ++k)
+    for (int j = 0; j < dense.dims.y(); ++j)
+      for (int i = 0; i < dense.dims.x(); ++i) {
+        const int gi = dense.lo.x() + i, gj = dense.lo.y() + j, gk = dense.lo.z() + k;
+        if (std::abs(dense.at(gi, gj, gk)) > halfDiagonal) continue;
+        const Eigen::Vector3f x = Eigen::Vector3f(float(gi), float(gj), float(gk)) - originIndex_;
+        r2max = std::max(r2max, x.squaredNorm());
+      }
+  boundingRadius_vox_ = std::sqrt(r2max) + halfDiagonal;
+}
+
+std::vector<Eigen::Vector3f> Avatar::nodes() const {
+  std::vector<Eigen::Vector3f> out(nodeCount());
+  for (std::size_t n = 0; n < out.size(); ++n) out[n] = node(n);
+  return out;
+}
+
+double Avatar::equivalentDiameter_vox() const { return std::cbrt(6.0 * mass_.volume_vox3 / M_PI); }
+
+double Avatar::volume_m3() const { return mass_.volume_vox3 * std::pow(material_.voxelSize_m, 3); }
+
+double Avatar::mass_kg(double density_kg_m3) const { return volume_m3() * density_kg_m3; }
+
+Eigen::Vector3d Avatar::principalInertia_kgm2(double density_kg_m3) const {
+  return mass_.principalMoments_vox5 * std::pow(material_.voxelSize_m, 5) * density_kg_m3;
+}
+
+std::size_t Avatar::memoryBytes() const {
+  return sizeof(*this) - sizeof(SparseSdf) + field_.memoryBytes() +
+         nodes_.capacity() * sizeof(int16_t);
+}
+
+}  // namespace avatar

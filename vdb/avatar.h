@@ -1,0 +1,86 @@
+// An avatar: immutable shape data of one grain in its own reference frame (centroid at the
+// origin, principal axes along x, y, z), shared by every grain of that shape.
+//
+// Lengths inside the avatar are in voxels; the physical voxel size (metres) is carried beside
+// the grid and converted only by the *_m / *_kg accessors (OpenVDB cannot hold micron voxels in
+// metres, see openvdb-facts.md).
+#pragma once
+
+#include "avatar/vdb/mass_properties.h"
+#include "avatar/vdb/sparse_sdf.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace avatar {
+
+class Avatar;
+using AvatarPtr = std::shared_ptr<const Avatar>;
+
+/// Everything an avatar carries beside its shape.
+struct AvatarMaterial {
+  double voxelSize_m = 1e-5;        ///< edge of one voxel, metres
+  double density_kg_m3 = 2650.0;    ///< grain density (quartz by default)
+};
+
+/// Throws std::invalid_argument naming the field when a value is zero, negative or not finite.
+void validate(const AvatarMaterial& material);
+
+class Avatar {
+ public:
+  /// field: the level set in index coordinates; originIndex: index coordinates of the avatar
+  /// frame's origin (the centroid); nodesFrame_vox: surface nodes in the avatar frame.
+  Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
+         const std::vector<Eigen::Vector3f>& nodesFrame_vox, const AvatarMaterial& material);
+
+  // --- sampling (avatar frame, voxel units) ---
+  /// phi and grad phi at a point of the avatar frame, in voxels.
+  PhiGrad sampleFrame(float x, float y, float z) const {
+    return field_.sample(x + originIndex_.x(), y + originIndex_.y(), z + originIndex_.z());
+  }
+
+  // --- shape ---
+  const SparseSdf& field() const { return field_; }
+  const Eigen::Vector3f& originIndex() const { return originIndex_; }
+  std::size_t nodeCount() const { return nodes_.size() / 3; }
+  /// Node n in the avatar frame, voxels (stored as 1/128-voxel fixed point).
+  Eigen::Vector3f node(std::size_t n) const {
+    return Eigen::Vector3f(nodes_[3 * n], nodes_[3 * n + 1], nodes_[3 * n + 2]) * kNodeStep_vox;
+  }
+  std::vector<Eigen::Vector3f> nodes() const;
+  /// Radius of a sphere about the origin that encloses the whole grain, voxels.
+  float boundingRadius_vox() const { return boundingRadius_vox_; }
+  /// Mass properties per unit density in the avatar frame (centroid ~ 0, axes ~ identity).
+  const MassProperties& massProperties() const { return mass_; }
+  double volume_vox3() const { return mass_.volume_vox3; }
+  double equivalentDiameter_vox() const;
+
+  // --- physical quantities (SI) ---
+  const AvatarMaterial& material() const { return material_; }
+  double voxelSize_m() const { return material_.voxelSize_m; }
+  double volume_m3() const;
+  double mass_kg() const { return mass_kg(material_.density_kg_m3); }
+  double mass_kg(double density_kg_m3) const;
+  /// Principal moments of inertia (ascending), kg m^2.
+  Eigen::Vector3d principalInertia_kgm2() const { return principalInertia_kgm2(material_.density_kg_m3); }
+  Eigen::Vector3d principalInertia_kgm2(double density_kg_m3) const;
+  double boundingRadius_m() const { return boundingRadius_vox_ * material_.voxelSize_m; }
+
+  /// Bytes held by this avatar: its object, field and nodes.
+  std::size_t memoryBytes() const;
+
+  static constexpr float kNodeStep_vox = 1.f / 128.f;
+
+ private:
+  SparseSdf field_;
+  Eigen::Vector3f originIndex_;
+  std::vector<int16_t> nodes_;  ///< x y z per node, in kNodeStep_vox
+  AvatarMaterial material_;
+  MassProperties mass_;
+  float boundingRadius_vox_ = 0.f;
+};
+
+}  // namespace avatar

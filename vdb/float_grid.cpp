@@ -1,0 +1,48 @@
+#include "avatar/vdb/float_grid.h"
+
+#include <openvdb/tools/SignedFloodFill.h>
+
+#include <mutex>
+
+namespace avatar {
+
+void ensureOpenVdbInitialized() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+openvdb::FloatGrid::Ptr toFloatGrid(const SparseSdf& field, const Eigen::Vector3f& originIndex) {
+  ensureOpenVdbInitialized();
+  auto grid = openvdb::FloatGrid::create(field.clampValue_vox());
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  auto xform = openvdb::math::Transform::createLinearTransform(1.0);
+  xform->postTranslate(openvdb::Vec3d(-originIndex.x(), -originIndex.y(), -originIndex.z()));
+  grid->setTransform(xform);
+  auto acc = grid->getAccessor();
+  const Eigen::Vector3i lo = field.loIndex(), dims = field.voxelDims();
+  for (int k = lo.z(); k < lo.z() + dims.z(); ++k)
+    for (int j = lo.y(); j < lo.y() + dims.y(); ++j)
+      for (int i = lo.x(); i < lo.x() + dims.x(); ++i) {
+        float v;
+        if (field.value(i, j, k, v)) acc.setValueOn(openvdb::Coord(i, j, k), v);
+      }
+  openvdb::tools::signedFloodFill(grid->tree());
+  return grid;
+}
+
+DenseSdf denseFromFloatGrid(const openvdb::FloatGrid& grid, int padding_vox) {
+  const openvdb::CoordBBox box = grid.evalActiveVoxelBoundingBox();
+  const Eigen::Vector3i lo(box.min().x() - padding_vox, box.min().y() - padding_vox,
+                           box.min().z() - padding_vox);
+  const Eigen::Vector3i dims(box.dim().x() + 2 * padding_vox, box.dim().y() + 2 * padding_vox,
+                             box.dim().z() + 2 * padding_vox);
+  DenseSdf dense(lo, dims, grid.background());
+  auto acc = grid.getConstAccessor();
+  for (int k = lo.z(); k < lo.z() + dims.z(); ++k)
+    for (int j = lo.y(); j < lo.y() + dims.y(); ++j)
+      for (int i = lo.x(); i < lo.x() + dims.x(); ++i)
+        dense.at(i, j, k) = acc.getValue(openvdb::Coord(i, j, k));
+  return dense;
+}
+
+}  // namespace avatar
