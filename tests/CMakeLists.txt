@@ -10,9 +10,12 @@ add_executable(avatar_tests
   vdb/test_avatar_io.cpp
   vdb/test_morphology.cpp
   vdb/test_mesh.cpp
+  vdb/shape/test_sand_grains.cpp
   dem/test_scene.cpp
   imaging/test_labels.cpp)
-target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_dem avatar_vdb Catch2::Catch2 avatar_warnings)
+target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_dem avatar_shape avatar_vdb Catch2::Catch2 avatar_warnings)
+target_compile_definitions(avatar_tests PRIVATE
+  AVATAR_DEFAULT_MEASURED_DATA="${CMAKE_SOURCE_DIR}/../shared/data/measured")
 catch_discover_tests(avatar_tests)
 add_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_errors.sh $<TARGET_FILE:avatar_cli>)
 add_test(NAME downstream_find_package

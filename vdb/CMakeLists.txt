@@ -19,3 +19,4 @@ target_include_directories(avatar_vdb PUBLIC
   $<BUILD_INTERFACE:${AVATAR_BUILD_INCLUDE}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(avatar_vdb PUBLIC OpenVDB::openvdb TBB::tbb Eigen3::Eigen PRIVATE avatar_warnings)
+add_subdirectory(shape)

@@ -54,6 +54,9 @@ MassProperties computeMassProperties(const DenseSdf& sdf, const HeavisideOptions
         // ridge of phi the central-difference gradient shrinks (0.71 across a right-angle kink):
         // there the Laplacian is no surface curvature, so leave the plain Heaviside alone.
         if (g.squaredNorm() < 0.95 * 0.95) continue;
+        // Likewise where the level sets bend on the voxel scale (radius below 4 voxels, e.g. just
+        // outside a sharp edge): the leading-order bias formula no longer holds there.
+        if (std::abs(lap) > 0.5) continue;
         const double w = k * smoothedDelta(phi, eps);
         m0 -= w * lap;
         m1 -= w * (lap * x + g);

@@ -35,7 +35,8 @@ double smoothedDelta(double phi_vox, double eps_vox);
 /// k = 1/6 - 1/pi^2 for this H. With the correction each voxel in the band also subtracts
 /// k eps^2 delta(phi) div(f grad phi) (7-point Laplacian, central differences): a D = 23 sphere
 /// then comes out within 0.01 % in volume and inertia, instead of +0.3 % and +1.3 % at eps = 1.
-/// Voxels where |grad phi| < 0.95 (sharp edges, ridges) are not corrected.
+/// Voxels where |grad phi| < 0.95 (ridges) or |laplacian phi| > 0.5 (level sets bent on the voxel
+/// scale, e.g. outside sharp edges) are not corrected.
 MassProperties computeMassProperties(const DenseSdf& sdf, const HeavisideOptions& options = {});
 
 }  // namespace avatar

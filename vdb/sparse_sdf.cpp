@@ -69,6 +69,10 @@ SparseSdf::BlockHeader SparseSdf::fitPlane(const float v[4][4][4], const BandWid
     }
     // Centre the residual range (base moves in steps of 2/256 voxel).
     h.base = int16_t(std::clamp(long(h.base) + std::lround((lo + hi) / 4.0), -32767L, 32767L));
+    // Coarser residual units where the block is too curved for 1/256 voxel in 8 bits.
+    h.residualShift = 0;
+    while (h.residualShift < 4 && (hi - lo) / 2.0 > (kMaxResidual - 1) * double(1 << h.residualShift))
+      ++h.residualShift;
     if ((hi - lo) / 2.0 <= kMaxResidual - 1) break;
   }
   return h;
@@ -138,7 +142,8 @@ SparseSdf SparseSdf::fromDense(const DenseSdf& dense, const BandWidth& band) {
                       lz = (s >> 2 & 1) * 2 + (n >> 2 & 1);
             const long q = std::lround(double(v[lx][ly][lz]) * 256.0);
             const long planeQ = planeValue(h.base, h.slope, lx, ly, lz);
-            const long r = q - planeQ;
+            const long unit = 1L << h.residualShift;
+            const long r = std::lround(double(q - planeQ) / double(unit));
             brick[n] = (r < -kMaxResidual || r > kMaxResidual)
                            ? (v[lx][ly][lz] < 0.f ? kInvalidInside : kInvalidOutside)
                            : int8_t(r);
@@ -224,6 +229,7 @@ std::vector<uint8_t> SparseSdf::toBytes() const {
     for (int8_t s : h.slope) put(out, s);
     put(out, h.storedMask);
     put(out, h.insideMask);
+    put(out, h.residualShift);
     put(out, h.firstSubBrick);
   }
   out.insert(out.end(), reinterpret_cast<const uint8_t*>(residuals_.data()),
@@ -258,6 +264,8 @@ SparseSdf SparseSdf::fromBytes(const std::vector<uint8_t>& bytes) {
     for (int8_t& s : h.slope) s = in.get<int8_t>();
     h.storedMask = in.get<uint8_t>();
     h.insideMask = in.get<uint8_t>();
+    h.residualShift = in.get<uint8_t>();
+    if (h.residualShift > 4) throw std::runtime_error("sparse SDF block header has an impossible residual unit");
     h.firstSubBrick = in.get<uint16_t>();
     if ((std::size_t(h.firstSubBrick) + std::bitset<8>(h.storedMask).count()) * 8 > nResiduals)
       throw std::runtime_error("sparse SDF block header points past its residuals");

@@ -10,10 +10,9 @@
 //     or an index to a block header;
 //   - a header (10 bytes) holds an integer plane (the SDF is nearly linear over 4 voxels), a mask
 //     of which of its eight 2^3 sub-bricks are stored, and the sign of the others;
-//   - a stored sub-brick holds eight 8-bit residuals from the plane (two codes mark a value that
-//     did not fit, with its sign).
-// Every value is an exact multiple of 1/256 voxel, decoded with integer arithmetic, so encoding a
-// decoded field reproduces it bit for bit (the .vdb round trip relies on this). Sub-bricks are
+//   - a stored sub-brick holds eight 8-bit residuals from the plane, in 1/256 voxel, or in 2^k/256
+//     in blocks too curved for that (two codes mark a value that still did not fit, with its sign).
+// Every value is an exact multiple of 1/256 voxel, decoded with integer arithmetic. Sub-bricks are
 // stored where any voxel has -bandInterior <= phi <= bandExterior. OpenVDB stays the exchange
 // format: toFloatGrid() / fromFloatGrid() in avatar_io.h.
 #pragma once
@@ -92,7 +91,7 @@ class SparseSdf {
     int8_t slope[3];       ///< plane slope per voxel, in 1/128
     uint8_t storedMask;    ///< bit s: sub-brick s is stored
     uint8_t insideMask;    ///< bit s: sub-brick s (if not stored) lies inside the grain
-    uint8_t reserved;
+    uint8_t residualShift;  ///< residuals are in units of 2^shift / 256 voxel (curved blocks)
     uint16_t firstSubBrick;
   };
   static BlockHeader fitPlane(const float v[4][4][4], const BandWidth& band);
@@ -123,7 +122,7 @@ inline PhiGrad SparseSdf::sample(float x, float y, float z) const {
   }
   // Resolve the 8 sub-bricks: residual pointer and plane value at the sub-brick's first voxel.
   const int8_t* res[2][2][2];
-  int q0[2][2][2], step[2][2][2][3];
+  int q0[2][2][2], step[2][2][2][3], unit[2][2][2];
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < 2; ++k) {
@@ -144,6 +143,7 @@ inline PhiGrad SparseSdf::sample(float x, float y, float z) const {
         res[i][j][k] = residuals_.data() +
                        8 * (std::size_t(h.firstSubBrick) + std::size_t(__builtin_popcount(h.storedMask & ((1u << s) - 1u))));
         q0[i][j][k] = 2 * h.base;
+        unit[i][j][k] = 1 << h.residualShift;
         for (int a = 0; a < 3; ++a) {
           q0[i][j][k] += h.slope[a] * (4 * (sb[a] & 1) - 3);
           step[i][j][k][a] = 2 * h.slope[a];
@@ -157,7 +157,7 @@ inline PhiGrad SparseSdf::sample(float x, float y, float z) const {
     const int8_t code = r ? r[dx | (dy << 1) | (dz << 2)] : kInvalidInside;
     if (r && code != kInvalidInside && code != kInvalidOutside) {
       const int* st = step[i][j][k];
-      v = float(q0[i][j][k] + st[0] * dx + st[1] * dy + st[2] * dz + code) * kStep_vox;
+      v = float(q0[i][j][k] + st[0] * dx + st[1] * dy + st[2] * dz + code * unit[i][j][k]) * kStep_vox;
       return;
     }
     stored = false;  // rare: beyond the band or a value that did not fit; take the slow path
@@ -218,7 +218,7 @@ inline bool SparseSdf::value(int i, int j, int k, float& phi_vox) const {
     phi_vox = r == kInvalidInside ? -clamp_vox_ : clamp_vox_;
     return false;
   }
-  phi_vox = float(planeQ + r) * kStep_vox;
+  phi_vox = float(planeQ + r * (1 << h.residualShift)) * kStep_vox;
   return true;
 }
 

@@ -22,15 +22,22 @@ std::string boxObj(double a, double b, double c, bool dropFace) {
 
 TEST_CASE("a box mesh gives the box's volume and inertia", "[vdb]") {
   const std::string dir = test::tempFolder("mesh");
-  std::ofstream(dir + "/box.obj") << boxObj(20, 14, 10, false);
+  // Faces at quarter-voxel offsets from the voxel centres once centred (+-10.25, +-7.25, +-5.25):
+  // a sharp edge lying exactly on voxel centres would count a quarter voxel too much per unit of
+  // edge length (the Heaviside sees half of a voxel that is a quarter inside).
+  std::ofstream(dir + "/box.obj") << boxObj(20.5, 14.5, 10.5, false);
   const TriangleMesh mesh = readMesh(dir + "/box.obj");
   CHECK(mesh.vertices.size() == 8);
-  CHECK(std::abs(enclosedVolume(mesh)) == Approx(2800.0));
+  const double V = 20.5 * 14.5 * 10.5;
+  CHECK(std::abs(enclosedVolume(mesh)) == Approx(V));
   const AvatarPtr a = makeMeshAvatar(mesh);
-  // Sharp edges are rounded by the voxel sampling: 1 % is what a 10-voxel-thin box allows.
-  CHECK(a->volume_vox3() == Approx(2800.0).epsilon(0.01));
-  const double Ix = 2800.0 * (14 * 14 + 10 * 10) / 12.0;
-  CHECK(a->massProperties().principalMoments_vox5[0] == Approx(Ix).epsilon(0.02));
+  // The smoothed Heaviside over-counts at sharp edges: level sets grow by (pi/2) s L outside an
+  // edge of length L and shrink by 2 s L inside, so the bias is (pi/2 + 2) L (1/12 - 1/(2 pi^2))
+  // eps^2 = 21 voxel^3 here (0.7 %), which the curvature correction (for smooth grains) does not
+  // remove. 1.5 % covers it plus lattice aliasing.
+  CHECK(a->volume_vox3() == Approx(V).epsilon(0.015));
+  const double Ix = V * (14.5 * 14.5 + 10.5 * 10.5) / 12.0;
+  CHECK(a->massProperties().principalMoments_vox5[0] == Approx(Ix).epsilon(0.03));
 }
 
 TEST_CASE("a mesh that is not closed is refused", "[vdb]") {

@@ -1,5 +1,10 @@
 #include "avatar/vdb/shape/sand_grains.h"
 
+#include "avatar/vdb/float_grid.h"
+
+#include <openvdb/tools/MeshToVolume.h>
+
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -13,8 +18,35 @@ struct Wave {
   double frequency, phase, amplitude;
 };
 
-/// Cells per cube edge of the analytic mesh used for calibration: enough to resolve degree 8.
-constexpr int kCalibrationMesh = 24;
+/// cos to ~1e-6, several times faster than std::cos: the random field calls it 24 times per
+/// point, and any smooth periodic function serves it equally.
+double fastCos(double x) {
+  x -= 2.0 * M_PI * std::nearbyint(x / (2.0 * M_PI));  // [-pi, pi]
+  const double h = 0.5 * x, h2 = h * h;                 // cos x = 2 cos^2(x/2) - 1, |x/2| <= pi/2
+  const double c = 1.0 + h2 * (-1.0 / 2 + h2 * (1.0 / 24 + h2 * (-1.0 / 720 + h2 * (1.0 / 40320 + h2 * (-1.0 / 3628800)))));
+  return 2.0 * c * c - 1.0;
+}
+
+/// Calibration grains are this many voxels across, as the avatars a test or a specimen uses.
+constexpr double kCalibrationDiameter_vox = 20.0;
+
+/// The grain's zero level set meshed as an avatar's is (the same OpenVDB voxelisation of the same
+/// star-shaped mesh, the same mesher), without what statistics do not need: the principal-frame
+/// pass, compression, nodes and mass properties. Several times faster than building the avatar.
+TriangleMesh quickLevelSetMesh(const std::function<double(const Eigen::Vector3d&)>& radius) {
+  ensureOpenVdbInitialized();
+  double rmax = 0.0;
+  for (const auto& v : starShapedMesh(radius, 8).vertices) rmax = std::max(rmax, v.norm());
+  const TriangleMesh mesh = starShapedMesh(radius, std::max(8, int(std::ceil(M_PI * 1.2 * rmax / 2.0 / 0.5))));
+  std::vector<openvdb::Vec3s> points;
+  for (const auto& v : mesh.vertices) points.emplace_back(float(v.x() + 1.234567e-3), float(v.y() + 2.345678e-3), float(v.z() + 3.456789e-3));
+  std::vector<openvdb::Vec3I> tris;
+  for (const auto& t : mesh.triangles) tris.emplace_back(unsigned(t[0]), unsigned(t[1]), unsigned(t[2]));
+  const auto xform = openvdb::math::Transform::createLinearTransform(1.0);
+  const auto grid = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(
+      *xform, points, tris, std::vector<openvdb::Vec4I>(), 2.f, 2.f);
+  return zeroLevelSetMesh(*grid);
+}
 
 }  // namespace
 
@@ -34,7 +66,7 @@ std::function<double(const Eigen::Vector3d&)> sandGrainRadius(const SandGrainMod
   double power = 0.0;
   for (Wave& w : waves) {
     w.direction = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-    const double k = 2.0 + 6.0 * uni(rng);
+    const double k = 2.0 + 8.0 * uni(rng);
     w.frequency = M_PI * k;
     w.phase = 2.0 * M_PI * uni(rng);
     w.amplitude = std::pow(k, -model.spectralSlope);
@@ -44,7 +76,7 @@ std::function<double(const Eigen::Vector3d&)> sandGrainRadius(const SandGrainMod
   for (Wave& w : waves) w.amplitude *= norm;
   return [axes, waves](const Eigen::Vector3d& u) {
     double f = 0.0;
-    for (const Wave& w : waves) f += w.amplitude * std::cos(w.frequency * u.dot(w.direction) + w.phase);
+    for (const Wave& w : waves) f += w.amplitude * fastCos(w.frequency * u.dot(w.direction) + w.phase);
     return std::exp(f) / std::sqrt(u.cwiseQuotient(axes).squaredNorm());
   };
 }
@@ -53,7 +85,7 @@ ShapeMedians modelMedians(const SandGrainModel& model, int batch, uint64_t seed)
   std::vector<double> f, e, s, c;
   for (int g = 0; g < batch; ++g) {
     const ShapeStatistics st =
-        shapeStatistics(starShapedMesh(sandGrainRadius(model, 20.0, seed + uint64_t(g)), kCalibrationMesh));
+        shapeStatistics(quickLevelSetMesh(sandGrainRadius(model, kCalibrationDiameter_vox, seed + uint64_t(g))));
     f.push_back(st.flatness);
     e.push_back(st.elongation);
     s.push_back(st.sphericity);
@@ -71,16 +103,26 @@ SandGrainModel calibrateSandGrains(const std::vector<SandAtlasGrain>& table, int
   // monotonically with roughness); keep the slope whose sphericity is closest.
   double bestMiss = 1e9;
   SandGrainModel best = model;
-  for (double slope : {0.5, 1.0, 1.5, 2.0, 3.0}) {
+  for (double slope : {1.0, 2.0, 3.0}) {
     SandGrainModel m = model;
     m.spectralSlope = slope;
-    double lo = 0.0, hi = 0.6;
-    for (int it = 0; it < 10; ++it) {
-      m.roughness = 0.5 * (lo + hi);
-      (modelMedians(m, batch, seed).convexity > target.convexity ? lo : hi) = m.roughness;
+    // Regula falsi on convexity(roughness) - target, bracketed by a smooth and a very rough grain.
+    double lo = 0.0, hi = 0.4;
+    m.roughness = lo;
+    double flo = modelMedians(m, batch, seed).convexity - target.convexity;
+    m.roughness = hi;
+    double fhi = modelMedians(m, batch, seed).convexity - target.convexity;
+    ShapeMedians at{};
+    for (int it = 0; it < 5 && flo * fhi < 0.0; ++it) {
+      m.roughness = lo + (hi - lo) * flo / (flo - fhi);
+      at = modelMedians(m, batch, seed);
+      const double f = at.convexity - target.convexity;
+      if (std::abs(f) < 0.004) break;
+      (f > 0.0 ? lo : hi) = m.roughness;
+      (f > 0.0 ? flo : fhi) = f;
     }
-    m.roughness = 0.5 * (lo + hi);
-    const double miss = std::abs(std::log(modelMedians(m, batch, seed).sphericity / target.sphericity));
+    if (at.sphericity == 0.0) continue;  // the target convexity is outside this slope's range
+    const double miss = std::abs(std::log(at.sphericity / target.sphericity));
     if (miss < bestMiss) {
       bestMiss = miss;
       best = m;

@@ -2,7 +2,7 @@
 //
 // A grain is star-shaped: r(u) = r_ellipsoid(u) * exp(roughness * f(u)), where the ellipsoid's
 // ratios S/I and I/L are drawn from the table's rows and f is a random smooth field on the
-// sphere of unit RMS (a sum of plane waves cos(pi k u.d + phase), degrees k = 2..8 with amplitude
+// sphere of unit RMS (a sum of plane waves cos(pi k u.d + phase), degrees k = 2..10 with amplitude
 // k^-spectralSlope). calibrateSandGrains() picks roughness and spectralSlope so that the median
 // convexity and sphericity match, then rescales the drawn ratios so the median S/I and I/L match.
 #pragma once
@@ -30,7 +30,8 @@ struct SandGrainModel {
 std::function<double(const Eigen::Vector3d&)> sandGrainRadius(const SandGrainModel& model,
                                                                double diameter_vox, uint64_t seed);
 
-/// Calibrates a model on `batch` grains (analytic meshes, so it takes seconds, not minutes).
+/// Calibrates a model on `batch` grains 20 voxels across, measured on OpenVDB meshes of their
+/// zero level sets like the atlas's and like shapeStatistics(avatar) (seconds, not minutes).
 SandGrainModel calibrateSandGrains(const std::vector<SandAtlasGrain>& table, int batch = 32,
                                    uint64_t seed = 1);
 
@@ -38,7 +39,7 @@ SandGrainModel calibrateSandGrains(const std::vector<SandAtlasGrain>& table, int
 AvatarPtr makeSandGrain(const SandGrainModel& model, double diameter_vox, uint64_t seed,
                         const AvatarOptions& options = {});
 
-/// Medians of the four statistics over grains `seed .. seed + batch - 1` as analytic meshes.
+/// Medians of the four statistics over grains `seed .. seed + batch - 1` (quick level-set meshes).
 ShapeMedians modelMedians(const SandGrainModel& model, int batch, uint64_t seed);
 
 }  // namespace avatar

@@ -69,11 +69,14 @@ ShapeStatistics shapeStatistics(const TriangleMesh& mesh) {
 }
 
 TriangleMesh surfaceMesh(const Avatar& avatar) {
-  const auto grid = toFloatGrid(avatar.field(), avatar.originIndex());
+  return zeroLevelSetMesh(*toFloatGrid(avatar.field(), avatar.originIndex()));
+}
+
+TriangleMesh zeroLevelSetMesh(const openvdb::FloatGrid& grid) {
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> tris;
   std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(*grid, points, tris, quads, 0.0, 0.0);
+  openvdb::tools::volumeToMesh(grid, points, tris, quads, 0.0, 0.0);
   TriangleMesh mesh;
   for (const auto& p : points) mesh.vertices.emplace_back(p.x(), p.y(), p.z());
   for (const auto& t : tris) mesh.triangles.push_back({int(t[0]), int(t[1]), int(t[2])});

@@ -6,6 +6,8 @@
 #include "avatar/vdb/avatar.h"
 #include "avatar/vdb/triangle_mesh.h"
 
+#include <openvdb/openvdb.h>
+
 namespace avatar {
 
 struct ShapeStatistics {
@@ -27,5 +29,10 @@ ShapeStatistics shapeStatistics(const Avatar& avatar);
 /// The zero level set of an avatar as a closed, outward-oriented triangle mesh (voxel units,
 /// avatar frame).
 TriangleMesh surfaceMesh(const Avatar& avatar);
+
+/// The zero level set of any level-set grid (tools::volumeToMesh, adaptivity 0), oriented
+/// outwards, in the grid's world units. This is the mesher the Sand Atlas uses too, so statistics
+/// of its meshes compare with the atlas's.
+TriangleMesh zeroLevelSetMesh(const openvdb::FloatGrid& grid);
 
 }  // namespace avatar
