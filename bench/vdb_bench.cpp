@@ -69,17 +69,17 @@ double nsPerSample(const Sampler& s, const std::vector<Eigen::Vector3f>& q, int 
   return seconds(t0, Clock::now()) * 1e9 / double(q.size() * std::size_t(repeats));
 }
 
+/// One accessor for the whole run, as a contact loop keeps one per thread.
 struct SparseSampler {
-  const SparseSdf* field;
-  PhiGrad sample(float x, float y, float z) const { return field->sample(x, y, z); }
+  mutable SparseSdf::Accessor acc;
+  PhiGrad sample(float x, float y, float z) const { return acc.sample(x, y, z); }
 };
 
 void sampleSpeed() {
   const AvatarPtr a = makeSphereAvatar(23.0);
   const std::vector<Eigen::Vector3f> q = contactQueries(*a);
   DenseSampler dense{a->field().toDense()};
-  // Restore the decoded values inside the band (toDense clamps unstored ones; both see the same).
-  SparseSampler sparse{&a->field()};
+  SparseSampler sparse{SparseSdf::Accessor(a->field())};
   double sink = 0.0;
   double vdbNs = 1e9, denseNs = 1e9;
   for (int trial = 0; trial < 5; ++trial) {  // minimum of 5: the machine is noisy
@@ -106,6 +106,7 @@ void sampleSpeed() {
   double coldVdb = 1e9, coldDense = 1e9;
   for (int trial = 0; trial < 3; ++trial) {
     auto t0 = Clock::now();
+    // A fresh accessor per sample: nothing cached, the worst case.
     for (const auto& w : work) sink += avatars[std::size_t(w.first)]->field().sample(w.second.x(), w.second.y(), w.second.z()).phi;
     auto t1 = Clock::now();
     for (const auto& w : work) sink += denses[std::size_t(w.first)]->sample(w.second.x(), w.second.y(), w.second.z()).phi;

@@ -58,10 +58,39 @@ class SparseSdf {
   /// not fit and voxels outside the table (+-clampValue_vox()).
   bool value(int i, int j, int k, float& phi_vox) const;
 
-  /// phi and d(phi)/d(index) at a point in index coordinates (voxel units), from the 20 values
-  /// of one 3x3x3 fetch (stencil_sampler.h). The fetch resolves the 2x2x2 sub-bricks that the
-  /// stencil always spans once each, then decodes values without further lookups.
-  PhiGrad sample(float x, float y, float z) const;
+  /// A cached accessor, like OpenVDB's ValueAccessor but caching decoded sub-bricks: 64 of them,
+  /// direct-mapped, so consecutive samples of nearby points (the nodes of one grain in order)
+  /// decode each sub-brick once. One per thread; it holds a pointer to the field.
+  class Accessor {
+   public:
+    explicit Accessor(const SparseSdf& field) : field_(&field) {
+      for (Slot& s : slots_) s.key = -1;
+    }
+    /// phi and d(phi)/d(index) at a point in index coordinates (voxel units), from the 20 values
+    /// of one 3x3x3 stencil (stencil_sampler.h), which always spans 2x2x2 sub-bricks.
+    PhiGrad sample(float x, float y, float z);
+
+   private:
+    /// A resolved sub-brick: where its residuals are and its plane, so that a value costs a
+    /// byte load and three integer multiply-adds. Unstored sub-bricks keep bounded estimates.
+    struct Slot {
+      int key;
+      const int8_t* residuals;  ///< nullptr: not stored, use estimate[]
+      int q0;                   ///< plane at the sub-brick's first voxel, 1/256 voxel
+      int step[3];              ///< plane change per voxel along x, y, z
+      int unit;                 ///< residual unit, 1/256 voxel
+      float estimate[8];
+    };
+    void load(Slot& slot, int key, int sx, int sy, int sz) const;
+    const SparseSdf* field_;
+    Slot slots_[64];
+  };
+
+  /// One sample without a cache (makes a fresh accessor: prefer an Accessor in loops).
+  PhiGrad sample(float x, float y, float z) const {
+    Accessor acc(*this);
+    return acc.sample(x, y, z);
+  }
 
   /// The same sample through value() for every voxel: the reference the fast path is tested on.
   PhiGrad sampleByValue(float x, float y, float z) const {
@@ -95,6 +124,17 @@ class SparseSdf {
     uint16_t firstSubBrick;
   };
   static BlockHeader fitPlane(const float v[4][4][4], const BandWidth& band);
+  /// Bits set in a byte. A table, because the Debian baseline (x86-64 without POPCNT) turns
+  /// __builtin_popcount into a library call, 12 % of a sample.
+  static constexpr uint8_t kBitCount[256] = {
+#define AVATAR_B2(n) n, n + 1, n + 1, n + 2
+#define AVATAR_B4(n) AVATAR_B2(n), AVATAR_B2(n + 1), AVATAR_B2(n + 1), AVATAR_B2(n + 2)
+#define AVATAR_B6(n) AVATAR_B4(n), AVATAR_B4(n + 1), AVATAR_B4(n + 1), AVATAR_B4(n + 2)
+      AVATAR_B6(0), AVATAR_B6(1), AVATAR_B6(1), AVATAR_B6(2)
+#undef AVATAR_B6
+#undef AVATAR_B4
+#undef AVATAR_B2
+  };
   static constexpr uint16_t kOutsideTile = 0xFFFF;
   static constexpr uint16_t kInsideTile = 0xFFFE;
 
@@ -107,77 +147,86 @@ class SparseSdf {
   std::vector<int8_t> residuals_;  ///< 8 per stored sub-brick
 };
 
-inline PhiGrad SparseSdf::sample(float x, float y, float z) const {
+inline void SparseSdf::Accessor::load(Slot& slot, int key, int sx, int sy, int sz) const {
+  slot.key = key;
+  slot.residuals = nullptr;
+  const SparseSdf& f = *field_;
+  const int bx = sx >> 1, by = sy >> 1, bz = sz >> 1;
+  if (sx >= 0 && sy >= 0 && sz >= 0 && bx < f.blockDims_.x() && by < f.blockDims_.y() && bz < f.blockDims_.z()) {
+    const uint16_t entry = f.blockTable_[static_cast<std::size_t>(bx) +
+                                         static_cast<std::size_t>(f.blockDims_.x()) *
+                                             (static_cast<std::size_t>(by) + static_cast<std::size_t>(f.blockDims_.y()) * bz)];
+    const int s = (sx & 1) | ((sy & 1) << 1) | ((sz & 1) << 2);
+    if (entry < kInsideTile && (f.headers_[entry].storedMask >> s & 1)) {
+      const BlockHeader& h = f.headers_[entry];
+      slot.residuals = f.residuals_.data() + 8 * (std::size_t(h.firstSubBrick) + kBitCount[h.storedMask & ((1u << s) - 1u)]);
+      slot.q0 = 2 * h.base + h.slope[0] * (4 * (sx & 1) - 3) + h.slope[1] * (4 * (sy & 1) - 3) +
+                h.slope[2] * (4 * (sz & 1) - 3);
+      for (int a = 0; a < 3; ++a) slot.step[a] = 2 * h.slope[a];
+      slot.unit = 1 << h.residualShift;
+      return;
+    }
+  }
+  // Tile, unstored sub-brick or outside the table: the slow path gives the bounded estimates.
+  const int i0 = f.lo_.x() + 2 * sx, j0 = f.lo_.y() + 2 * sy, k0 = f.lo_.z() + 2 * sz;
+  for (int n = 0; n < 8; ++n) f.value(i0 + (n & 1), j0 + (n >> 1 & 1), k0 + (n >> 2 & 1), slot.estimate[n]);
+}
+
+inline PhiGrad SparseSdf::Accessor::sample(float x, float y, float z) {
   const StencilAxis ax[3] = {stencilAxis(x), stencilAxis(y), stencilAxis(z)};
-  // Stencil voxel o (0..2) on axis a lies in sub-brick first[a] + pick[a][o], at offset bit[a][o].
-  int first[3], pick[3][3], bit[3][3];
-  const int lo[3] = {lo_.x(), lo_.y(), lo_.z()};
+  // The 3 stencil voxels on each axis span exactly two sub-bricks, first[a] and first[a] + 1.
+  int first[3], off[3];
+  const int lo[3] = {field_->lo_.x(), field_->lo_.y(), field_->lo_.z()};
   for (int a = 0; a < 3; ++a) {
     const int l = ax[a].base - lo[a];
     first[a] = l >> 1;  // arithmetic shift: floor division, also for negative l
-    for (int o = 0; o < 3; ++o) {
-      pick[a][o] = ((l + o) >> 1) - first[a];
-      bit[a][o] = (l + o) & 1;
-    }
+    off[a] = l & 1;
   }
-  // Resolve the 8 sub-bricks: residual pointer and plane value at the sub-brick's first voxel.
-  const int8_t* res[2][2][2];
-  int q0[2][2][2], step[2][2][2][3], unit[2][2][2];
+  const Slot* sub[2][2][2];
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < 2; ++k) {
-        res[i][j][k] = nullptr;
-        const int sb[3] = {first[0] + i, first[1] + j, first[2] + k};
-        const int b[3] = {sb[0] >> 1, sb[1] >> 1, sb[2] >> 1};
-        if (sb[0] < 0 || sb[1] < 0 || sb[2] < 0 || b[0] >= blockDims_.x() || b[1] >= blockDims_.y() ||
-            b[2] >= blockDims_.z())
-          continue;
-        const uint16_t entry = blockTable_[static_cast<std::size_t>(b[0]) +
-                                           static_cast<std::size_t>(blockDims_.x()) *
-                                               (static_cast<std::size_t>(b[1]) +
-                                                static_cast<std::size_t>(blockDims_.y()) * b[2])];
-        if (entry >= kInsideTile) continue;
-        const BlockHeader& h = headers_[entry];
-        const int s = (sb[0] & 1) | ((sb[1] & 1) << 1) | ((sb[2] & 1) << 2);
-        if (!(h.storedMask >> s & 1)) continue;
-        res[i][j][k] = residuals_.data() +
-                       8 * (std::size_t(h.firstSubBrick) + std::size_t(__builtin_popcount(h.storedMask & ((1u << s) - 1u))));
-        q0[i][j][k] = 2 * h.base;
-        unit[i][j][k] = 1 << h.residualShift;
-        for (int a = 0; a < 3; ++a) {
-          q0[i][j][k] += h.slope[a] * (4 * (sb[a] & 1) - 3);
-          step[i][j][k][a] = 2 * h.slope[a];
-        }
+        const int sx = first[0] + i, sy = first[1] + j, sz = first[2] + k;
+        // Direct-mapped on the low two bits per axis: the 2x2x2 window never collides with itself.
+        Slot& slot = slots_[(sx & 3) | ((sy & 3) << 2) | ((sz & 3) << 4)];
+        const int key = (sx & 0x3FF) | ((sy & 0x3FF) << 10) | ((sz & 0x3FF) << 20);
+        if (slot.key != key) load(slot, key, sx, sy, sz);
+        sub[i][j][k] = &slot;
       }
-  bool stored = true;
-  auto fetch = [&](int oi, int oj, int ok, float& v) {
-    const int i = pick[0][oi], j = pick[1][oj], k = pick[2][ok];
-    const int8_t* r = res[i][j][k];
-    const int dx = bit[0][oi], dy = bit[1][oj], dz = bit[2][ok];
-    const int8_t code = r ? r[dx | (dy << 1) | (dz << 2)] : kInvalidInside;
-    if (r && code != kInvalidInside && code != kInvalidOutside) {
-      const int* st = step[i][j][k];
-      v = float(q0[i][j][k] + st[0] * dx + st[1] * dy + st[2] * dz + code * unit[i][j][k]) * kStep_vox;
-      return;
+  // Gather the 20 values once (the formulas read each several times).
+  unsigned real = 1;
+  float v[3][3][3];
+  auto gather = [&](int i, int j, int k) {
+    const int px = off[0] + i, py = off[1] + j, pz = off[2] + k;  // 0..3 in the 4^3 window
+    const Slot& s = *sub[px >> 1][py >> 1][pz >> 1];
+    const int dx = px & 1, dy = py & 1, dz = pz & 1;
+    const int n = dx | (dy << 1) | (dz << 2);
+    if (s.residuals) {
+      const int code = s.residuals[n];
+      if (code != kInvalidInside && code != kInvalidOutside) {
+        v[i][j][k] = float(s.q0 + s.step[0] * dx + s.step[1] * dy + s.step[2] * dz + code * s.unit) * kStep_vox;
+        return;
+      }
+      v[i][j][k] = code == kInvalidInside ? -field_->clamp_vox_ : field_->clamp_vox_;
+    } else {
+      v[i][j][k] = s.estimate[n];
     }
-    stored = false;  // rare: beyond the band or a value that did not fit; take the slow path
-    value(ax[0].base + oi, ax[1].base + oj, ax[2].base + ok, v);
+    real = 0;
   };
   const int cx = ax[0].cell, cy = ax[1].cell, cz = ax[2].cell;
-  float v[3][3][3];
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k) fetch(cx + i, cy + j, cz + k, v[cx + i][cy + j][cz + k]);
+      for (int k = 0; k < 2; ++k) gather(cx + i, cy + j, cz + k);
   const int ex = 2 - 2 * cx, ey = 2 - 2 * cy, ez = 2 - 2 * cz;
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
-      fetch(ex, cy + a, cz + b, v[ex][cy + a][cz + b]);
-      fetch(cx + a, ey, cz + b, v[cx + a][ey][cz + b]);
-      fetch(cx + a, cy + b, ez, v[cx + a][cy + b][ez]);
+      gather(ex, cy + a, cz + b);
+      gather(cx + a, ey, cz + b);
+      gather(cx + a, cy + b, ez);
     }
   PhiGrad out;
   phiGradFromStencil(v, ax, out);
-  out.outsideBand = !stored;
+  out.outsideBand = (real & 1u) == 0;
   return out;
 }
 

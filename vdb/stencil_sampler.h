@@ -47,15 +47,17 @@ inline StencilAxis stencilAxis(float x) {
   return a;
 }
 
-/// phi and grad from the 27 values v[i][j][k] at (base + i, base + j, base + k).
-inline void phiGradFromStencil(const float v[3][3][3], const StencilAxis ax[3], PhiGrad& out) {
+/// phi and grad from the stencil values V(i, j, k) at (base + i, base + j, base + k), i, j, k in
+/// 0..2; only the 20 that the formulas use are read.
+template <class Values>
+__attribute__((always_inline)) inline void phiGradFromValues(const Values& V, const StencilAxis ax[3], PhiGrad& out) {
   const int cx = ax[0].cell, cy = ax[1].cell, cz = ax[2].cell;
   const float ux = ax[0].u, uy = ax[1].u, uz = ax[2].u;
   // phi: trilinear in the cell that holds the point.
   float c[2][2];
   for (int j = 0; j < 2; ++j)
     for (int k = 0; k < 2; ++k)
-      c[j][k] = v[cx][cy + j][cz + k] + ux * (v[cx + 1][cy + j][cz + k] - v[cx][cy + j][cz + k]);
+      c[j][k] = V(cx, cy + j, cz + k) + ux * (V(cx + 1, cy + j, cz + k) - V(cx, cy + j, cz + k));
   const float c0 = c[0][0] + uy * (c[1][0] - c[0][0]);
   const float c1 = c[0][1] + uy * (c[1][1] - c[0][1]);
   out.phi = c0 + uz * (c1 - c0);
@@ -64,11 +66,11 @@ inline void phiGradFromStencil(const float v[3][3][3], const StencilAxis ax[3], 
   float gx[2][2], gy[2][2], gz[2][2];
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
-      const float x0 = v[0][cy + a][cz + b], x1 = v[1][cy + a][cz + b], x2 = v[2][cy + a][cz + b];
+      const float x0 = V(0, cy + a, cz + b), x1 = V(1, cy + a, cz + b), x2 = V(2, cy + a, cz + b);
       gx[a][b] = (x1 - x0) + sx * (x2 - 2.f * x1 + x0);
-      const float y0 = v[cx + a][0][cz + b], y1 = v[cx + a][1][cz + b], y2 = v[cx + a][2][cz + b];
+      const float y0 = V(cx + a, 0, cz + b), y1 = V(cx + a, 1, cz + b), y2 = V(cx + a, 2, cz + b);
       gy[a][b] = (y1 - y0) + sy * (y2 - 2.f * y1 + y0);
-      const float z0 = v[cx + a][cy + b][0], z1 = v[cx + a][cy + b][1], z2 = v[cx + a][cy + b][2];
+      const float z0 = V(cx + a, cy + b, 0), z1 = V(cx + a, cy + b, 1), z2 = V(cx + a, cy + b, 2);
       gz[a][b] = (z1 - z0) + sz * (z2 - 2.f * z1 + z0);
     }
   auto bilinear = [](const float g[2][2], float s, float t) {
@@ -79,6 +81,11 @@ inline void phiGradFromStencil(const float v[3][3][3], const StencilAxis ax[3], 
   out.grad[0] = bilinear(gx, uy, uz);  // gx[a][b]: a along y, b along z
   out.grad[1] = bilinear(gy, ux, uz);  // gy[a][b]: a along x, b along z
   out.grad[2] = bilinear(gz, ux, uy);  // gz[a][b]: a along x, b along y
+}
+
+/// phi and grad from the 27 values v[i][j][k] at (base + i, base + j, base + k).
+inline void phiGradFromStencil(const float v[3][3][3], const StencilAxis ax[3], PhiGrad& out) {
+  phiGradFromValues([&v](int i, int j, int k) { return v[i][j][k]; }, ax, out);
 }
 
 /// Samples any field that can return the value at an integer index (and whether it is a real,

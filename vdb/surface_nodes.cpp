@@ -99,6 +99,18 @@ std::vector<Eigen::Vector3f> seedSurfaceNodes(const SparseSdf& field,
     hash[key(cx, cy, cz)].push_back(p);
     nodes.push_back(p);
   }
+  // Morton (Z-curve) order on a 2-voxel lattice: consecutive nodes are neighbours, so the
+  // sampler's cache and the memory system see them as one coherent walk over the surface.
+  auto morton = [](const Eigen::Vector3f& p) {
+    uint64_t code = 0;
+    const uint32_t c[3] = {uint32_t(int(std::floor(p.x() / 2.f)) + 512), uint32_t(int(std::floor(p.y() / 2.f)) + 512),
+                           uint32_t(int(std::floor(p.z() / 2.f)) + 512)};
+    for (int bit = 0; bit < 10; ++bit)
+      for (int a = 0; a < 3; ++a) code |= uint64_t((c[a] >> bit) & 1u) << (3 * bit + a);
+    return code;
+  };
+  std::stable_sort(nodes.begin(), nodes.end(),
+                   [&](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return morton(a) < morton(b); });
   return nodes;
 }
 
