@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -126,15 +127,11 @@ class SparseSdf {
   static BlockHeader fitPlane(const float v[4][4][4], const BandWidth& band);
   /// Bits set in a byte. A table, because the Debian baseline (x86-64 without POPCNT) turns
   /// __builtin_popcount into a library call, 12 % of a sample.
-  static constexpr uint8_t kBitCount[256] = {
-#define AVATAR_B2(n) n, n + 1, n + 1, n + 2
-#define AVATAR_B4(n) AVATAR_B2(n), AVATAR_B2(n + 1), AVATAR_B2(n + 1), AVATAR_B2(n + 2)
-#define AVATAR_B6(n) AVATAR_B4(n), AVATAR_B4(n + 1), AVATAR_B4(n + 1), AVATAR_B4(n + 2)
-      AVATAR_B6(0), AVATAR_B6(1), AVATAR_B6(1), AVATAR_B6(2)
-#undef AVATAR_B6
-#undef AVATAR_B4
-#undef AVATAR_B2
-  };
+  static constexpr std::array<uint8_t, 256> kBitCount = [] {
+    std::array<uint8_t, 256> t{};
+    for (int b = 1; b < 256; ++b) t[std::size_t(b)] = uint8_t(t[std::size_t(b >> 1)] + (b & 1));
+    return t;
+  }();
   static constexpr uint16_t kOutsideTile = 0xFFFF;
   static constexpr uint16_t kInsideTile = 0xFFFE;
 
@@ -151,8 +148,9 @@ inline void SparseSdf::Accessor::load(Slot& slot, int key, int sx, int sy, int s
   slot.key = key;
   slot.residuals = nullptr;
   const SparseSdf& f = *field_;
-  const int bx = sx >> 1, by = sy >> 1, bz = sz >> 1;
-  if (sx >= 0 && sy >= 0 && sz >= 0 && bx < f.blockDims_.x() && by < f.blockDims_.y() && bz < f.blockDims_.z()) {
+  // Unsigned compares: a negative sub-brick index wraps to a huge block index and fails too.
+  const unsigned bx = unsigned(sx) >> 1, by = unsigned(sy) >> 1, bz = unsigned(sz) >> 1;
+  if (bx < unsigned(f.blockDims_.x()) && by < unsigned(f.blockDims_.y()) && bz < unsigned(f.blockDims_.z())) {
     const uint16_t entry = f.blockTable_[static_cast<std::size_t>(bx) +
                                          static_cast<std::size_t>(f.blockDims_.x()) *
                                              (static_cast<std::size_t>(by) + static_cast<std::size_t>(f.blockDims_.y()) * bz)];

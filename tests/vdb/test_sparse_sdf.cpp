@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 using namespace avatar;
 
@@ -69,4 +70,23 @@ TEST_CASE("sparse SDF refuses NaN values and bad bands", "[vdb]") {
   BandWidth bad;
   bad.interior_vox = 0.f;
   CHECK_THROWS(SparseSdf::fromDense(sphereDense(5.0, 9, 0.0), bad));
+}
+
+TEST_CASE("the cached accessor returns exactly the per-voxel samples", "[vdb]") {
+  // Same formulas, two fetch paths: the accessor's resolved sub-bricks and value() per voxel.
+  const SparseSdf f = SparseSdf::fromDense(sphereDense(9.5, 16, 0.21));
+  SparseSdf::Accessor acc(f);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(-14.f, 14.f);
+  int flagged = 0;
+  for (int s = 0; s < 20000; ++s) {
+    const float x = u(rng), y = u(rng), z = u(rng);
+    const PhiGrad a = acc.sample(x, y, z), b = f.sampleByValue(x, y, z);
+    REQUIRE(a.phi == b.phi);
+    for (int c = 0; c < 3; ++c) REQUIRE(a.grad[c] == b.grad[c]);
+    REQUIRE(a.outsideBand == b.outsideBand);
+    flagged += a.outsideBand;
+  }
+  CHECK(flagged > 1000);  // the points cover deep, far and off-grid samples too
+  CHECK(flagged < 19000);
 }
