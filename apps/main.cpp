@@ -19,6 +19,8 @@ void usage(std::ostream& out) {
       << "               | --morphology FILE.txt\n"
       << "        OUT: .vdb (avatar file) or .txt (morphology text format)\n"
       << "  info  FILE.vdb|FILE.txt [--voxel-size M --density KG_M3]   print an avatar's properties\n"
+      << "  sand  TABLE.csv --voxel-size M [--count N] [--diameter D_VOX] [--seed N] -o DIR\n"
+      << "        sand-like grains matching a Sand Atlas table's median shape statistics\n"
       << "  version                             print the version\n";
 }
 
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
     if (verb == "demo") return avatar::cli::runDemo(argc, argv);
     if (verb == "build") return avatar::cli::runBuild(argc, argv);
     if (verb == "info") return avatar::cli::runInfo(argc, argv);
+    if (verb == "sand") return avatar::cli::runSand(argc, argv);
     std::cerr << "avatar: unknown verb '" << verb << "'\n";
     usage(std::cerr);
     return 2;

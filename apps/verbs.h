@@ -6,5 +6,6 @@ namespace avatar::cli {
 int runDemo(int argc, char** argv);
 int runBuild(int argc, char** argv);
 int runInfo(int argc, char** argv);
+int runSand(int argc, char** argv);
 
 }  // namespace avatar::cli

@@ -4,6 +4,8 @@
 
 #include "avatar/vdb/avatar_builders.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -49,6 +51,7 @@ void memory(double diameter, int count) {
   for (int u = 0; u < unique; ++u) built.push_back(makeSphereAvatar(diameter * (0.98 + 0.04 * u / unique)));
   std::size_t structureBytes = 0;
   for (const AvatarPtr& a : built) structureBytes += a->memoryBytes();
+  malloc_trim(0);  // hand freed build memory back, so that the copies below grow the RSS
   const std::size_t before = residentBytes();
   std::vector<std::unique_ptr<Avatar>> copies;
   copies.reserve(std::size_t(count));
@@ -71,15 +74,25 @@ double nsPerSample(const Sampler& s, const std::vector<Eigen::Vector3f>& q, int 
 
 /// One accessor for the whole run, as a contact loop keeps one per thread.
 struct SparseSampler {
-  mutable SparseSdf::Accessor acc;
-  PhiGrad sample(float x, float y, float z) const { return acc.sample(x, y, z); }
+  const SparseSdf& field;
 };
+
+double nsPerSample(const SparseSampler& s, const std::vector<Eigen::Vector3f>& q, int repeats, double& sink) {
+  SparseSdf::Accessor acc(s.field);
+  const auto t0 = Clock::now();
+  for (int r = 0; r < repeats; ++r)
+    for (const Eigen::Vector3f& p : q) {
+      const PhiGrad g = acc.sample(p.x(), p.y(), p.z());
+      sink += g.phi + g.grad[0];
+    }
+  return seconds(t0, Clock::now()) * 1e9 / double(q.size() * std::size_t(repeats));
+}
 
 void sampleSpeed() {
   const AvatarPtr a = makeSphereAvatar(23.0);
   const std::vector<Eigen::Vector3f> q = contactQueries(*a);
   DenseSampler dense{a->field().toDense()};
-  SparseSampler sparse{SparseSdf::Accessor(a->field())};
+  SparseSampler sparse{a->field()};
   double sink = 0.0;
   double vdbNs = 1e9, denseNs = 1e9;
   for (int trial = 0; trial < 5; ++trial) {  // minimum of 5: the machine is noisy
@@ -87,6 +100,18 @@ void sampleSpeed() {
     denseNs = std::min(denseNs, nsPerSample(dense, q, 2000, sink));
   }
   std::printf("BENCH sample_speed order=coherent vdb_ns=%.1f dense_ns=%.1f ratio=%.2f\n", vdbNs, denseNs, vdbNs / denseNs);
+  // The same sweep with a new accessor for every sweep (a contact pair met for the first time).
+  double freshNs = 1e9;
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto t0 = Clock::now();
+    for (int r = 0; r < 2000; ++r) {
+      SparseSdf::Accessor acc(a->field());
+      for (const Eigen::Vector3f& p : q) sink += acc.sample(p.x(), p.y(), p.z()).phi;
+    }
+    freshNs = std::min(freshNs, seconds(t0, Clock::now()) * 1e9 / double(q.size() * 2000));
+  }
+  std::printf("BENCH sample_speed order=coherent_fresh_accessor vdb_ns=%.1f dense_ns=%.1f ratio=%.2f\n", freshNs,
+              denseNs, freshNs / denseNs);
 
   // Cache-cold: 10,000 avatars (copies of 40 shapes, own memory), one node each, random order.
   const int count = 10000;
@@ -106,7 +131,7 @@ void sampleSpeed() {
   double coldVdb = 1e9, coldDense = 1e9;
   for (int trial = 0; trial < 3; ++trial) {
     auto t0 = Clock::now();
-    // A fresh accessor per sample: nothing cached, the worst case.
+    // No accessor: nothing cached, the worst case.
     for (const auto& w : work) sink += avatars[std::size_t(w.first)]->field().sample(w.second.x(), w.second.y(), w.second.z()).phi;
     auto t1 = Clock::now();
     for (const auto& w : work) sink += denses[std::size_t(w.first)]->sample(w.second.x(), w.second.y(), w.second.z()).phi;
@@ -153,9 +178,9 @@ void massProperties() {
 }  // namespace
 
 void runVdbSuite() {
+  sampleSpeed();  // first: the memory runs leave a fragmented heap behind
   memory(23.0, 10000);
   memory(46.0, 10000);
-  sampleSpeed();
   normalAccuracy();
   massProperties();
 }

@@ -1,8 +1,7 @@
 #include "avatar/imaging/labels_to_avatars.h"
 
 #include "avatar/vdb/float_grid.h"
-
-#include <openvdb/tools/VolumeToMesh.h>
+#include "avatar/vdb/level_set_mesh.h"
 
 #include <map>
 #include <stdexcept>
@@ -37,17 +36,8 @@ std::vector<LabelledGrain> avatarsFromLabels(const LabelVolume& volume, AvatarOp
   if (indicator.empty()) throw std::invalid_argument("label volume holds no grain (every label is 0)");
   std::vector<LabelledGrain> out;
   for (const auto& [label, grid] : indicator) {
-    std::vector<openvdb::Vec3s> points;
-    std::vector<openvdb::Vec3I> tris;
-    std::vector<openvdb::Vec4I> quads;
-    openvdb::tools::volumeToMesh(*grid, points, tris, quads, 0.0, 0.0);
-    TriangleMesh mesh;
-    for (const auto& p : points) mesh.vertices.emplace_back(p.x(), p.y(), p.z());
-    for (const auto& t : tris) mesh.triangles.push_back({int(t[0]), int(t[2]), int(t[1])});
-    for (const auto& q : quads) {
-      mesh.triangles.push_back({int(q[0]), int(q[2]), int(q[1])});
-      mesh.triangles.push_back({int(q[0]), int(q[3]), int(q[2])});
-    }
+    grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    const TriangleMesh mesh = zeroLevelSetMesh(*grid);
     FramePose pose;
     LabelledGrain g;
     g.label = label;

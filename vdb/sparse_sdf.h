@@ -59,9 +59,9 @@ class SparseSdf {
   /// not fit and voxels outside the table (+-clampValue_vox()).
   bool value(int i, int j, int k, float& phi_vox) const;
 
-  /// A cached accessor, like OpenVDB's ValueAccessor but caching decoded sub-bricks: 64 of them,
-  /// direct-mapped, so consecutive samples of nearby points (the nodes of one grain in order)
-  /// decode each sub-brick once. One per thread; it holds a pointer to the field.
+  /// A cached accessor, like OpenVDB's ValueAccessor but caching resolved sub-bricks: 64 of
+  /// them (2.5 KB), direct-mapped, so consecutive samples of nearby points (the nodes of one grain
+  /// in order) look each sub-brick up once. One per thread and field; it points to the field.
   class Accessor {
    public:
     explicit Accessor(const SparseSdf& field) : field_(&field) {
@@ -87,13 +87,14 @@ class SparseSdf {
     Slot slots_[64];
   };
 
-  /// One sample without a cache (makes a fresh accessor: prefer an Accessor in loops).
+  /// One sample with a fresh accessor (prefer one Accessor for many samples).
   PhiGrad sample(float x, float y, float z) const {
     Accessor acc(*this);
     return acc.sample(x, y, z);
   }
 
-  /// The same sample through value() for every voxel: the reference the fast path is tested on.
+  /// The same sample through value() for each of the 20 voxels: the reference the accessor is
+  /// tested against.
   PhiGrad sampleByValue(float x, float y, float z) const {
     return sampleStencil([this](int i, int j, int k, float& v) { return value(i, j, k, v); }, x, y, z);
   }
@@ -157,7 +158,7 @@ inline void SparseSdf::Accessor::load(Slot& slot, int key, int sx, int sy, int s
     const int s = (sx & 1) | ((sy & 1) << 1) | ((sz & 1) << 2);
     if (entry < kInsideTile && (f.headers_[entry].storedMask >> s & 1)) {
       const BlockHeader& h = f.headers_[entry];
-      slot.residuals = f.residuals_.data() + 8 * (std::size_t(h.firstSubBrick) + kBitCount[h.storedMask & ((1u << s) - 1u)]);
+      slot.residuals = f.residuals_.data() + 8 * (std::size_t(h.firstSubBrick) + std::size_t(kBitCount[h.storedMask & ((1u << s) - 1u)]));
       slot.q0 = 2 * h.base + h.slope[0] * (4 * (sx & 1) - 3) + h.slope[1] * (4 * (sy & 1) - 3) +
                 h.slope[2] * (4 * (sz & 1) - 3);
       for (int a = 0; a < 3; ++a) slot.step[a] = 2 * h.slope[a];
@@ -185,7 +186,8 @@ inline PhiGrad SparseSdf::Accessor::sample(float x, float y, float z) {
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < 2; ++k) {
         const int sx = first[0] + i, sy = first[1] + j, sz = first[2] + k;
-        // Direct-mapped on the low two bits per axis: the 2x2x2 window never collides with itself.
+        // Direct-mapped on the low two bits per axis (an 8^3-voxel neighbourhood); the 2x2x2
+        // window never collides with itself.
         Slot& slot = slots_[(sx & 3) | ((sy & 3) << 2) | ((sz & 3) << 4)];
         const int key = (sx & 0x3FF) | ((sy & 0x3FF) << 10) | ((sz & 0x3FF) << 20);
         if (slot.key != key) load(slot, key, sx, sy, sz);

@@ -1,8 +1,7 @@
 #include "avatar/vdb/surface_nodes.h"
 
 #include "avatar/vdb/float_grid.h"
-
-#include <openvdb/tools/VolumeToMesh.h>
+#include "avatar/vdb/level_set_mesh.h"
 
 #include <Eigen/Geometry>
 
@@ -41,18 +40,10 @@ std::vector<Eigen::Vector3f> seedSurfaceNodes(const SparseSdf& field,
                                               const Eigen::Vector3f& originIndex,
                                               float spacing_vox, uint32_t seed) {
   if (!(spacing_vox > 0.f)) throw std::invalid_argument("node spacing must be positive (voxels)");
-  const openvdb::FloatGrid::Ptr grid = toFloatGrid(field, originIndex);
-  std::vector<openvdb::Vec3s> points;
-  std::vector<openvdb::Vec3I> tris;
-  std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(*grid, points, tris, quads, 0.0, 0.0);
+  const TriangleMesh mesh = zeroLevelSetMesh(*toFloatGrid(field, originIndex));
   std::vector<Triangle> triangles;
-  auto v = [&](unsigned i) { return Eigen::Vector3f(points[i].x(), points[i].y(), points[i].z()); };
-  for (const auto& t : tris) triangles.push_back({v(t[0]), v(t[1]), v(t[2])});
-  for (const auto& q : quads) {
-    triangles.push_back({v(q[0]), v(q[1]), v(q[2])});
-    triangles.push_back({v(q[0]), v(q[2]), v(q[3])});
-  }
+  auto v = [&](int i) { return mesh.vertices[std::size_t(i)].cast<float>().eval(); };
+  for (const auto& t : mesh.triangles) triangles.push_back({v(t[0]), v(t[1]), v(t[2])});
   if (triangles.empty()) throw std::runtime_error("the level set has no zero crossing to seed nodes on");
   std::vector<double> cumulativeArea(triangles.size());
   double area = 0.0;

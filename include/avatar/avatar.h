@@ -6,7 +6,9 @@
 #include "avatar/vdb/avatar_builders.h"
 #include "avatar/vdb/avatar_io.h"
 #include "avatar/vdb/morphology_io.h"
+#include "avatar/vdb/level_set_mesh.h"
 #include "avatar/vdb/mesh_io.h"
+#include "avatar/vdb/shape/sand_grains.h"
 
 #include "avatar/dem/scene.h"
 #include "avatar/imaging/labels_to_avatars.h"

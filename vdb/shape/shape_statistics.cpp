@@ -1,8 +1,6 @@
 #include "avatar/vdb/shape/shape_statistics.h"
 
-#include "avatar/vdb/float_grid.h"
-
-#include <openvdb/tools/VolumeToMesh.h>
+#include "avatar/vdb/level_set_mesh.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -66,28 +64,6 @@ ShapeStatistics shapeStatistics(const TriangleMesh& mesh) {
   st.sphericity = std::cbrt(M_PI) * std::pow(6.0 * st.volume, 2.0 / 3.0) / st.area;
   st.convexity = st.volume / convexHullVolume(mesh.vertices);
   return st;
-}
-
-TriangleMesh surfaceMesh(const Avatar& avatar) {
-  return zeroLevelSetMesh(*toFloatGrid(avatar.field(), avatar.originIndex()));
-}
-
-TriangleMesh zeroLevelSetMesh(const openvdb::FloatGrid& grid) {
-  std::vector<openvdb::Vec3s> points;
-  std::vector<openvdb::Vec3I> tris;
-  std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(grid, points, tris, quads, 0.0, 0.0);
-  TriangleMesh mesh;
-  for (const auto& p : points) mesh.vertices.emplace_back(p.x(), p.y(), p.z());
-  for (const auto& t : tris) mesh.triangles.push_back({int(t[0]), int(t[1]), int(t[2])});
-  for (const auto& q : quads) {
-    mesh.triangles.push_back({int(q[0]), int(q[1]), int(q[2])});
-    mesh.triangles.push_back({int(q[0]), int(q[2]), int(q[3])});
-  }
-  // Orient outwards whatever winding the mesher used.
-  if (enclosedVolume(mesh) < 0.0)
-    for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
-  return mesh;
 }
 
 ShapeStatistics shapeStatistics(const Avatar& avatar) { return shapeStatistics(surfaceMesh(avatar)); }

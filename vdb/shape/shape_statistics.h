@@ -4,9 +4,8 @@
 #pragma once
 
 #include "avatar/vdb/avatar.h"
+#include "avatar/vdb/level_set_mesh.h"
 #include "avatar/vdb/triangle_mesh.h"
-
-#include <openvdb/openvdb.h>
 
 namespace avatar {
 
@@ -25,14 +24,5 @@ ShapeStatistics shapeStatistics(const TriangleMesh& mesh);
 
 /// From an avatar: its zero level set meshed by OpenVDB (tools::volumeToMesh), voxel units.
 ShapeStatistics shapeStatistics(const Avatar& avatar);
-
-/// The zero level set of an avatar as a closed, outward-oriented triangle mesh (voxel units,
-/// avatar frame).
-TriangleMesh surfaceMesh(const Avatar& avatar);
-
-/// The zero level set of any level-set grid (tools::volumeToMesh, adaptivity 0), oriented
-/// outwards, in the grid's world units. This is the mesher the Sand Atlas uses too, so statistics
-/// of its meshes compare with the atlas's.
-TriangleMesh zeroLevelSetMesh(const openvdb::FloatGrid& grid);
 
 }  // namespace avatar
