@@ -61,55 +61,46 @@ void memory(double diameter, int count) {
               diameter, structureBytes / unique, (after - before) / std::size_t(count), count);
 }
 
+/// Sum of phi + grad_x over one sweep of the query points (summing both keeps the compiler from
+/// dropping the gradient).
 template <class Sampler>
-double nsPerSample(const Sampler& s, const std::vector<Eigen::Vector3f>& q, int repeats, double& sink) {
-  const auto t0 = Clock::now();
-  for (int r = 0; r < repeats; ++r)
-    for (const Eigen::Vector3f& p : q) {
-      const PhiGrad g = s.sample(p.x(), p.y(), p.z());
-      sink += g.phi + g.grad[0];
-    }
-  return seconds(t0, Clock::now()) * 1e9 / double(q.size() * std::size_t(repeats));
+double sweep(Sampler& s, const std::vector<Eigen::Vector3f>& q) {
+  double sum = 0.0;
+  for (const Eigen::Vector3f& p : q) {
+    const PhiGrad g = s.sample(p.x(), p.y(), p.z());
+    sum += g.phi + g.grad[0];
+  }
+  return sum;
 }
 
-/// One accessor for the whole run, as a contact loop keeps one per thread.
-struct SparseSampler {
-  const SparseSdf& field;
-};
-
-double nsPerSample(const SparseSampler& s, const std::vector<Eigen::Vector3f>& q, int repeats, double& sink) {
-  SparseSdf::Accessor acc(s.field);
-  const auto t0 = Clock::now();
-  for (int r = 0; r < repeats; ++r)
-    for (const Eigen::Vector3f& p : q) {
-      const PhiGrad g = acc.sample(p.x(), p.y(), p.z());
-      sink += g.phi + g.grad[0];
-    }
-  return seconds(t0, Clock::now()) * 1e9 / double(q.size() * std::size_t(repeats));
+/// Nanoseconds per sample of `oneSweep` (which samples `perSweep` points), minimum over 5 trials
+/// of 2000 sweeps: the machine is noisy.
+template <class OneSweep>
+double nsPerSample(const OneSweep& oneSweep, std::size_t perSweep, double& sink) {
+  double best = 1e9;
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto t0 = Clock::now();
+    for (int r = 0; r < 2000; ++r) sink += oneSweep();
+    best = std::min(best, seconds(t0, Clock::now()) * 1e9 / double(perSweep * 2000));
+  }
+  return best;
 }
 
 void sampleSpeed() {
   const AvatarPtr a = makeSphereAvatar(23.0);
   const std::vector<Eigen::Vector3f> q = contactQueries(*a);
   DenseSampler dense{a->field().toDense()};
-  SparseSampler sparse{a->field()};
   double sink = 0.0;
-  double vdbNs = 1e9, denseNs = 1e9;
-  for (int trial = 0; trial < 5; ++trial) {  // minimum of 5: the machine is noisy
-    vdbNs = std::min(vdbNs, nsPerSample(sparse, q, 2000, sink));
-    denseNs = std::min(denseNs, nsPerSample(dense, q, 2000, sink));
-  }
+  // One accessor for the whole run, as a contact loop keeps one per thread ...
+  SparseSdf::Accessor warm(a->field());
+  const double vdbNs = nsPerSample([&] { return sweep(warm, q); }, q.size(), sink);
+  // ... and a new accessor for every sweep, as for a contact pair met for the first time.
+  const double freshNs = nsPerSample([&] {
+    SparseSdf::Accessor fresh(a->field());
+    return sweep(fresh, q);
+  }, q.size(), sink);
+  const double denseNs = nsPerSample([&] { return sweep(dense, q); }, q.size(), sink);
   std::printf("BENCH sample_speed order=coherent vdb_ns=%.1f dense_ns=%.1f ratio=%.2f\n", vdbNs, denseNs, vdbNs / denseNs);
-  // The same sweep with a new accessor for every sweep (a contact pair met for the first time).
-  double freshNs = 1e9;
-  for (int trial = 0; trial < 5; ++trial) {
-    const auto t0 = Clock::now();
-    for (int r = 0; r < 2000; ++r) {
-      SparseSdf::Accessor acc(a->field());
-      for (const Eigen::Vector3f& p : q) sink += acc.sample(p.x(), p.y(), p.z()).phi;
-    }
-    freshNs = std::min(freshNs, seconds(t0, Clock::now()) * 1e9 / double(q.size() * 2000));
-  }
   std::printf("BENCH sample_speed order=coherent_fresh_accessor vdb_ns=%.1f dense_ns=%.1f ratio=%.2f\n", freshNs,
               denseNs, freshNs / denseNs);
 
@@ -131,10 +122,16 @@ void sampleSpeed() {
   double coldVdb = 1e9, coldDense = 1e9;
   for (int trial = 0; trial < 3; ++trial) {
     auto t0 = Clock::now();
-    // No accessor: nothing cached, the worst case.
-    for (const auto& w : work) sink += avatars[std::size_t(w.first)]->field().sample(w.second.x(), w.second.y(), w.second.z()).phi;
+    // A fresh accessor per sample (SparseSdf::sample): nothing cached, the worst case.
+    for (const auto& w : work) {
+      const PhiGrad g = avatars[std::size_t(w.first)]->field().sample(w.second.x(), w.second.y(), w.second.z());
+      sink += g.phi + g.grad[0];
+    }
     auto t1 = Clock::now();
-    for (const auto& w : work) sink += denses[std::size_t(w.first)]->sample(w.second.x(), w.second.y(), w.second.z()).phi;
+    for (const auto& w : work) {
+      const PhiGrad g = denses[std::size_t(w.first)]->sample(w.second.x(), w.second.y(), w.second.z());
+      sink += g.phi + g.grad[0];
+    }
     auto t2 = Clock::now();
     coldVdb = std::min(coldVdb, seconds(t0, t1) * 1e9 / double(work.size()));
     coldDense = std::min(coldDense, seconds(t1, t2) * 1e9 / double(work.size()));
