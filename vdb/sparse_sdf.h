@@ -77,10 +77,11 @@ class SparseSdf {
     struct Slot {
       int key;
       const int8_t* residuals;  ///< nullptr: not stored, use estimate[]
-      int q0;                   ///< plane at the sub-brick's first voxel, 1/256 voxel
-      int step[3];              ///< plane change per voxel along x, y, z
-      int unit;                 ///< residual unit, 1/256 voxel
-      float estimate[8];
+      float unit_vox;           ///< residual unit, voxels
+      union {
+        float plane_vox[8];     ///< the block's plane at the 8 voxels (stored)
+        float estimate[8];      ///< bounded estimates (not stored)
+      };
     };
     void load(Slot& slot, int key, int sx, int sy, int sz) const;
     const SparseSdf* field_;
@@ -159,10 +160,13 @@ inline void SparseSdf::Accessor::load(Slot& slot, int key, int sx, int sy, int s
     if (entry < kInsideTile && (f.headers_[entry].storedMask >> s & 1)) {
       const BlockHeader& h = f.headers_[entry];
       slot.residuals = f.residuals_.data() + 8 * (std::size_t(h.firstSubBrick) + std::size_t(kBitCount[h.storedMask & ((1u << s) - 1u)]));
-      slot.q0 = 2 * h.base + h.slope[0] * (4 * (sx & 1) - 3) + h.slope[1] * (4 * (sy & 1) - 3) +
-                h.slope[2] * (4 * (sz & 1) - 3);
-      for (int a = 0; a < 3; ++a) slot.step[a] = 2 * h.slope[a];
-      slot.unit = 1 << h.residualShift;
+      const int q0 = 2 * h.base + h.slope[0] * (4 * (sx & 1) - 3) + h.slope[1] * (4 * (sy & 1) - 3) +
+                     h.slope[2] * (4 * (sz & 1) - 3);
+      // Multiples of 1/256 voxel below 256 in magnitude: exact in float, as are the sums below.
+      for (int n = 0; n < 8; ++n)
+        slot.plane_vox[n] =
+            float(q0 + 2 * (h.slope[0] * (n & 1) + h.slope[1] * (n >> 1 & 1) + h.slope[2] * (n >> 2 & 1))) * kStep_vox;
+      slot.unit_vox = float(1 << h.residualShift) * kStep_vox;
       return;
     }
   }
@@ -204,7 +208,7 @@ inline PhiGrad SparseSdf::Accessor::sample(float x, float y, float z) {
     if (s.residuals) {
       const int code = s.residuals[n];
       if (code != kInvalidInside && code != kInvalidOutside) {
-        v[i][j][k] = float(s.q0 + s.step[0] * dx + s.step[1] * dy + s.step[2] * dz + code * s.unit) * kStep_vox;
+        v[i][j][k] = s.plane_vox[n] + float(code) * s.unit_vox;
         return;
       }
       v[i][j][k] = code == kInvalidInside ? -field_->clamp_vox_ : field_->clamp_vox_;
