@@ -24,10 +24,6 @@ bool inBand(float phi_vox, const BandWidth& band) {
   return q >= -std::lround(double(band.interior_vox) * 256.0) && q <= std::lround(double(band.exterior_vox) * 256.0);
 }
 
-long planeValue(int base, const int8_t slope[3], int lx, int ly, int lz) {
-  return 2L * base + slope[0] * (2 * lx - 3) + slope[1] * (2 * ly - 3) + slope[2] * (2 * lz - 3);
-}
-
 }  // namespace
 
 /// The integer plane of one block: a weighted least-squares fit to its band voxels whose weights
@@ -62,7 +58,7 @@ SparseSdf::BlockHeader SparseSdf::fitPlane(const float v[4][4][4], const BandWid
     for (int a = 0; a < 3; ++a) h.slope[a] = int8_t(std::clamp(std::lround(p[a + 1] / 2.0), -127L, 127L));
     double lo = 0.0, hi = 0.0;
     for (std::size_t n = 0; n < at.size(); ++n) {
-      const double r = value[n] - double(planeValue(h.base, h.slope, at[n][0], at[n][1], at[n][2]));
+      const double r = value[n] - double(planeQ(h, at[n][0], at[n][1], at[n][2]));
       lo = std::min(lo, r);
       hi = std::max(hi, r);
       weight[n] = 1.0 + std::pow(std::abs(r) / kMaxResidual, 6.0) * 50.0;
@@ -141,9 +137,9 @@ SparseSdf SparseSdf::fromDense(const DenseSdf& dense, const BandWidth& band) {
             const int lx = (s & 1) * 2 + (n & 1), ly = (s >> 1 & 1) * 2 + (n >> 1 & 1),
                       lz = (s >> 2 & 1) * 2 + (n >> 2 & 1);
             const long q = std::lround(double(v[lx][ly][lz]) * 256.0);
-            const long planeQ = planeValue(h.base, h.slope, lx, ly, lz);
+            const long plane_q = planeQ(h, lx, ly, lz);
             const long unit = 1L << h.residualShift;
-            const long r = std::lround(double(q - planeQ) / double(unit));
+            const long r = std::lround(double(q - plane_q) / double(unit));
             brick[n] = (r < -kMaxResidual || r > kMaxResidual)
                            ? (v[lx][ly][lz] < 0.f ? kInvalidInside : kInvalidOutside)
                            : int8_t(r);

@@ -72,8 +72,8 @@ class SparseSdf {
     PhiGrad sample(float x, float y, float z);
 
    private:
-    /// A resolved sub-brick: where its residuals are and its plane, so that a value costs a
-    /// byte load and three integer multiply-adds. Unstored sub-bricks keep bounded estimates.
+    /// A resolved sub-brick: where its residuals are and its plane at its 8 voxels, so that a
+    /// value costs a byte load and one multiply-add. Unstored sub-bricks keep bounded estimates.
     struct Slot {
       int key;
       const int8_t* residuals;  ///< nullptr: not stored, use estimate[]
@@ -127,6 +127,18 @@ class SparseSdf {
     uint16_t firstSubBrick;
   };
   static BlockHeader fitPlane(const float v[4][4][4], const BandWidth& band);
+  /// The block's integer plane at local voxel (lx, ly, lz) in 0..3, in 1/256 voxel.
+  static int planeQ(const BlockHeader& h, int lx, int ly, int lz) {
+    return 2 * h.base + h.slope[0] * (2 * lx - 3) + h.slope[1] * (2 * ly - 3) + h.slope[2] * (2 * lz - 3);
+  }
+  /// Block table entry of block (bx, by, bz), which must lie in the table.
+  uint16_t blockEntry(unsigned bx, unsigned by, unsigned bz) const {
+    return blockTable_[bx + std::size_t(blockDims_.x()) * (by + std::size_t(blockDims_.y()) * bz)];
+  }
+  /// The 8 residuals of stored sub-brick s (0..7) of a block.
+  const int8_t* subBrickResiduals(const BlockHeader& h, unsigned s) const {
+    return residuals_.data() + 8 * (std::size_t(h.firstSubBrick) + kBitCount[h.storedMask & ((1u << s) - 1u)]);
+  }
   /// Bits set in a byte. A table, because the Debian baseline (x86-64 without POPCNT) turns
   /// __builtin_popcount into a library call, 12 % of a sample.
   static constexpr std::array<uint8_t, 256> kBitCount = [] {
@@ -153,16 +165,13 @@ inline void SparseSdf::Accessor::load(Slot& slot, int key, int sx, int sy, int s
   // Unsigned compares: a negative sub-brick index wraps to a huge block index and fails too.
   const unsigned bx = unsigned(sx) >> 1, by = unsigned(sy) >> 1, bz = unsigned(sz) >> 1;
   if (bx < unsigned(f.blockDims_.x()) && by < unsigned(f.blockDims_.y()) && bz < unsigned(f.blockDims_.z())) {
-    const uint16_t entry = f.blockTable_[static_cast<std::size_t>(bx) +
-                                         static_cast<std::size_t>(f.blockDims_.x()) *
-                                             (static_cast<std::size_t>(by) + static_cast<std::size_t>(f.blockDims_.y()) * bz)];
-    const int s = (sx & 1) | ((sy & 1) << 1) | ((sz & 1) << 2);
+    const uint16_t entry = f.blockEntry(bx, by, bz);
+    const unsigned s = unsigned(sx & 1) | (unsigned(sy & 1) << 1) | (unsigned(sz & 1) << 2);
     if (entry < kInsideTile && (f.headers_[entry].storedMask >> s & 1)) {
       const BlockHeader& h = f.headers_[entry];
-      slot.residuals = f.residuals_.data() + 8 * (std::size_t(h.firstSubBrick) + std::size_t(kBitCount[h.storedMask & ((1u << s) - 1u)]));
-      const int q0 = 2 * h.base + h.slope[0] * (4 * (sx & 1) - 3) + h.slope[1] * (4 * (sy & 1) - 3) +
-                     h.slope[2] * (4 * (sz & 1) - 3);
+      slot.residuals = f.subBrickResiduals(h, s);
       // Multiples of 1/256 voxel below 256 in magnitude: exact in float, as are the sums below.
+      const int q0 = planeQ(h, 2 * (sx & 1), 2 * (sy & 1), 2 * (sz & 1));  // the sub-brick's first voxel
       for (int n = 0; n < 8; ++n)
         slot.plane_vox[n] =
             float(q0 + 2 * (h.slope[0] * (n & 1) + h.slope[1] * (n >> 1 & 1) + h.slope[2] * (n >> 2 & 1))) * kStep_vox;
@@ -243,10 +252,7 @@ inline bool SparseSdf::value(int i, int j, int k, float& phi_vox) const {
     phi_vox = clamp_vox_;
     return false;
   }
-  const uint16_t entry = blockTable_[static_cast<std::size_t>(bx) +
-                                     static_cast<std::size_t>(blockDims_.x()) *
-                                         (static_cast<std::size_t>(by) +
-                                          static_cast<std::size_t>(blockDims_.y()) * bz)];
+  const uint16_t entry = blockEntry(unsigned(bx), unsigned(by), unsigned(bz));
   if (entry >= kInsideTile) {
     phi_vox = entry == kInsideTile ? -clamp_vox_ : clamp_vox_;
     return false;
@@ -254,24 +260,21 @@ inline bool SparseSdf::value(int i, int j, int k, float& phi_vox) const {
   const BlockHeader& h = headers_[entry];
   const int lx = li & (kBlock - 1), ly = lj & (kBlock - 1), lz = lk & (kBlock - 1);
   const int s = ((lx >> 1) | ((ly >> 1) << 1) | ((lz >> 1) << 2));
-  const int planeQ = 2 * h.base + h.slope[0] * (2 * lx - 3) + h.slope[1] * (2 * ly - 3) +
-                     h.slope[2] * (2 * lz - 3);
+  const int plane_q = planeQ(h, lx, ly, lz);
   if (!(h.storedMask >> s & 1)) {
     // Every voxel of an unstored sub-brick lies beyond the band: extrapolate the block's plane,
     // kept on the right side of the band edge.
-    const float plane = float(planeQ) * kStep_vox;
+    const float plane = float(plane_q) * kStep_vox;
     phi_vox = (h.insideMask >> s & 1) ? std::clamp(plane, -clamp_vox_, -band_.interior_vox)
                                       : std::clamp(plane, band_.exterior_vox, clamp_vox_);
     return false;
   }
-  const unsigned below = h.storedMask & ((1u << s) - 1u);
-  const std::size_t brick = h.firstSubBrick + static_cast<std::size_t>(__builtin_popcount(below));
-  const int8_t r = residuals_[brick * 8 + static_cast<std::size_t>(((lx & 1) | ((ly & 1) << 1) | ((lz & 1) << 2)))];
+  const int8_t r = subBrickResiduals(h, unsigned(s))[(lx & 1) | ((ly & 1) << 1) | ((lz & 1) << 2)];
   if (r == kInvalidInside || r == kInvalidOutside) {
     phi_vox = r == kInvalidInside ? -clamp_vox_ : clamp_vox_;
     return false;
   }
-  phi_vox = float(planeQ + r * (1 << h.residualShift)) * kStep_vox;
+  phi_vox = float(plane_q + r * (1 << h.residualShift)) * kStep_vox;
   return true;
 }
 
