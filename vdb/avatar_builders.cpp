@@ -1,9 +1,8 @@
 #include "avatar/vdb/avatar_builders.h"
 
 #include "avatar/vdb/float_grid.h"
+#include "avatar/vdb/level_set_mesh.h"
 #include "avatar/vdb/surface_nodes.h"
-
-#include <openvdb/tools/MeshToVolume.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -19,29 +18,9 @@ void requirePositive(double v, const char* what) {
                                 std::to_string(v) + ")");
 }
 
-/// Mesh vertices are moved by this much before voxelisation: meshToSignedDistanceField mis-signs
-/// voxel centres that lie exactly on a face (a box with faces on integer coordinates came out 4 %
-/// too large), and meshes from CAD or from our own principal-frame transform often do.
-const Eigen::Vector3d kMeshOffset_vox(1.234567e-3, 2.345678e-3, 3.456789e-3);
-
-/// Signed distance of a mesh (moved by kMeshOffset_vox) in voxel units, sampled densely
-/// (OpenVDB meshToSignedDistanceField).
+/// Signed distance of a mesh (moved by kMeshOffset_vox) in voxel units, sampled densely.
 DenseSdf denseFromMesh(const TriangleMesh& mesh, const BandWidth& band) {
-  ensureOpenVdbInitialized();
-  std::vector<openvdb::Vec3s> points;
-  points.reserve(mesh.vertices.size());
-  for (const Eigen::Vector3d& w : mesh.vertices) {
-    const Eigen::Vector3d v = w + kMeshOffset_vox;
-    points.emplace_back(float(v.x()), float(v.y()), float(v.z()));
-  }
-  std::vector<openvdb::Vec3I> tris;
-  tris.reserve(mesh.triangles.size());
-  for (const auto& t : mesh.triangles) tris.emplace_back(unsigned(t[0]), unsigned(t[1]), unsigned(t[2]));
-  const auto xform = openvdb::math::Transform::createLinearTransform(1.0);
-  const float exterior = band.exterior_vox + 3.f, interior = band.interior_vox + 3.f;
-  auto grid = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(
-      *xform, points, tris, std::vector<openvdb::Vec4I>(), exterior, interior);
-  return denseFromFloatGrid(*grid, 2);
+  return denseFromFloatGrid(*levelSetFromMesh(mesh, band.exterior_vox + 3.f, band.interior_vox + 3.f), 2);
 }
 
 AvatarPtr finish(const DenseSdf& dense, const AvatarOptions& options,
@@ -60,12 +39,15 @@ AvatarPtr finish(const DenseSdf& dense, const AvatarOptions& options,
   return std::make_shared<const Avatar>(std::move(field), origin, nodes, options.material);
 }
 
-/// Cells per cube edge so that mesh edges stay near half a voxel.
-int meshResolution(double maxRadius_vox) {
-  return std::max(8, int(std::ceil(M_PI * maxRadius_vox / 2.0 / 0.5)));
-}
-
 }  // namespace
+
+TriangleMesh starShapedGrainMesh(const std::function<double(const Eigen::Vector3d&)>& radius_vox) {
+  double rmax = 0.0;
+  for (const auto& v : starShapedMesh(radius_vox, 8).vertices) rmax = std::max(rmax, v.norm());
+  requirePositive(rmax, "grain radius (voxels)");
+  // Cells per cube edge so that mesh edges stay near half a voxel (1.2: the probe misses peaks).
+  return starShapedMesh(radius_vox, std::max(8, int(std::ceil(M_PI * 1.2 * rmax / 2.0 / 0.5))));
+}
 
 AvatarPtr makeSphereAvatar(double diameter_vox, const AvatarOptions& options) {
   requirePositive(diameter_vox, "sphere diameter (voxels)");
@@ -81,11 +63,7 @@ AvatarPtr makeSphereAvatar(double diameter_vox, const AvatarOptions& options) {
 
 AvatarPtr makeStarShapedAvatar(const std::function<double(const Eigen::Vector3d&)>& radius_vox,
                                const AvatarOptions& options) {
-  double rmax = 0.0;
-  const TriangleMesh probe = starShapedMesh(radius_vox, 8);
-  for (const auto& v : probe.vertices) rmax = std::max(rmax, v.norm());
-  requirePositive(rmax, "grain radius (voxels)");
-  return makeMeshAvatar(starShapedMesh(radius_vox, meshResolution(1.2 * rmax)), options);
+  return makeMeshAvatar(starShapedGrainMesh(radius_vox), options);
 }
 
 AvatarPtr makeEllipsoidAvatar(const Eigen::Vector3d& a, const AvatarOptions& options) {

@@ -26,6 +26,9 @@ AvatarPtr makeEllipsoidAvatar(const Eigen::Vector3d& semiAxes_vox, const AvatarO
 /// Superquadric |x/a|^(2/e2) + |y/b|^(2/e2))^(e2/e1) + |z/c|^(2/e1) = 1 (Barr's exponents).
 AvatarPtr makeSuperquadricAvatar(const Eigen::Vector3d& semiAxes_vox, double e1, double e2,
                                  const AvatarOptions& options = {});
+/// The closed mesh of a star-shaped grain r(u) that makeStarShapedAvatar voxelises: edges near
+/// half a voxel.
+TriangleMesh starShapedGrainMesh(const std::function<double(const Eigen::Vector3d&)>& radius_vox);
 /// A star-shaped grain r(u) (voxels) for unit directions u about the origin.
 AvatarPtr makeStarShapedAvatar(const std::function<double(const Eigen::Vector3d&)>& radius_vox,
                                const AvatarOptions& options = {});

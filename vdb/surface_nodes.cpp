@@ -100,9 +100,13 @@ std::vector<Eigen::Vector3f> seedSurfaceNodes(const SparseSdf& field,
       for (int a = 0; a < 3; ++a) code |= uint64_t((c[a] >> bit) & 1u) << (3 * bit + a);
     return code;
   };
-  std::stable_sort(nodes.begin(), nodes.end(),
-                   [&](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return morton(a) < morton(b); });
-  return nodes;
+  std::vector<std::pair<uint64_t, std::size_t>> order(nodes.size());
+  for (std::size_t n = 0; n < nodes.size(); ++n) order[n] = {morton(nodes[n]), n};
+  std::sort(order.begin(), order.end());  // ties broken by the original index: deterministic
+  std::vector<Eigen::Vector3f> sorted;
+  sorted.reserve(nodes.size());
+  for (const auto& o : order) sorted.push_back(nodes[o.second]);
+  return sorted;
 }
 
 }  // namespace avatar

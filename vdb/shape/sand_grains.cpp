@@ -1,8 +1,6 @@
 #include "avatar/vdb/shape/sand_grains.h"
 
-#include "avatar/vdb/float_grid.h"
-
-#include <openvdb/tools/MeshToVolume.h>
+#include "avatar/vdb/level_set_mesh.h"
 
 #include <algorithm>
 #include <cmath>
@@ -34,18 +32,7 @@ constexpr double kCalibrationDiameter_vox = 20.0;
 /// star-shaped mesh, the same mesher), without what statistics do not need: the principal-frame
 /// pass, compression, nodes and mass properties. Several times faster than building the avatar.
 TriangleMesh quickLevelSetMesh(const std::function<double(const Eigen::Vector3d&)>& radius) {
-  ensureOpenVdbInitialized();
-  double rmax = 0.0;
-  for (const auto& v : starShapedMesh(radius, 8).vertices) rmax = std::max(rmax, v.norm());
-  const TriangleMesh mesh = starShapedMesh(radius, std::max(8, int(std::ceil(M_PI * 1.2 * rmax / 2.0 / 0.5))));
-  std::vector<openvdb::Vec3s> points;
-  for (const auto& v : mesh.vertices) points.emplace_back(float(v.x() + 1.234567e-3), float(v.y() + 2.345678e-3), float(v.z() + 3.456789e-3));
-  std::vector<openvdb::Vec3I> tris;
-  for (const auto& t : mesh.triangles) tris.emplace_back(unsigned(t[0]), unsigned(t[1]), unsigned(t[2]));
-  const auto xform = openvdb::math::Transform::createLinearTransform(1.0);
-  const auto grid = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(
-      *xform, points, tris, std::vector<openvdb::Vec4I>(), 2.f, 2.f);
-  return zeroLevelSetMesh(*grid);
+  return zeroLevelSetMesh(*levelSetFromMesh(starShapedGrainMesh(radius), 2.f, 2.f));
 }
 
 }  // namespace
