@@ -1,4 +1,16 @@
-# avatar_dem: the LS-DEM layer (bodies placed in the world; the contact engine lands here).
-add_library(avatar_dem scene.cpp)
+# avatar_dem: the LS-DEM layer: bodies, contact laws, node-to-surface contact, walls, periodic
+# cell, integration, checkpoints, output.
+add_library(avatar_dem
+  body.cpp
+  broad_phase.cpp
+  checkpoint.cpp
+  contact_law_registry.cpp
+  contact_laws.cpp
+  contact_side.cpp
+  narrow_phase.cpp
+  rigid_body_motion.cpp
+  scene.cpp
+  simulation.cpp
+  wall.cpp)
 add_library(avatar::dem ALIAS avatar_dem)
-target_link_libraries(avatar_dem PUBLIC avatar_vdb PRIVATE avatar_warnings)
+target_link_libraries(avatar_dem PUBLIC avatar_vdb TBB::tbb PRIVATE avatar_warnings)

@@ -2,7 +2,8 @@
 //
 // Why not the classic analytic gradient of the trilinear interpolant (8 corners)? It jumps across
 // cell faces and gives 1.6 degrees mean normal error on a D = 23 voxel sphere
-// (../shared/research/openvdb-facts.md). Here phi is trilinear in the cell that holds the point,
+// (../shared/research/openvdb-facts.md). Here phi is trilinear in the cell that holds the point
+// plus the quadratic term of each axis (exact for quadratic fields),
 // and each gradient component is the central difference T(p + e/2) - T(p - e/2) of that trilinear
 // interpolant, which reduces to the derivative of the 1-D quadratic through three neighbouring
 // values, bilinearly blended across the other two axes. It is continuous across cell faces and
@@ -53,7 +54,7 @@ template <class Values>
 __attribute__((always_inline)) inline void phiGradFromValues(const Values& V, const StencilAxis ax[3], PhiGrad& out) {
   const int cx = ax[0].cell, cy = ax[1].cell, cz = ax[2].cell;
   const float ux = ax[0].u, uy = ax[1].u, uz = ax[2].u;
-  // phi: trilinear in the cell that holds the point.
+  // phi: trilinear in the cell that holds the point (corrected below).
   float c[2][2];
   for (int j = 0; j < 2; ++j)
     for (int k = 0; k < 2; ++k)
@@ -81,6 +82,19 @@ __attribute__((always_inline)) inline void phiGradFromValues(const Values& V, co
   out.grad[0] = bilinear(gx, uy, uz);  // gx[a][b]: a along y, b along z
   out.grad[1] = bilinear(gy, ux, uz);  // gy[a][b]: a along x, b along z
   out.grad[2] = bilinear(gz, ux, uy);  // gz[a][b]: a along x, b along y
+  // phi: add each axis's quadratic term, 0.5 d2 u (u - 1), the gap between the quadratic through
+  // the three values and the chord of the cell. Trilinear phi alone reads a convex grain smaller
+  // by about (1/8) sum(u(1-u)) / R voxel (0.016 voxel on a D = 46 sphere: 3 % of a 0.5-voxel
+  // contact overlap); with the correction phi is exact for quadratic fields.
+  float d2x[2][2], d2y[2][2], d2z[2][2];
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) {
+      d2x[a][b] = V(2, cy + a, cz + b) - 2.f * V(1, cy + a, cz + b) + V(0, cy + a, cz + b);
+      d2y[a][b] = V(cx + a, 2, cz + b) - 2.f * V(cx + a, 1, cz + b) + V(cx + a, 0, cz + b);
+      d2z[a][b] = V(cx + a, cy + b, 2) - 2.f * V(cx + a, cy + b, 1) + V(cx + a, cy + b, 0);
+    }
+  out.phi += 0.5f * (ux * (ux - 1.f) * bilinear(d2x, uy, uz) + uy * (uy - 1.f) * bilinear(d2y, ux, uz) +
+                     uz * (uz - 1.f) * bilinear(d2z, ux, uy));
 }
 
 /// phi and grad from the 27 values v[i][j][k] at (base + i, base + j, base + k).

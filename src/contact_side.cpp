@@ -1,0 +1,75 @@
+#include "avatar/dem/contact_side.h"
+
+#include <cmath>
+#include <limits>
+
+namespace avatar {
+
+ContactSide grainSide(const Body& body, const Eigen::Vector3d& shift_m, const Eigen::Vector3d& imageVelocity_m_s) {
+  ContactSide s;
+  s.avatar = body.avatar.get();
+  s.rotation = body.orientation.toRotationMatrix();
+  s.position_m = body.position_m + shift_m;
+  s.velocity_m_s = body.velocity_m_s + imageVelocity_m_s;
+  s.angularVelocity_rad_s = body.angularVelocity_rad_s();
+  s.mass_kg = body.mass_kg;
+  s.infiniteMass = body.fixed;
+  return s;
+}
+
+ContactSide wallSide(const Wall& wall) {
+  ContactSide s;
+  s.wall = &wall;
+  s.position_m = wall.point_m;
+  s.velocity_m_s = wall.velocity_m_s;
+  s.infiniteMass = true;
+  return s;
+}
+
+SideSample sampleSide(const ContactSide& side, SparseSdf::Accessor* acc, const Eigen::Vector3d& p) {
+  SideSample out;
+  if (side.wall) {
+    out.phi_m = side.wall->phi_m(p, out.normal);
+    return out;
+  }
+  const double voxel = side.avatar->voxelSize_m();
+  const Eigen::Vector3f local = (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
+                                side.avatar->originIndex();
+  const PhiGrad s = acc->sample(local.x(), local.y(), local.z());
+  out.phi_m = double(s.phi) * voxel;
+  const Eigen::Vector3d g(s.grad[0], s.grad[1], s.grad[2]);
+  const double n = g.norm();
+  out.normal = side.rotation * (n > 0.0 ? Eigen::Vector3d(g / n) : Eigen::Vector3d::UnitZ());
+  out.outsideBand = s.outsideBand;
+  return out;
+}
+
+double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc, const Eigen::Vector3d& p) {
+  if (side.wall) {
+    if (side.wall->shape == Wall::Shape::Plane) return std::numeric_limits<double>::infinity();
+    return side.wall->grainsInside ? std::numeric_limits<double>::infinity() : side.wall->radius_m;
+  }
+  const double voxel = side.avatar->voxelSize_m();
+  const Eigen::Vector3f c = (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
+                            side.avatar->originIndex();
+  double divergence = 0.0;  // 1/voxel
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Vector3f plus = c, minus = c;
+    plus[a] += 1.f;
+    minus[a] -= 1.f;
+    const PhiGrad gp = acc.sample(plus.x(), plus.y(), plus.z());
+    const PhiGrad gm = acc.sample(minus.x(), minus.y(), minus.z());
+    divergence += 0.5 * (double(gp.grad[a]) - double(gm.grad[a]));
+  }
+  if (!(divergence > 1e-6)) return std::numeric_limits<double>::infinity();
+  return 2.0 / divergence * voxel;
+}
+
+double effectiveMass_kg(const ContactSide& a, const ContactSide& b) {
+  if (a.infiniteMass && b.infiniteMass) return 0.0;
+  if (a.infiniteMass) return b.mass_kg;
+  if (b.infiniteMass) return a.mass_kg;
+  return a.mass_kg * b.mass_kg / (a.mass_kg + b.mass_kg);
+}
+
+}  // namespace avatar

@@ -1,0 +1,119 @@
+// Contact between two level-set spheres against closed forms: linear and Hertz laws per pair,
+// the per-node sum against the exact node depths, and moments about the centroids.
+#include "dem_fixtures.h"
+#include "../test_helpers.h"
+
+#include <catch2/catch.hpp>
+
+using namespace avatar;
+
+TEST_CASE("two LS spheres pressed together: per-pair linear force = k_n overlap within 1 %", "[dem][contact]") {
+  const AvatarPtr s = test::sphereAvatar(46);
+  const double d = s->equivalentDiameter_vox() * s->voxelSize_m();
+  ContactParameters p;
+  p.normalStiffness_N_m = 1e3;
+  std::mt19937 rng(3);
+  for (double overlapVox : {0.2, 0.4, 0.6}) {
+    const Eigen::Vector3d dir = test::randomDirection(rng);
+    const Eigen::Quaterniond qa(Eigen::AngleAxisd(1.1, test::randomDirection(rng)));
+    const Eigen::Quaterniond qb(Eigen::AngleAxisd(2.3, test::randomDirection(rng)));
+    const double overlap = overlapVox * s->voxelSize_m();
+    const Body a = makeBody(s, Eigen::Vector3d::Zero(), qa);
+    const Body b = makeBody(s, dir * (d - overlap), qb);
+    const PairResult r = test::contactOf(a, b, p, ContactMode::PerPair);
+    // Exact: along -dir (A pushed away from B), size k_n * overlap. 1 %: the level set's phi
+    // error is about 0.005 voxel on a D = 46 sphere, under 1 % of the smallest overlap.
+    CHECK(r.forceA_N.norm() == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
+    CHECK(test::angleDeg(r.forceA_N, -dir) < 0.5);
+    // Central force: no moment about either centroid (lever parallel to the force).
+    CHECK(r.torqueA_Nm.norm() < 1e-3 * r.forceA_N.norm() * d);
+    CHECK(r.torqueB_Nm.norm() < 1e-3 * r.forceA_N.norm() * d);
+  }
+}
+
+TEST_CASE("two LS spheres pressed together: Hertz force from the level-set curvature within 1 %", "[dem][contact]") {
+  const AvatarPtr s = test::sphereAvatar(46);
+  const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
+  ContactParameters p;
+  p.normalLaw = "hertz";
+  p.youngModulus_Pa = 1e8;
+  p.poissonRatio = 0.3;
+  const double eStar = p.youngModulus_Pa / (2.0 * (1.0 - p.poissonRatio * p.poissonRatio));
+  for (double overlapVox : {0.3, 0.6}) {
+    const double overlap = overlapVox * s->voxelSize_m();
+    const Body a = makeBody(s, Eigen::Vector3d::Zero());
+    const Body b = makeBody(s, Eigen::Vector3d(1, 2, 2).normalized() * (2 * radius - overlap));
+    const PairResult r = test::contactOf(a, b, p, ContactMode::PerPair);
+    const double hertz = 4.0 / 3.0 * eStar * std::sqrt(radius / 2.0) * std::pow(overlap, 1.5);
+    CHECK(r.forceA_N.norm() == Approx(hertz).epsilon(0.01));
+  }
+}
+
+TEST_CASE("per-node contact: force = k_n x the sum of the exact node depths within 1 %", "[dem][contact]") {
+  const AvatarPtr s = test::sphereAvatar(46, 1e-5, 1.5f);  // dense nodes: a dozen in the contact
+  const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
+  ContactParameters p;
+  p.normalStiffness_N_m = 1e3;
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  const double overlap = 0.6 * s->voxelSize_m();
+  const Body a = makeBody(s, Eigen::Vector3d::Zero());
+  const Body b = makeBody(s, dir * (2 * radius - overlap), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY())));
+  std::vector<ContactRecord> records;
+  const PairResult r = test::contactOf(a, b, p, ContactMode::PerNode, &records);
+  // Independent computation: every node of each sphere, exactly placed, against the exact sphere.
+  Eigen::Vector3d expected = Eigen::Vector3d::Zero();
+  std::size_t expectedNodes = 0;
+  const Body* sides[2] = {&a, &b};
+  for (int side = 0; side < 2; ++side) {
+    const Body& m = *sides[side];
+    const Body& o = *sides[1 - side];
+    for (std::size_t n = 0; n < s->nodeCount(); ++n) {
+      const Eigen::Vector3d node = m.position_m + m.orientation * (s->node(n).cast<double>() * s->voxelSize_m());
+      const Eigen::Vector3d fromO = node - o.position_m;
+      const double depth = radius - fromO.norm();
+      if (depth <= 0) continue;
+      ++expectedNodes;
+      const Eigen::Vector3d pushA = side == 0 ? Eigen::Vector3d(fromO.normalized()) : Eigen::Vector3d(-fromO.normalized());
+      expected += p.normalStiffness_N_m * depth * pushA;
+    }
+  }
+  REQUIRE(expectedNodes >= 8);
+  // Nodes within 0.01 voxel of the surface may fall either side: allow one node of difference.
+  CHECK(std::abs(double(records.size()) - double(expectedNodes)) <= 1.0);
+  CHECK((r.forceA_N - expected).norm() < 0.01 * expected.norm());
+}
+
+TEST_CASE("LS sphere pressed on an analytic plane wall: force = k_n overlap within 1 %", "[dem][contact]") {
+  // The per-pair deepest point is refined between nodes to the sphere's pole.
+  const AvatarPtr s = test::sphereAvatar(46);
+  const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
+  ContactParameters p;
+  p.normalStiffness_N_m = 2e3;
+  const Wall floor = planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), p);
+  ContactModel model(p);
+  NarrowPhaseOptions o;
+  o.mode = ContactMode::PerPair;
+  for (double overlapVox : {0.25, 0.5}) {
+    const double overlap = overlapVox * s->voxelSize_m();
+    const Body ball = makeBody(s, Eigen::Vector3d(0, 0, radius - overlap),
+                               Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized())));
+    std::vector<ContactRecord> rec;
+    PairResult r;
+    collide(grainSide(ball), wallSide(floor), model, o, 1e-9, rec, r);
+    CHECK(r.forceA_N.z() == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
+    CHECK(std::hypot(r.forceA_N.x(), r.forceA_N.y()) < 1e-3 * r.forceA_N.z());
+  }
+}
+
+TEST_CASE("contact laws are found by name and bad parameters are refused", "[dem][contact]") {
+  ContactParameters p;
+  p.normalLaw = "plastic";
+  CHECK_THROWS_WITH(ContactModel(p), Catch::Contains("unknown normal law 'plastic'") && Catch::Contains("hertz"));
+  p = ContactParameters();
+  p.friction = -0.1;
+  CHECK_THROWS_WITH(ContactModel(p), Catch::Contains("friction"));
+  p = ContactParameters();
+  p.restitution = 0.0;
+  CHECK_THROWS_WITH(ContactModel(p), Catch::Contains("restitution"));
+  CHECK(normalLawNames() == std::vector<std::string>{"hertz", "linear"});
+}
