@@ -54,9 +54,11 @@ ContactForce ContactModel::evaluate(const ContactGeometry& g, double dt_s, Conta
   double fn = 0.0, kn = 0.0;
   normal_->force(g, fn, kn);
   if (dampingRatio_ > 0.0 && g.effectiveMass_kg > 0.0) {
-    // Dashpot on the approach speed; the total normal force stays repulsive (no sticking).
+    // Dashpot on the normal speed (the classic linear spring-dashpot, whose restitution is the
+    // closed form of dampingRatioForRestitution). The total may turn slightly attractive at the
+    // end of a contact, as in that model; clamping it at zero would raise the restitution.
     const double vn = g.relativeVelocity_m_s.dot(g.normal);
-    fn = std::max(0.0, fn - 2.0 * dampingRatio_ * std::sqrt(g.effectiveMass_kg * kn) * vn);
+    fn -= 2.0 * dampingRatio_ * std::sqrt(g.effectiveMass_kg * kn) * vn;
   }
   out.normalForce_N = fn;
   out.stiffness_N_m = kn;

@@ -62,8 +62,10 @@ double Simulation::criticalTimeStep_s() const {
   for (const Body& b : bodies_) {
     if (b.fixed) continue;
     const double d = b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
-    double k = model_.nominalStiffness_N_m(0.01 * d, 0.5 * d);
+    // Grain-grain springs only where there is another grain; wall springs always.
+    double k = bodies_.size() > 1 ? model_.nominalStiffness_N_m(0.01 * d, 0.5 * d) : 0.0;
     for (const ContactModel& w : wallModels_) k = std::max(k, w.nominalStiffness_N_m(0.01 * d, 0.5 * d));
+    if (!(k > 0.0)) continue;
     const double K = springs * k;
     const double r = b.avatar->boundingRadius_m();
     dt = std::min(dt, 2.0 * std::sqrt(b.mass_kg / K));

@@ -76,6 +76,10 @@ class Simulation {
     std::function<void(const Simulation&)> everyStep;  ///< called after each step
   };
   void run(const RunOptions& options);
+  /// `steps` steps, quietly.
+  void run(std::size_t steps) {
+    for (std::size_t n = 0; n < steps; ++n) step();
+  }
 
   // --- state ---
   const std::vector<Body>& bodies() const { return bodies_; }
