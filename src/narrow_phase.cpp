@@ -86,11 +86,14 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface, Nod
   double step = 0.5 * master.avatar->voxelSize_m();
   Eigen::Vector3d p = hit.point_m;
   SideSample sS = sampleSide(surface, accS.get(), p);
-  for (int it = 0; it < 24 && step > 1e-3 * master.avatar->voxelSize_m(); ++it) {
+  // Lateral accuracy of 1/20 voxel is plenty: the depth error is offset^2 / (2 R*), under 1e-3
+  // voxel for radii above a voxel.
+  const double finest = 0.05 * master.avatar->voxelSize_m();
+  for (int it = 0; it < 24 && step > finest; ++it) {
     const SideSample sM = sampleSide(master, &accM, p);
     Eigen::Vector3d tangent = sS.normal - sS.normal.dot(sM.normal) * sM.normal;
     const double size = tangent.norm();
-    if (size < 1e-6) break;
+    if (size < 1e-4) break;
     Eigen::Vector3d trial = p - step * tangent / size;
     for (int k = 0; k < 2; ++k) {
       const SideSample onM = sampleSide(master, &accM, trial);

@@ -12,7 +12,8 @@ namespace avatar {
 struct Damping {
   enum class Kind { None, NonViscous, Viscous };
   Kind kind = Kind::None;
-  /// NonViscous: fraction alpha in [0, 1) of each force component opposing the velocity;
+  /// NonViscous: fraction alpha in [0, 1) of each force component opposing the velocity (per
+  /// world axis, as in PFC and Yade: not invariant under a rotation of the scene);
   /// Viscous: rate c (1/s), force -c m v and moment -c I omega.
   double coefficient = 0.0;
 };

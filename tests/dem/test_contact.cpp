@@ -25,9 +25,10 @@ TEST_CASE("two LS spheres pressed together: per-pair linear force = k_n overlap 
     // error is about 0.005 voxel on a D = 46 sphere, under 1 % of the smallest overlap.
     CHECK(r.forceA_N.norm() == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
     CHECK(test::angleDeg(r.forceA_N, -dir) < 0.5);
-    // Central force: no moment about either centroid (lever parallel to the force).
-    CHECK(r.torqueA_Nm.norm() < 1e-3 * r.forceA_N.norm() * d);
-    CHECK(r.torqueB_Nm.norm() < 1e-3 * r.forceA_N.norm() * d);
+    // Central force: no moment about either centroid (lever parallel to the force), up to the
+    // 1/20-voxel lateral tolerance of the deepest-point search: 5e-3 F d.
+    CHECK(r.torqueA_Nm.norm() < 5e-3 * r.forceA_N.norm() * d);
+    CHECK(r.torqueB_Nm.norm() < 5e-3 * r.forceA_N.norm() * d);
   }
 }
 
