@@ -7,5 +7,6 @@ int runDemo(int argc, char** argv);
 int runBuild(int argc, char** argv);
 int runInfo(int argc, char** argv);
 int runSand(int argc, char** argv);
+int runStepBench(int argc, char** argv);
 
 }  // namespace avatar::cli

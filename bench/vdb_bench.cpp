@@ -1,6 +1,6 @@
 // The vdb suite: memory per avatar, phi + grad sampling speed against a dense float array,
 // normal accuracy and mass properties. Prints one `BENCH <name> key=value ...` line each.
-#include "resident_memory.h"
+#include "avatar/dem/resident_memory.h"
 
 #include "avatar/vdb/avatar_builders.h"
 

@@ -8,9 +8,12 @@ add_library(avatar_dem
   contact_laws.cpp
   contact_side.cpp
   narrow_phase.cpp
+  periodic_packing.cpp
   rigid_body_motion.cpp
   scene.cpp
   simulation.cpp
+  state_io.cpp
+  step_benchmark.cpp
   wall.cpp)
 add_library(avatar::dem ALIAS avatar_dem)
 target_link_libraries(avatar_dem PUBLIC avatar_vdb TBB::tbb PRIVATE avatar_warnings)

@@ -13,7 +13,7 @@ namespace avatar {
 namespace {
 
 constexpr char kMagic[] = "AVATAR-DEM-CHECKPOINT";
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;
 constexpr uint64_t kEndMark = 0x454e442d43484b50ull;  // "PKHC-DNE": the last 8 bytes
 
 class Writer {
@@ -134,12 +134,14 @@ void Simulation::saveCheckpoint(const std::string& path) const {
       w.put(p.key.a);
       w.put(p.key.b);
       for (int8_t s : p.key.image) w.put(s);
+      w.put(p.clearance_m);
       writeRecords(w, p.records);
     }
     for (const auto& list : wallContacts_) {
       w.put(uint64_t(list.size()));
       for (const WallContact& c : list) {
         w.put(c.body);
+        w.put(c.clearance_m);
         writeRecords(w, c.records);
       }
     }
@@ -205,6 +207,7 @@ void Simulation::loadCheckpoint(const std::string& path) {
     p.key.b = r.get<uint32_t>("pair body b");
     for (int8_t& s : p.key.image) s = r.get<int8_t>("pair image");
     if (p.key.a >= bodies.size() || p.key.b >= bodies.size()) r.fail("pair refers to a body that does not exist");
+    p.clearance_m = r.get<double>("pair clearance");
     p.records = readRecords(r);
   }
   std::vector<std::vector<WallContact>> wallContacts(walls.size());
@@ -213,6 +216,7 @@ void Simulation::loadCheckpoint(const std::string& path) {
     for (WallContact& c : list) {
       c.body = r.get<uint32_t>("wall contact body");
       if (c.body >= bodies.size()) r.fail("wall contact refers to a body that does not exist");
+      c.clearance_m = r.get<double>("wall contact clearance");
       c.records = readRecords(r);
     }
   }

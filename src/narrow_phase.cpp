@@ -16,27 +16,42 @@ struct NodeHit {
   bool deep;
 };
 
+/// Per pair, how far apart (voxels of the surface side) a node may be for the deepest-point
+/// search to start from it: at least half a voxel, and the master's node gap (between nodes the
+/// surfaces come closer than at any node), but within the stored band (screening reads it).
+float searchGap_vox(const Avatar& master) { return std::clamp(master.nodeGap_vox(), 0.5f, 0.9f); }
+/// phi at a point and at its nearest voxel differ by at most half a voxel diagonal.
+constexpr float kHalfDiagonal_vox = 0.8660254f;
+
 /// Keeps the node nearest to touching (largest overlap, negative for a gap) in `nearest`.
 void keepNearest(NodeHit* nearest, const NodeHit& h) {
   if (nearest && h.overlap_m > nearest->overlap_m) *nearest = h;
 }
 
 /// Nodes of the grain `master` inside `surface` (a grain or a wall), appended in node order.
-/// `nearest` (optional) receives the node with the smallest phi, touching or not (the per-pair
-/// search starts there: between nodes the surfaces may touch where no node does).
+/// `nearest` (per pair only) receives the node with the smallest phi within kSearchGap_vox of
+/// touching (the deepest-point search starts there: between nodes the surfaces may touch where
+/// no node does).
+/// `clearance_m` receives a lower bound of phi over all of master's nodes (capped by the margins
+/// of the culling sphere).
 void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_t sideBit,
-                  std::vector<NodeHit>& hits, PairResult& result, NodeHit* nearest) {
+                  std::vector<NodeHit>& hits, PairResult& result, NodeHit* nearest, double& clearance_m) {
   const Avatar& m = *master.avatar;
   const double voxM = m.voxelSize_m();
   const std::size_t count = m.nodeCount();
   if (surface.wall) {
     // Analytic surface: only grains within reach of the wall are worth a node loop.
     Eigen::Vector3d g;
-    if (surface.wall->phi_m(master.position_m, g) > m.boundingRadius_m()) return;
+    const double centre = surface.wall->phi_m(master.position_m, g);
+    if (centre > m.boundingRadius_m()) {
+      clearance_m = std::min(clearance_m, centre - m.boundingRadius_m());
+      return;
+    }
     for (std::size_t n = 0; n < count; ++n) {
       const Eigen::Vector3d p = master.position_m + master.rotation * (m.node(n).cast<double>() * voxM);
       ++result.nodeChecks;
       const double phi = surface.wall->phi_m(p, g);
+      clearance_m = std::min(clearance_m, phi);
       const NodeHit h{uint32_t(n) | sideBit, -phi, p, g, false};
       if (phi < 0.0) hits.push_back(h);
       keepNearest(nearest, h);
@@ -52,18 +67,49 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
   const Eigen::Matrix3f r = rot.cast<float>();
   const Eigen::Vector3f t = shift.cast<float>();
   const Eigen::Vector3f origin = s.originIndex();
-  const float reach = s.boundingRadius_vox();
+  // Which nodes are worth a sample: inside the sphere that holds S's surface (its node extent plus
+  // the bulge between nodes and, per pair, the search gap), and whose nearest voxel is near or
+  // inside S's surface (one cached lookup instead of a 20-value stencil).
+  const float gap = nearest ? searchGap_vox(m) : 0.f;
+  const float reach = s.nodeExtent_vox() + 0.25f + gap;
   const float reach2 = reach * reach;
-  // Cheap rejection of the whole grain: no node of M can be inside S's bounding sphere.
-  if (t.norm() > reach + m.boundingRadius_vox() * float(voxM / voxS)) return;
+  const float screen = gap + kHalfDiagonal_vox;
+  // A node outside the culling sphere is at least (reach - s.nodeExtent - bulge) from S.
+  float lowest = reach - s.nodeExtent_vox() - 0.25f;
+  // Cheap rejection of the whole grain: no node of M can be inside that sphere.
+  const float apart = t.norm() - (reach + m.nodeExtent_vox() * float(voxM / voxS));
+  if (apart > 0.f) {
+    clearance_m = std::min(clearance_m, double(apart + lowest) * voxS);
+    return;
+  }
   SparseSdf::Accessor acc(s.field());
-  for (std::size_t n = 0; n < count; ++n) {
+  const std::vector<Eigen::Vector4f>& clusters = m.nodeClusters();
+  const float scale = float(voxM / voxS);
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+   // A whole run of nodes outside the culling sphere is skipped on its bounding sphere.
+   const Eigen::Vector3f yc = r * clusters[c].head<3>() + t;
+   const float far = yc.norm() - scale * clusters[c].w() - reach;
+   if (far > 0.f) {
+     lowest = std::min(lowest, far + reach - s.nodeExtent_vox() - 0.25f);
+     continue;
+   }
+   const std::size_t end = std::min(count, (c + 1) * Avatar::kClusterSize);
+   for (std::size_t n = c * Avatar::kClusterSize; n < end; ++n) {
     const Eigen::Vector3f y = r * m.node(n) + t;
     if (y.squaredNorm() > reach2) continue;
+    const float px = y.x() + origin.x(), py = y.y() + origin.y(), pz = y.z() + origin.z();
+    const float near = acc.nearestValue(px, py, pz);
+    if (near > screen) {
+      lowest = std::min(lowest, near - kHalfDiagonal_vox);
+      continue;
+    }
     ++result.nodeChecks;
-    const PhiGrad sample = acc.sample(y.x() + origin.x(), y.y() + origin.y(), y.z() + origin.z());
+    const PhiGrad sample = acc.sample(px, py, pz);
+    lowest = std::min(lowest, sample.outsideBand ? std::min(sample.phi, near - kHalfDiagonal_vox) : sample.phi);
     const bool inside = sample.phi < 0.f;
-    if (!inside && (!nearest || sample.outsideBand || -double(sample.phi) * voxS <= nearest->overlap_m)) continue;
+    if (!inside && (!nearest || sample.outsideBand || sample.phi > gap ||
+                    -double(sample.phi) * voxS <= nearest->overlap_m))
+      continue;
     Eigen::Vector3d g(sample.grad[0], sample.grad[1], sample.grad[2]);
     const double gn = g.norm();
     g = gn > 0.0 ? Eigen::Vector3d(g / gn) : Eigen::Vector3d(y.cast<double>().normalized());
@@ -72,36 +118,45 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
                     sample.outsideBand};
     if (inside) hits.push_back(h);
     keepNearest(nearest, h);
+   }
   }
+  clearance_m = std::min(clearance_m, double(lowest) * voxS);
 }
 
-/// The deepest point of `master`'s surface inside `surface`, searched from a node by projected
-/// gradient steps along master's surface (backtracking), each re-projected onto phi_master = 0.
-/// Why: between nodes the true deepest point can be deeper by O(spacing^2 / R); the pair laws
-/// need the true overlap.
-NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface, NodeHit hit) {
+/// The deepest point of `master`'s surface inside `surface`, searched from `start` (a point on or
+/// near master's surface) by projected gradient steps along master's surface (backtracking), each
+/// re-projected onto phi_master = 0. Why: between nodes the true deepest point can be deeper by
+/// O(spacing^2 / R); the pair laws need the true overlap. `step_m`: the first step.
+NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface, const Eigen::Vector3d& start,
+                      double step_m) {
   SparseSdf::Accessor accM(master.avatar->field());
   std::unique_ptr<SparseSdf::Accessor> accS;
   if (surface.avatar) accS = std::make_unique<SparseSdf::Accessor>(surface.avatar->field());
-  double step = 0.5 * master.avatar->voxelSize_m();
-  Eigen::Vector3d p = hit.point_m;
-  SideSample sS = sampleSide(surface, accS.get(), p);
+  // One Newton step onto phi_master = 0 from a point within a fraction of a voxel of it (a node,
+  // last step's point, or a tangent step away), keeping the normal there for the next tangent.
+  Eigen::Vector3d normalM;
+  auto onMaster = [&](const Eigen::Vector3d& p) {
+    const SideSample onM = sampleSide(master, &accM, p);
+    normalM = onM.normal;
+    return Eigen::Vector3d(p - onM.phi_m * onM.normal);
+  };
+  NodeHit hit{0, 0.0, onMaster(start), Eigen::Vector3d::UnitZ(), false};
+  SideSample sS = sampleSide(surface, accS.get(), hit.point_m);
+  hit.overlap_m = -sS.phi_m;
+  Eigen::Vector3d normalAtHit = normalM;
   // Lateral accuracy of 1/20 voxel is plenty: the depth error is offset^2 / (2 R*), under 1e-3
   // voxel for radii above a voxel.
   const double finest = 0.05 * master.avatar->voxelSize_m();
+  double step = step_m;
   for (int it = 0; it < 24 && step > finest; ++it) {
-    const SideSample sM = sampleSide(master, &accM, p);
-    Eigen::Vector3d tangent = sS.normal - sS.normal.dot(sM.normal) * sM.normal;
+    const Eigen::Vector3d tangent = sS.normal - sS.normal.dot(normalAtHit) * normalAtHit;
     const double size = tangent.norm();
     if (size < 1e-4) break;
-    Eigen::Vector3d trial = p - step * tangent / size;
-    for (int k = 0; k < 2; ++k) {
-      const SideSample onM = sampleSide(master, &accM, trial);
-      trial -= onM.phi_m * onM.normal;
-    }
+    const Eigen::Vector3d trial = onMaster(hit.point_m - step * tangent / size);
     const SideSample sTrial = sampleSide(surface, accS.get(), trial);
     if (-sTrial.phi_m > hit.overlap_m && !sTrial.outsideBand) {
-      p = trial;
+      hit.point_m = trial;
+      normalAtHit = normalM;
       sS = sTrial;
       hit.overlap_m = -sTrial.phi_m;
       step *= 1.5;
@@ -109,8 +164,8 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface, Nod
       step *= 0.5;
     }
   }
-  hit.point_m = p;
   hit.normal = sS.normal;
+  hit.deep = sS.outsideBand;
   return hit;
 }
 
@@ -125,20 +180,45 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   // Per pair: the nearest node on each side, touching or within a voxel of touching.
   NodeHit nearA{0, -std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), false};
   NodeHit nearB = nearA;
-  findNodeHits(a, b, 0u, hits, result, perPair ? &nearA : nullptr);
-  const std::size_t fromA = hits.size();
-  if (!b.wall) findNodeHits(b, a, ContactRecord::kSideBit, hits, result, perPair ? &nearB : nullptr);
+  // Per pair, a contact that existed last step is tracked from its point (the search follows it
+  // as the grains move) instead of re-checking every node: contact tracking. The nodes are
+  // checked again once the pair separates. A second, deeper contact region of two concave grains
+  // is not looked for while one is tracked.
+  const bool tracked = perPair && options.refineDeepestPoint && records.size() == 1;
+  std::size_t fromA = 0;
+  double clearance = std::numeric_limits<double>::infinity();
+  if (!tracked) {
+    findNodeHits(a, b, 0u, hits, result, perPair ? &nearA : nullptr, clearance);
+    fromA = hits.size();
+    if (!b.wall) findNodeHits(b, a, ContactRecord::kSideBit, hits, result, perPair ? &nearB : nullptr, clearance);
+  }
+  // Per pair the surfaces may be closer between nodes than at any node by the node gap.
+  if (perPair)
+    clearance -= std::max(a.avatar->nodeGap_vox() * a.avatar->voxelSize_m(),
+                          b.avatar ? b.avatar->nodeGap_vox() * b.avatar->voxelSize_m() : 0.0);
   if (perPair) {
     hits.clear();
-    const bool onA = nearA.overlap_m >= nearB.overlap_m;
-    NodeHit best = onA ? nearA : nearB;
-    const double voxel = (onA ? a : b).avatar->voxelSize_m();
-    if (std::isfinite(best.overlap_m) && best.overlap_m > -voxel) {
-      if (options.refineDeepestPoint) best = onA ? refineDeepest(a, b, best) : refineDeepest(b, a, best);
+    // Start from the nearest node, or from last step's contact point (on the same master side)
+    // when tracking: the search then needs a step or two.
+    bool onA = nearA.overlap_m >= nearB.overlap_m;
+    const NodeHit node = onA ? nearA : nearB;
+    Eigen::Vector3d start = node.point_m;
+    double overlap = node.overlap_m;
+    double step = 0.5 * (onA ? a : b).avatar->voxelSize_m();
+    if (tracked) {
+      onA = (records[0].key & ContactRecord::kSideBit) == 0;
+      start = records[0].point_m;
+      step = 0.1 * (onA ? a : b).avatar->voxelSize_m();
+    }
+    if (std::isfinite(overlap) || tracked) {
+      NodeHit best = node;
+      if (options.refineDeepestPoint) best = onA ? refineDeepest(a, b, start, step) : refineDeepest(b, a, start, step);
       if (best.overlap_m > 0.0) {
-        best.key = 0;
+        best.key = onA ? 0u : ContactRecord::kSideBit;  // which side's surface holds the point
         best.normal = onA ? best.normal : Eigen::Vector3d(-best.normal);  // push A away from B
         hits.push_back(best);
+      } else if (options.refineDeepestPoint) {
+        clearance = std::min(clearance, -best.overlap_m);  // the searched gap
       }
     }
   } else {
@@ -157,8 +237,12 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   for (const NodeHit& h : hits) {
     ContactRecord rec;
     rec.key = h.key;
-    while (previous != records.end() && previous->key < h.key) ++previous;
-    if (previous != records.end() && previous->key == h.key) rec.history = previous->history;
+    if (perPair) {
+      if (!records.empty()) rec.history = records.front().history;  // one contact per pair
+    } else {
+      while (previous != records.end() && previous->key < h.key) ++previous;
+      if (previous != records.end() && previous->key == h.key) rec.history = previous->history;
+    }
     ContactGeometry g;
     g.point_m = h.point_m;
     g.normal = h.normal;
@@ -184,6 +268,7 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   }
   // Node keys are already ascending (A's nodes, then B's with the side bit).
   records.swap(next);
+  result.clearance_m = records.empty() && !tracked && std::isfinite(clearance) ? std::max(0.0, clearance) : 0.0;
 }
 
 }  // namespace avatar

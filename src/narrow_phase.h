@@ -25,7 +25,9 @@ enum class ContactMode { PerNode, PerPair };
 /// this step computed.
 struct ContactRecord {
   static constexpr uint32_t kSideBit = 1u << 31;  ///< key bit: the node belongs to side B
-  uint32_t key = 0;  ///< node index (| kSideBit for B's nodes); 0 in per-pair mode
+  /// Per node: node index, | kSideBit for B's nodes. Per pair: 0 or kSideBit, whose surface
+  /// holds the contact point.
+  uint32_t key = 0;
   ContactHistory history;
   Eigen::Vector3d point_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< pushes A away from B
@@ -41,6 +43,10 @@ struct PairResult {
   double stiffness_N_m = 0.0;   ///< sum of the normal stiffnesses engaged (time-step check)
   uint32_t nodeChecks = 0;      ///< nodes that passed the bounding test and were sampled
   uint32_t deepNodes = 0;       ///< penetrating nodes deeper than the stored band
+  /// When not touching: a lower bound of the distance the two must move relative to each other
+  /// before they can touch (m); 0 when touching or unknown. Lets the caller skip the pair.
+  double clearance_m = 0.0;
+  bool checked = false;  ///< set by the caller when collide() ran this step
 };
 
 struct NarrowPhaseOptions {

@@ -82,6 +82,14 @@ void Simulation::checkTimeStep() const {
                              " s, or force it (allowUnstableTimeStep / --force-time-step)");
 }
 
+double Simulation::relativeMotion_m(const Body& a, const Body& b, const Eigen::Vector3d& shift) const {
+  Eigen::Vector3d v = a.velocity_m_s - b.velocity_m_s;
+  if (cell_.enabled) v += cell_.flowVelocity_m_s(a.position_m - b.position_m - shift);
+  return (v.norm() + a.angularVelocity_rad_s().norm() * a.avatar->boundingRadius_m() +
+          b.angularVelocity_rad_s().norm() * b.avatar->boundingRadius_m()) *
+         options_.timeStep_s;
+}
+
 Eigen::Vector3d Simulation::imageShift_m(const CandidatePair& p) const {
   if (!cell_.enabled) return Eigen::Vector3d::Zero();
   return Eigen::Vector3d(p.image[0], p.image[1], p.image[2]).cwiseProduct(cell_.size_m);
@@ -97,8 +105,10 @@ void Simulation::rebuildPairs() {
     next[n].key = candidates[n];
     while (old != pairs_.end() && old->key < candidates[n]) ++old;
     // Histories follow the pair (a, b), whatever periodic image it is seen through now.
-    if (old != pairs_.end() && old->key.a == candidates[n].a && old->key.b == candidates[n].b)
+    if (old != pairs_.end() && old->key.a == candidates[n].a && old->key.b == candidates[n].b) {
       next[n].records = std::move(old->records);
+      next[n].clearance_m = old->clearance_m;
+    }
   }
   pairs_.swap(next);
 }
@@ -113,7 +123,10 @@ void Simulation::updateWallCandidates() {
       WallContact c;
       c.body = i;
       while (old != wallContacts_[w].end() && old->body < i) ++old;
-      if (old != wallContacts_[w].end() && old->body == i) c.records = std::move(old->records);
+      if (old != wallContacts_[w].end() && old->body == i) {
+        c.records = std::move(old->records);
+        c.clearance_m = old->clearance_m;
+      }
       next.push_back(std::move(c));
     }
     wallContacts_[w].swap(next);
@@ -142,9 +155,15 @@ void Simulation::step() {
         p.records.clear();
         continue;
       }
+      if (p.clearance_m > 0.0) {
+        p.clearance_m -= relativeMotion_m(a, b, shift);
+        if (p.clearance_m > 0.0) continue;  // cannot touch yet: nothing to compute
+      }
       const ContactSide sa = grainSide(a, Eigen::Vector3d::Zero(), cell_.enabled ? cell_.flowVelocity_m_s(a.position_m) : Eigen::Vector3d::Zero());
       const ContactSide sb = grainSide(b, shift, cell_.enabled ? cell_.flowVelocity_m_s(b.position_m + shift) : Eigen::Vector3d::Zero());
       collide(sa, sb, model_, options_.narrowPhase, dt, p.records, p.result);
+      p.result.checked = true;
+      p.clearance_m = p.result.clearance_m;
     }
   });
   for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -154,7 +173,15 @@ void Simulation::step() {
       for (std::size_t n = r.begin(); n < r.end(); ++n) {
         WallContact& c = list[n];
         c.result = PairResult();
-        collide(grainSide(bodies_[c.body]), sw, wallModels_[w], options_.narrowPhase, dt, c.records, c.result);
+        const Body& b = bodies_[c.body];
+        if (c.clearance_m > 0.0) {
+          const Wall& wall = walls_[w];
+          c.clearance_m -= ((b.velocity_m_s - wall.velocity_m_s).norm() + std::abs(wall.radialVelocity_m_s) +
+                            b.angularVelocity_rad_s().norm() * b.avatar->boundingRadius_m()) * dt;
+          if (c.clearance_m > 0.0) continue;
+        }
+        collide(grainSide(b), sw, wallModels_[w], options_.narrowPhase, dt, c.records, c.result);
+        c.clearance_m = c.result.clearance_m;
       }
     });
   }
@@ -179,6 +206,7 @@ void Simulation::step() {
     stats_.deepNodes += r.deepNodes;
     stats_.contacts += p.records.size();
     stats_.touchingPairs += p.records.empty() ? 0 : 1;
+    stats_.checkedPairs += p.result.checked ? 1 : 0;
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     wallForce_[w].setZero();

@@ -45,6 +45,7 @@ struct ContactOutput {
 struct StepStatistics {
   std::size_t pairs = 0;          ///< candidate pairs in the Verlet list
   std::size_t touchingPairs = 0;  ///< pairs with at least one contact
+  std::size_t checkedPairs = 0;   ///< pairs whose contacts were computed (the others were clear)
   std::size_t contacts = 0;       ///< contacts (nodes or pairs) including walls
   uint64_t nodeChecks = 0;        ///< level-set samples of nodes this step
   uint64_t deepNodes = 0;         ///< nodes deeper than the stored band (overlap too large)
@@ -114,16 +115,22 @@ class Simulation {
   void loadCheckpoint(const std::string& path);
 
  private:
+  /// A candidate pair's contacts and, while apart, its clearance (m): the relative motion it can
+  /// take before it may touch, used up step by step before the pair is checked again.
   struct PairState {
     CandidatePair key;
     std::vector<ContactRecord> records;
     PairResult result;
+    double clearance_m = 0.0;
   };
   struct WallContact {
     uint32_t body = 0;
     std::vector<ContactRecord> records;
     PairResult result;
+    double clearance_m = 0.0;
   };
+  /// Upper bound of how far any surface point of a moves relative to b over the last step.
+  double relativeMotion_m(const Body& a, const Body& b, const Eigen::Vector3d& shift_m) const;
   void rebuildPairs();
   void updateWallCandidates();
   Eigen::Vector3d imageShift_m(const CandidatePair& p) const;

@@ -30,6 +30,20 @@ Avatar::Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
       nodes_.push_back(int16_t(q));
     }
   nodes_.shrink_to_fit();
+  for (const Eigen::Vector3f& n : nodesFrame_vox) nodeExtent_vox_ = std::max(nodeExtent_vox_, n.norm());
+  for (std::size_t first = 0; first < nodeCount(); first += kClusterSize) {
+    const std::size_t last = std::min(nodeCount(), first + kClusterSize);
+    Eigen::Vector3f lo = node(first), hi = lo;
+    for (std::size_t n = first; n < last; ++n) {
+      lo = lo.cwiseMin(node(n));
+      hi = hi.cwiseMax(node(n));
+    }
+    const Eigen::Vector3f centre = 0.5f * (lo + hi);
+    float radius = 0.f;
+    for (std::size_t n = first; n < last; ++n) radius = std::max(radius, (node(n) - centre).norm());
+    clusters_.emplace_back(centre.x(), centre.y(), centre.z(), radius * 1.0001f + 1e-4f);
+  }
+  clusters_.shrink_to_fit();
   const DenseSdf dense = field_.toDense();
   MassProperties mp = computeMassProperties(dense);
   if (mp.volume_vox3 <= 0.0)
@@ -37,6 +51,12 @@ Avatar::Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
   // Report mass properties in the avatar frame.
   mp.centroid_vox -= originIndex_.cast<double>();
   mass_ = mp;
+  if (!nodesFrame_vox.empty()) {
+    double r2 = 0.0;
+    for (const Eigen::Vector3f& n : nodesFrame_vox) r2 += double(n.squaredNorm());
+    const double spacing2 = 4.0 * M_PI * r2 / double(nodesFrame_vox.size()) / double(nodesFrame_vox.size());
+    nodeGap_vox_ = float(spacing2 / (0.5 * equivalentDiameter_vox()));
+  }
   // Every surface point lies within sqrt(3)/2 of a voxel centre whose |phi| <= sqrt(3)/2.
   const float halfDiagonal = 0.8660254f;
   float r2max = 0.f;
@@ -69,7 +89,7 @@ Eigen::Vector3d Avatar::principalInertia_kgm2(double density_kg_m3) const {
 
 std::size_t Avatar::memoryBytes() const {
   return sizeof(*this) - sizeof(SparseSdf) + field_.memoryBytes() +
-         nodes_.capacity() * sizeof(int16_t);
+         nodes_.capacity() * sizeof(int16_t) + clusters_.capacity() * sizeof(Eigen::Vector4f);
 }
 
 }  // namespace avatar

@@ -51,8 +51,19 @@ class Avatar {
     return Eigen::Vector3f(nodes_[3 * n], nodes_[3 * n + 1], nodes_[3 * n + 2]) * kNodeStep_vox;
   }
   std::vector<Eigen::Vector3f> nodes() const;
+  /// Nodes in runs of kClusterSize consecutive ones (compact: nodes are in Morton order), each
+  /// with a bounding sphere (centre xyz, radius w; voxels): contact culling skips whole runs.
+  static constexpr std::size_t kClusterSize = 16;
+  const std::vector<Eigen::Vector4f>& nodeClusters() const { return clusters_; }
   /// Radius of a sphere about the origin that encloses the whole grain, voxels.
   float boundingRadius_vox() const { return boundingRadius_vox_; }
+  /// Largest distance of a surface node from the origin, voxels: the surface between nodes
+  /// reaches beyond it by at most about spacing^2 / (8 R). Contact culling uses it.
+  float nodeExtent_vox() const { return nodeExtent_vox_; }
+  /// How much closer than its nearest node two such surfaces can come between nodes, voxels:
+  /// s^2 / r for a node spacing s (from the node count and extent) on a grain of equivalent
+  /// radius r touching its like (R* = r / 2, a surface point up to s from a node).
+  float nodeGap_vox() const { return nodeGap_vox_; }
   /// Mass properties per unit density in the avatar frame (centroid ~ 0, axes ~ identity).
   const MassProperties& massProperties() const { return mass_; }
   double volume_vox3() const { return mass_.volume_vox3; }
@@ -78,9 +89,12 @@ class Avatar {
   SparseSdf field_;
   Eigen::Vector3f originIndex_;
   std::vector<int16_t> nodes_;  ///< x y z per node, in kNodeStep_vox
+  std::vector<Eigen::Vector4f> clusters_;
   AvatarMaterial material_;
   MassProperties mass_;
   float boundingRadius_vox_ = 0.f;
+  float nodeExtent_vox_ = 0.f;
+  float nodeGap_vox_ = 0.f;
 };
 
 }  // namespace avatar

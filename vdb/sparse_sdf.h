@@ -70,6 +70,10 @@ class SparseSdf {
     /// phi and d(phi)/d(index) at a point in index coordinates (voxel units), from the 20 values
     /// of one 3x3x3 stencil (stencil_sampler.h), which always spans 2x2x2 sub-bricks.
     PhiGrad sample(float x, float y, float z);
+    /// The value at the voxel nearest to (x, y, z), index coordinates, through the cache: a
+    /// one-lookup bound for screening, since phi there differs from phi at the point by at most
+    /// sqrt(3)/2 voxel. Beyond the band it is a bounded estimate (at least the band edge).
+    float nearestValue(float x, float y, float z);
 
    private:
     /// A resolved sub-brick: where its residuals are and its plane at its 8 voxels, so that a
@@ -241,6 +245,22 @@ inline PhiGrad SparseSdf::Accessor::sample(float x, float y, float z) {
   phiGradFromStencil(v, ax, out);
   out.outsideBand = (real & 1u) == 0;
   return out;
+}
+
+inline float SparseSdf::Accessor::nearestValue(float x, float y, float z) {
+  const int li = int(std::floor(x + 0.5f)) - field_->lo_.x();
+  const int lj = int(std::floor(y + 0.5f)) - field_->lo_.y();
+  const int lk = int(std::floor(z + 0.5f)) - field_->lo_.z();
+  const int sx = li >> 1, sy = lj >> 1, sz = lk >> 1;
+  Slot& slot = slots_[(sx & 3) | ((sy & 3) << 2) | ((sz & 3) << 4)];
+  const int key = (sx & 0x3FF) | ((sy & 0x3FF) << 10) | ((sz & 0x3FF) << 20);
+  if (slot.key != key) load(slot, key, sx, sy, sz);
+  const int n = (li & 1) | ((lj & 1) << 1) | ((lk & 1) << 2);
+  if (!slot.residuals) return slot.estimate[n];
+  const int code = slot.residuals[n];
+  if (code == kInvalidInside) return -field_->clamp_vox_;
+  if (code == kInvalidOutside) return field_->clamp_vox_;
+  return slot.plane_vox[n] + float(code) * slot.unit_vox;
 }
 
 // Inline: the slow path of sample() and every exact voxel query.

@@ -1,11 +1,12 @@
-// Resident memory of this process, from /proc/self/statm (Linux).
+// Resident memory of this process, from /proc/self/statm (Linux): what benchmarks report as
+// memory per grain or per avatar.
 #pragma once
 
 #include <cstddef>
 #include <fstream>
 #include <unistd.h>
 
-namespace avatar::bench {
+namespace avatar {
 
 inline std::size_t residentBytes() {
   std::ifstream statm("/proc/self/statm");

@@ -1,0 +1,112 @@
+#include "avatar/dem/periodic_packing.h"
+
+#include "avatar/dem/simulation.h"
+
+#include <cmath>
+#include <ostream>
+#include <random>
+#include <stdexcept>
+
+namespace avatar {
+namespace {
+
+Eigen::Quaterniond randomOrientation(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  return q.normalized();
+}
+
+}  // namespace
+
+PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& id, const PeriodicPackingOptions& o) {
+  if (o.grains < 2) throw std::invalid_argument("a periodic packing needs at least 2 grains");
+  const int perAxis = std::max(3, int(std::ceil(std::cbrt(double(o.grains)))));
+  const double spacing = 2.05 * avatar->boundingRadius_m();
+  std::mt19937 rng(o.seed);
+  std::vector<Body> bodies;
+  for (int k = 0; k < perAxis && bodies.size() < o.grains; ++k)
+    for (int j = 0; j < perAxis && bodies.size() < o.grains; ++j)
+      for (int i = 0; i < perAxis && bodies.size() < o.grains; ++i)
+        bodies.push_back(makeBody(avatar, spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), randomOrientation(rng)));
+
+  SimulationOptions so;
+  so.timeStep_s = o.timeStep_s;
+  so.contact = o.contact;
+  so.contact.friction = 0.0;  // frictionless compression packs densely
+  so.narrowPhase.mode = ContactMode::PerPair;
+  so.damping = {Damping::Kind::NonViscous, 0.4};
+  Simulation sim(bodies, so);
+  PeriodicCell cell;
+  cell.enabled = true;
+  cell.size_m = Eigen::Vector3d::Constant(perAxis * spacing);
+  cell.stressControlled = {true, true, true};
+  cell.targetStress_Pa = Eigen::Vector3d::Constant(o.pressure_Pa);
+  cell.maxStrainRate_1_s = o.maxStrainRate_1_s;
+  cell.servoGain = 1.0;
+  sim.setPeriodicCell(cell);
+
+  PeriodicPacking out;
+  auto meanStress = [&] { return sim.contactStress_Pa().trace() / 3.0; };
+  auto atRest = [&] {
+    const double p = meanStress();
+    return std::abs(p - o.pressure_Pa) < 0.02 * o.pressure_Pa &&
+           2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) > 4.0;
+  };
+  // Phase 1: frictionless servo compression; phase 2: switch friction on and settle.
+  for (int phase = 0; phase < 2; ++phase) {
+    if (phase == 1) {
+      SimulationOptions withFriction = sim.options();
+      withFriction.contact.friction = o.contact.friction;
+      Simulation next(sim.bodies(), withFriction);
+      next.setPeriodicCell(sim.periodicCell());
+      sim = std::move(next);
+    }
+    std::size_t calm = 0;
+    for (std::size_t n = 0; n < o.maxSteps / 2; ++n) {
+      sim.step();
+      ++out.steps;
+      calm = atRest() ? calm + 1 : 0;
+      if (o.progress && out.steps % 500 == 0)
+        *o.progress << "packing: step " << out.steps << "  p = " << meanStress() << " Pa  coordination "
+                    << 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) << "\n"
+                    << std::flush;
+      if (calm >= 200) break;
+    }
+  }
+  out.pressure_Pa = meanStress();
+  out.coordination = 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size());
+  out.solidFraction = double(bodies.size()) * avatar->volume_m3() / sim.periodicCell().volume_m3();
+  out.state.periodicCell_m = sim.periodicCell().size_m;
+  for (const Body& b : sim.bodies())
+    out.state.grains.push_back({id, sim.periodicCell().wrap(b.position_m), b.orientation});
+  return out;
+}
+
+GrainState tilePeriodic(const GrainState& s, const std::array<int, 3>& tiles) {
+  if (!s.periodicCell_m) throw std::invalid_argument("tiling needs a periodic state");
+  GrainState out;
+  const Eigen::Vector3d& c = *s.periodicCell_m;
+  out.periodicCell_m = Eigen::Vector3d(c.x() * tiles[0], c.y() * tiles[1], c.z() * tiles[2]);
+  for (int k = 0; k < tiles[2]; ++k)
+    for (int j = 0; j < tiles[1]; ++j)
+      for (int i = 0; i < tiles[0]; ++i)
+        for (GrainPlacement g : s.grains) {
+          g.position_m += c.cwiseProduct(Eigen::Vector3d(i, j, k));
+          out.grains.push_back(g);
+        }
+  return out;
+}
+
+std::array<int, 3> tileCounts(int copies) {
+  std::array<int, 3> best = {copies, 1, 1};
+  for (int a = 1; a <= copies; ++a)
+    for (int b = 1; a * b <= copies; ++b)
+      if (copies % (a * b) == 0) {
+        const int c = copies / (a * b);
+        const int spread = std::max({a, b, c}) - std::min({a, b, c});
+        if (spread < std::max({best[0], best[1], best[2]}) - std::min({best[0], best[1], best[2]})) best = {a, b, c};
+      }
+  return best;
+}
+
+}  // namespace avatar

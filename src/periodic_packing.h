@@ -1,0 +1,44 @@
+// Dense packings in a periodic cell, for benchmarks and element tests: grains on a loose lattice
+// with random orientations, compressed isotropically by the stress servo without friction (which
+// packs densely), then held at the target pressure with friction until at rest.
+#pragma once
+
+#include "avatar/dem/contact_model.h"
+#include "avatar/dem/state_io.h"
+#include "avatar/vdb/avatar.h"
+
+#include <array>
+#include <cstdint>
+#include <iosfwd>
+
+namespace avatar {
+
+struct PeriodicPackingOptions {
+  std::size_t grains = 2000;
+  double pressure_Pa = 1e4;          ///< isotropic target stress (compression > 0)
+  ContactParameters contact;         ///< friction used after the frictionless compression
+  double timeStep_s = 4.14e-5;
+  double maxStrainRate_1_s = 2.0;
+  std::size_t maxSteps = 20000;
+  uint32_t seed = 1;
+  std::ostream* progress = nullptr;
+};
+
+struct PeriodicPacking {
+  GrainState state;                  ///< cell and grains (avatar id "grain")
+  double coordination = 0.0;         ///< 2 x touching pairs / grains
+  double solidFraction = 0.0;
+  double pressure_Pa = 0.0;          ///< mean contact stress reached
+  std::size_t steps = 0;
+};
+
+/// Packs `options.grains` copies of one avatar (id `avatarId`) in a cubic periodic cell.
+PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& avatarId, const PeriodicPackingOptions& options);
+
+/// Repeats a periodic state tiles[0] x tiles[1] x tiles[2] times (still periodic).
+GrainState tilePeriodic(const GrainState& state, const std::array<int, 3>& tiles);
+
+/// Near-cubic tile counts whose product is `copies`.
+std::array<int, 3> tileCounts(int copies);
+
+}  // namespace avatar
