@@ -30,8 +30,10 @@ int generate(const Args& args) {
   const int cells = int(args.number("cells", "voxels across the largest axis", true));
   const std::string dir = args.text("o");
   const int copies = grains > 4000 ? (grains + 1999) / 2000 : 1;
-  if (grains % copies != 0) throw UsageError("--generate above 4000 must be a multiple of " + std::to_string(copies));
-  const AvatarPtr avatar = benchSuperellipsoid(cells, std::size_t(args.number("nodes", "nodes per grain", false, 0.0)));
+  if (grains % copies != 0)
+    throw UsageError("--generate above 4000 must be a multiple of " + std::to_string(copies));
+  const AvatarPtr avatar =
+      benchSuperellipsoid(cells, std::size_t(args.number("nodes", "nodes per grain", false, 0.0)));
   // Pack with a coarse avatar (10 cells, nodes D / 10): the packing is in metres and holds for
   // any resolution of the same shape.
   const AvatarPtr coarse = benchSuperellipsoid(10, 100);
@@ -47,11 +49,15 @@ int generate(const Args& args) {
   std::filesystem::create_directories(dir + "/avatars");
   writeMorphology(dir + "/avatars/grain.txt", *avatar);
   writeGrainState(dir + "/state.txt", packing.state);
-  std::printf("PACKING grains=%zu cells=%d nodes_per_grain=%zu coordination=%.2f solid_fraction=%.3f pressure_Pa=%.0f steps=%zu\n",
-              packing.state.grains.size(), cells, avatar->nodeCount(), packing.coordination, packing.solidFraction,
-              packing.pressure_Pa, packing.steps);
-  std::printf("run: avatar step-bench --avatars %s/avatars --state %s/state.txt --voxel-size %.9g --steps 20 --threads 1\n",
-              dir.c_str(), dir.c_str(), avatar->voxelSize_m());
+  std::printf(
+      "PACKING grains=%zu cells=%d nodes_per_grain=%zu coordination=%.2f solid_fraction=%.3f "
+      "pressure_Pa=%.0f steps=%zu\n",
+      packing.state.grains.size(), cells, avatar->nodeCount(), packing.coordination,
+      packing.solidFraction, packing.pressure_Pa, packing.steps);
+  std::printf(
+      "run: avatar step-bench --avatars %s/avatars --state %s/state.txt --voxel-size %.9g --steps "
+      "20 --threads 1\n",
+      dir.c_str(), dir.c_str(), avatar->voxelSize_m());
   return 0;
 }
 
@@ -64,12 +70,15 @@ int runStepBench(int argc, char** argv) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
   const std::size_t before = residentBytes();
   AvatarOptions ao;
-  ao.material.voxelSize_m = args.number("voxel-size", "metres per voxel of the morphology files", true);
+  ao.material.voxelSize_m =
+      args.number("voxel-size", "metres per voxel of the morphology files", true);
   ao.material.density_kg_m3 = args.number("density", "kg/m3", true, 2650.0);
   std::map<std::string, AvatarPtr> avatars;
   for (const auto& entry : std::filesystem::directory_iterator(args.text("avatars")))
-    if (entry.path().extension() == ".txt") avatars[entry.path().stem().string()] = readMorphology(entry.path().string(), ao);
-  if (avatars.empty()) throw UsageError("no morphology files (*.txt) in --avatars " + args.text("avatars"));
+    if (entry.path().extension() == ".txt")
+      avatars[entry.path().stem().string()] = readMorphology(entry.path().string(), ao);
+  if (avatars.empty())
+    throw UsageError("no morphology files (*.txt) in --avatars " + args.text("avatars"));
   const GrainState state = readGrainState(args.text("state"));
   SimulationOptions so;
   so.contact = contactFromFlags(args);
@@ -85,12 +94,15 @@ int runStepBench(int argc, char** argv) {
   }
   const StepBenchResult r = timeSteps(sim, std::size_t(args.number("steps", "steps", true, 20.0)));
   const double bytesPerGrain = double(residentBytes() - before) / double(r.grains);
-  std::printf("BENCH step grains=%zu nodes_per_grain=%.0f threads=%d contacts=%zu s_per_step=%.5f ns_per_node_check=%.1f "
-              "bytes_per_grain=%.0f mode=%s coordination=%.2f avatars=%s candidate_pairs=%zu checked_pairs=%.0f\n",
-              r.grains, r.nodesPerGrain, threads, r.touchingPairs, r.secondsPerStep,
-              1e9 * r.secondsPerStep / std::max(1.0, r.nodeChecksPerStep), bytesPerGrain,
-              args.has("per-node") ? "per_node" : "per_pair", r.coordination,
-              args.has("distinct-avatars") ? "distinct" : "shared", r.candidatePairs, r.checkedPairs);
+  std::printf(
+      "BENCH step grains=%zu nodes_per_grain=%.0f threads=%d contacts=%zu s_per_step=%.5f "
+      "ns_per_node_check=%.1f "
+      "bytes_per_grain=%.0f mode=%s coordination=%.2f avatars=%s candidate_pairs=%zu "
+      "checked_pairs=%.0f\n",
+      r.grains, r.nodesPerGrain, threads, r.touchingPairs, r.secondsPerStep,
+      1e9 * r.secondsPerStep / std::max(1.0, r.nodeChecksPerStep), bytesPerGrain,
+      args.has("per-node") ? "per_node" : "per_pair", r.coordination,
+      args.has("distinct-avatars") ? "distinct" : "shared", r.candidatePairs, r.checkedPairs);
   return 0;
 }
 

@@ -4,8 +4,8 @@
 
 namespace avatar {
 
-Body makeBody(AvatarPtr avatar, const Eigen::Vector3d& position_m, const Eigen::Quaterniond& orientation,
-              double density_kg_m3) {
+Body makeBody(AvatarPtr avatar, const Eigen::Vector3d& position_m,
+              const Eigen::Quaterniond& orientation, double density_kg_m3) {
   if (!avatar) throw std::invalid_argument("makeBody: no avatar");
   Body b;
   const double rho = density_kg_m3 > 0.0 ? density_kg_m3 : avatar->material().density_kg_m3;

@@ -12,12 +12,12 @@ namespace avatar {
 /// cell velocity_m_s is the fluctuation about the cell's homogeneous flow (periodic_cell.h).
 struct Body {
   AvatarPtr avatar;
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();      ///< the avatar's centroid
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();             ///< the avatar's centroid
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< avatar frame -> world
   Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d angularVelocityBody_rad_s = Eigen::Vector3d::Zero();  ///< principal frame
   double mass_kg = 0.0;
-  Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d::Zero();    ///< principal moments
+  Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d::Zero();  ///< principal moments
   bool fixed = false;  ///< not integrated: keeps its velocities (prescribed motion)
 
   Eigen::Vector3d angularVelocity_rad_s() const { return orientation * angularVelocityBody_rad_s; }
@@ -32,6 +32,7 @@ struct Body {
 
 /// A body at rest with the avatar's mass and inertia at its own density (or `density_kg_m3` > 0).
 Body makeBody(AvatarPtr avatar, const Eigen::Vector3d& position_m,
-              const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity(), double density_kg_m3 = 0.0);
+              const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity(),
+              double density_kg_m3 = 0.0);
 
 }  // namespace avatar

@@ -17,7 +17,8 @@ bool BroadPhase::needsRebuild(const std::vector<Body>& bodies, const PeriodicCel
   return std::sqrt(largest2) + cellMove > 0.5 * skin_m_;
 }
 
-std::vector<CandidatePair> BroadPhase::build(const std::vector<Body>& bodies, const PeriodicCell& cell) {
+std::vector<CandidatePair> BroadPhase::build(const std::vector<Body>& bodies,
+                                             const PeriodicCell& cell) {
   ++builds_;
   reference_.resize(bodies.size());
   for (std::size_t i = 0; i < bodies.size(); ++i) reference_[i] = bodies[i].position_m;
@@ -38,9 +39,10 @@ std::vector<CandidatePair> BroadPhase::build(const std::vector<Body>& bodies, co
   for (int a = 0; a < 3; ++a) {
     if (cell.enabled) {
       if (cell.size_m[a] < 2.0 * reachMax)
-        throw std::invalid_argument("periodic cell: side " + std::to_string(a) + " = " + std::to_string(cell.size_m[a]) +
-                                    " m is shorter than twice the largest grain reach (" + std::to_string(2 * reachMax) +
-                                    " m); use a larger cell");
+        throw std::invalid_argument("periodic cell: side " + std::to_string(a) + " = " +
+                                    std::to_string(cell.size_m[a]) +
+                                    " m is shorter than twice the largest grain reach (" +
+                                    std::to_string(2 * reachMax) + " m); use a larger cell");
       origin[a] = 0.0;
       dims[a] = std::max(1, int(std::floor(cell.size_m[a] / reachMax)));
       cellSize[a] = cell.size_m[a] / dims[a];
@@ -51,7 +53,8 @@ std::vector<CandidatePair> BroadPhase::build(const std::vector<Body>& bodies, co
   }
   auto cellOf = [&](const Eigen::Vector3d& p) {
     Eigen::Vector3i c;
-    for (int a = 0; a < 3; ++a) c[a] = std::clamp(int(std::floor((p[a] - origin[a]) / cellSize[a])), 0, dims[a] - 1);
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(int(std::floor((p[a] - origin[a]) / cellSize[a])), 0, dims[a] - 1);
     return c;
   };
   const std::size_t cellCount = std::size_t(dims.x()) * dims.y() * dims.z();
@@ -77,8 +80,10 @@ std::vector<CandidatePair> BroadPhase::build(const std::vector<Body>& bodies, co
           Eigen::Vector3i n(c.x() + dx, c.y() + dy, c.z() + dz);
           bool outside = false;
           for (int a = 0; a < 3; ++a) {
-            if (cell.enabled) n[a] = (n[a] % dims[a] + dims[a]) % dims[a];
-            else if (n[a] < 0 || n[a] >= dims[a]) outside = true;
+            if (cell.enabled)
+              n[a] = (n[a] % dims[a] + dims[a]) % dims[a];
+            else if (n[a] < 0 || n[a] >= dims[a])
+              outside = true;
           }
           if (outside) continue;
           const std::size_t ci = (std::size_t(n.z()) * dims.y() + n.y()) * dims.x() + n.x();
@@ -103,7 +108,9 @@ std::vector<CandidatePair> BroadPhase::build(const std::vector<Body>& bodies, co
   std::sort(pairs.begin(), pairs.end());
   // Small periodic grids (fewer than 3 cells on an axis) visit a neighbour cell twice.
   pairs.erase(std::unique(pairs.begin(), pairs.end(),
-                          [](const CandidatePair& x, const CandidatePair& y) { return x.a == y.a && x.b == y.b; }),
+                          [](const CandidatePair& x, const CandidatePair& y) {
+                            return x.a == y.a && x.b == y.b;
+                          }),
               pairs.end());
   return pairs;
 }

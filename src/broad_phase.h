@@ -13,7 +13,7 @@
 namespace avatar {
 
 struct CandidatePair {
-  uint32_t a = 0, b = 0;                   ///< a < b
+  uint32_t a = 0, b = 0;                    ///< a < b
   std::array<int8_t, 3> image = {0, 0, 0};  ///< B is taken at position_b + image * cell size
   bool operator<(const CandidatePair& o) const { return a != o.a ? a < o.a : b < o.b; }
 };
@@ -34,7 +34,8 @@ class BroadPhase {
   /// For checkpoints: the positions and cell size of the last build.
   const std::vector<Eigen::Vector3d>& referencePositions() const { return reference_; }
   const Eigen::Vector3d& referenceCellSize() const { return referenceCell_; }
-  void restore(std::vector<Eigen::Vector3d> positions, const Eigen::Vector3d& cellSize, std::size_t builds) {
+  void restore(std::vector<Eigen::Vector3d> positions, const Eigen::Vector3d& cellSize,
+               std::size_t builds) {
     reference_ = std::move(positions);
     referenceCell_ = cellSize;
     builds_ = builds;

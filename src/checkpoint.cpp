@@ -51,7 +51,8 @@ class Reader {
   }
   uint64_t count(const char* field, uint64_t limit) {
     const uint64_t n = get<uint64_t>(field);
-    if (n > limit) throwFileError(path_, std::string("implausible ") + field + " count " + std::to_string(n));
+    if (n > limit)
+      throwFileError(path_, std::string("implausible ") + field + " count " + std::to_string(n));
     return n;
   }
   [[noreturn]] void fail(const std::string& what) { throwFileError(path_, what); }
@@ -157,7 +158,8 @@ void Simulation::loadCheckpoint(const std::string& path) {
   Reader r(in, path);
   char magic[sizeof(kMagic)];
   in.read(magic, sizeof(kMagic));
-  if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) r.fail("not an avatar DEM checkpoint (bad magic)");
+  if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
+    r.fail("not an avatar DEM checkpoint (bad magic)");
   if (r.get<uint32_t>("version") != kVersion) r.fail("unsupported checkpoint version");
   // Read everything into a copy first: a bad file leaves this simulation untouched.
   std::vector<Body> bodies = bodies_;
@@ -206,7 +208,8 @@ void Simulation::loadCheckpoint(const std::string& path) {
     p.key.a = r.get<uint32_t>("pair body a");
     p.key.b = r.get<uint32_t>("pair body b");
     for (int8_t& s : p.key.image) s = r.get<int8_t>("pair image");
-    if (p.key.a >= bodies.size() || p.key.b >= bodies.size()) r.fail("pair refers to a body that does not exist");
+    if (p.key.a >= bodies.size() || p.key.b >= bodies.size())
+      r.fail("pair refers to a body that does not exist");
     p.clearance_m = r.get<double>("pair clearance");
     p.records = readRecords(r);
   }

@@ -11,15 +11,22 @@ using TangentialFactory = std::function<std::unique_ptr<TangentialLaw>(const Con
 
 const std::map<std::string, NormalFactory>& normalLaws() {
   static const std::map<std::string, NormalFactory> laws = {
-      {"linear", [](const ContactParameters& p) { return std::make_unique<LinearNormalLaw>(p.normalStiffness_N_m); }},
-      {"hertz", [](const ContactParameters& p) { return std::make_unique<HertzNormalLaw>(p.youngModulus_Pa, p.poissonRatio); }},
+      {"linear",
+       [](const ContactParameters& p) {
+         return std::make_unique<LinearNormalLaw>(p.normalStiffness_N_m);
+       }},
+      {"hertz",
+       [](const ContactParameters& p) {
+         return std::make_unique<HertzNormalLaw>(p.youngModulus_Pa, p.poissonRatio);
+       }},
   };
   return laws;
 }
 
 const std::map<std::string, TangentialFactory>& tangentialLaws() {
   static const std::map<std::string, TangentialFactory> laws = {
-      {"coulomb", [](const ContactParameters& p) {
+      {"coulomb",
+       [](const ContactParameters& p) {
          return std::make_unique<CoulombTangentialLaw>(p.shearStiffness_N_m, p.friction);
        }},
       {"none", [](const ContactParameters&) { return std::make_unique<NoTangentialLaw>(); }},
@@ -38,12 +45,14 @@ template <class Map>
 [[noreturn]] void unknown(const char* kind, const std::string& name, const Map& m) {
   std::string known;
   for (const auto& n : names(m)) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument(std::string("unknown ") + kind + " law '" + name + "' (known: " + known + ")");
+  throw std::invalid_argument(std::string("unknown ") + kind + " law '" + name +
+                              "' (known: " + known + ")");
 }
 
 void check(const char* field, double value, bool positive) {
   if (!std::isfinite(value) || value < 0.0 || (positive && value == 0.0))
-    throw std::invalid_argument(std::string("contact parameter ") + field + " = " + std::to_string(value) +
+    throw std::invalid_argument(std::string("contact parameter ") + field + " = " +
+                                std::to_string(value) +
                                 (positive ? " must be positive" : " must be >= 0"));
 }
 

@@ -46,10 +46,13 @@ double dampingRatioForRestitution(double e) {
 }
 
 ContactModel::ContactModel(const ContactParameters& p)
-    : parameters_(p), normal_(makeNormalLaw(p)), tangential_(makeTangentialLaw(p)),
+    : parameters_(p),
+      normal_(makeNormalLaw(p)),
+      tangential_(makeTangentialLaw(p)),
       dampingRatio_(dampingRatioForRestitution(p.restitution)) {}
 
-ContactForce ContactModel::evaluate(const ContactGeometry& g, double dt_s, ContactHistory& history) const {
+ContactForce ContactModel::evaluate(const ContactGeometry& g, double dt_s,
+                                    ContactHistory& history) const {
   ContactForce out;
   double fn = 0.0, kn = 0.0;
   normal_->force(g, fn, kn);
@@ -67,7 +70,8 @@ ContactForce ContactModel::evaluate(const ContactGeometry& g, double dt_s, Conta
     const Eigen::Vector3d& w = g.relativeAngularVelocity_rad_s;
     const double size = w.norm();
     const double r = effectiveRadius_m(g.radiusA_m, g.radiusB_m);
-    if (size > 0.0 && std::isfinite(r)) out.momentA_Nm = -parameters_.rollingFriction * r * fn * w / size;
+    if (size > 0.0 && std::isfinite(r))
+      out.momentA_Nm = -parameters_.rollingFriction * r * fn * w / size;
   }
   return out;
 }

@@ -35,7 +35,8 @@ class HertzNormalLaw : public NormalLaw {
 /// displacement of the step, and capped at mu F_n.
 class CoulombTangentialLaw : public TangentialLaw {
  public:
-  CoulombTangentialLaw(double shearStiffness_N_m, double friction) : ks_(shearStiffness_N_m), mu_(friction) {}
+  CoulombTangentialLaw(double shearStiffness_N_m, double friction)
+      : ks_(shearStiffness_N_m), mu_(friction) {}
   Eigen::Vector3d force(const ContactGeometry& g, double normalForce_N, double dt_s,
                         ContactHistory& history) const override;
 

@@ -45,15 +45,15 @@ struct ContactForce {
 
 /// Every parameter any registered law reads. Which ones matter depends on the laws chosen.
 struct ContactParameters {
-  std::string normalLaw = "linear";         ///< "linear" | "hertz"
-  std::string tangentialLaw = "coulomb";    ///< "coulomb" | "none"
-  double normalStiffness_N_m = 1e5;         ///< linear: F = k_n overlap
-  double youngModulus_Pa = 7e10;            ///< hertz: E of both sides
-  double poissonRatio = 0.25;               ///< hertz
-  double shearStiffness_N_m = 7e4;          ///< coulomb: shear spring per contact
-  double friction = 0.3;                    ///< coulomb: mu
-  double restitution = 1.0;                 ///< < 1 adds a normal dashpot giving this restitution
-  double rollingFriction = 0.0;             ///< > 0: rolling resistance moment mu_r R* F_n
+  std::string normalLaw = "linear";       ///< "linear" | "hertz"
+  std::string tangentialLaw = "coulomb";  ///< "coulomb" | "none"
+  double normalStiffness_N_m = 1e5;       ///< linear: F = k_n overlap
+  double youngModulus_Pa = 7e10;          ///< hertz: E of both sides
+  double poissonRatio = 0.25;             ///< hertz
+  double shearStiffness_N_m = 7e4;        ///< coulomb: shear spring per contact
+  double friction = 0.3;                  ///< coulomb: mu
+  double restitution = 1.0;               ///< < 1 adds a normal dashpot giving this restitution
+  double rollingFriction = 0.0;           ///< > 0: rolling resistance moment mu_r R* F_n
 };
 
 class NormalLaw {
@@ -78,7 +78,9 @@ class ContactModel {
  public:
   explicit ContactModel(const ContactParameters& parameters);
   const ContactParameters& parameters() const { return parameters_; }
-  bool needsCurvature() const { return normal_->needsCurvature() || parameters_.rollingFriction > 0.0; }
+  bool needsCurvature() const {
+    return normal_->needsCurvature() || parameters_.rollingFriction > 0.0;
+  }
   /// Force on A for one contact over one step; updates the history.
   ContactForce evaluate(const ContactGeometry& g, double dt_s, ContactHistory& history) const;
   /// Normal stiffness (N/m) at an overlap of `overlap_m` between surfaces of radius `radius_m`:

@@ -5,7 +5,8 @@
 
 namespace avatar {
 
-ContactSide grainSide(const Body& body, const Eigen::Vector3d& shift_m, const Eigen::Vector3d& imageVelocity_m_s) {
+ContactSide grainSide(const Body& body, const Eigen::Vector3d& shift_m,
+                      const Eigen::Vector3d& imageVelocity_m_s) {
   ContactSide s;
   s.avatar = body.avatar.get();
   s.rotation = body.orientation.toRotationMatrix();
@@ -33,8 +34,9 @@ SideSample sampleSide(const ContactSide& side, SparseSdf::Accessor* acc, const E
     return out;
   }
   const double voxel = side.avatar->voxelSize_m();
-  const Eigen::Vector3f local = (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
-                                side.avatar->originIndex();
+  const Eigen::Vector3f local =
+      (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
+      side.avatar->originIndex();
   const PhiGrad s = acc->sample(local.x(), local.y(), local.z());
   out.phi_m = double(s.phi) * voxel;
   const Eigen::Vector3d g(s.grad[0], s.grad[1], s.grad[2]);
@@ -44,14 +46,16 @@ SideSample sampleSide(const ContactSide& side, SparseSdf::Accessor* acc, const E
   return out;
 }
 
-double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc, const Eigen::Vector3d& p) {
+double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc,
+                         const Eigen::Vector3d& p) {
   if (side.wall) {
     if (side.wall->shape == Wall::Shape::Plane) return std::numeric_limits<double>::infinity();
     return side.wall->grainsInside ? std::numeric_limits<double>::infinity() : side.wall->radius_m;
   }
   const double voxel = side.avatar->voxelSize_m();
-  const Eigen::Vector3f c = (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
-                            side.avatar->originIndex();
+  const Eigen::Vector3f c =
+      (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
+      side.avatar->originIndex();
   double divergence = 0.0;  // 1/voxel
   for (int a = 0; a < 3; ++a) {
     Eigen::Vector3f plus = c, minus = c;

@@ -26,7 +26,8 @@ struct ContactSide {
 };
 
 /// A grain side from a body; `imageShift_m` moves it to a periodic image.
-ContactSide grainSide(const Body& body, const Eigen::Vector3d& imageShift_m = Eigen::Vector3d::Zero(),
+ContactSide grainSide(const Body& body,
+                      const Eigen::Vector3d& imageShift_m = Eigen::Vector3d::Zero(),
                       const Eigen::Vector3d& imageVelocity_m_s = Eigen::Vector3d::Zero());
 ContactSide wallSide(const Wall& wall);
 
@@ -37,11 +38,13 @@ struct SideSample {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   bool outsideBand = false;
 };
-SideSample sampleSide(const ContactSide& side, SparseSdf::Accessor* accessor, const Eigen::Vector3d& p_m);
+SideSample sampleSide(const ContactSide& side, SparseSdf::Accessor* accessor,
+                      const Eigen::Vector3d& p_m);
 
 /// Local radius of curvature (m) of a grain's level set at a world point, 2 / (div grad phi) by
 /// central differences of the gradient one voxel apart; infinity where flat or concave.
-double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& accessor, const Eigen::Vector3d& p_m);
+double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& accessor,
+                         const Eigen::Vector3d& p_m);
 
 /// Effective mass of the two sides (infinite masses drop out).
 double effectiveMass_kg(const ContactSide& a, const ContactSide& b);

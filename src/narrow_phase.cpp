@@ -35,7 +35,8 @@ void keepNearest(NodeHit* nearest, const NodeHit& h) {
 /// `clearance_m` receives a lower bound of phi over all of master's nodes (capped by the margins
 /// of the culling sphere).
 void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_t sideBit,
-                  std::vector<NodeHit>& hits, PairResult& result, NodeHit* nearest, double& clearance_m) {
+                  std::vector<NodeHit>& hits, PairResult& result, NodeHit* nearest,
+                  double& clearance_m) {
   const Avatar& m = *master.avatar;
   const double voxM = m.voxelSize_m();
   const std::size_t count = m.nodeCount();
@@ -48,7 +49,8 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
       return;
     }
     for (std::size_t n = 0; n < count; ++n) {
-      const Eigen::Vector3d p = master.position_m + master.rotation * (m.node(n).cast<double>() * voxM);
+      const Eigen::Vector3d p =
+          master.position_m + master.rotation * (m.node(n).cast<double>() * voxM);
       ++result.nodeChecks;
       const double phi = surface.wall->phi_m(p, g);
       clearance_m = std::min(clearance_m, phi);
@@ -63,7 +65,8 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
   // Master frame (voxels of M) -> surface index coordinates (voxels of S), in float: the node
   // loop is the hot path of the whole simulation.
   const Eigen::Matrix3d rot = surface.rotation.transpose() * master.rotation * (voxM / voxS);
-  const Eigen::Vector3d shift = surface.rotation.transpose() * (master.position_m - surface.position_m) / voxS;
+  const Eigen::Vector3d shift =
+      surface.rotation.transpose() * (master.position_m - surface.position_m) / voxS;
   const Eigen::Matrix3f r = rot.cast<float>();
   const Eigen::Vector3f t = shift.cast<float>();
   const Eigen::Vector3f origin = s.originIndex();
@@ -86,39 +89,40 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
   const std::vector<Eigen::Vector4f>& clusters = m.nodeClusters();
   const float scale = float(voxM / voxS);
   for (std::size_t c = 0; c < clusters.size(); ++c) {
-   // A whole run of nodes outside the culling sphere is skipped on its bounding sphere.
-   const Eigen::Vector3f yc = r * clusters[c].head<3>() + t;
-   const float far = yc.norm() - scale * clusters[c].w() - reach;
-   if (far > 0.f) {
-     lowest = std::min(lowest, far + reach - s.nodeExtent_vox() - 0.25f);
-     continue;
-   }
-   const std::size_t end = std::min(count, (c + 1) * Avatar::kClusterSize);
-   for (std::size_t n = c * Avatar::kClusterSize; n < end; ++n) {
-    const Eigen::Vector3f y = r * m.node(n) + t;
-    if (y.squaredNorm() > reach2) continue;
-    const float px = y.x() + origin.x(), py = y.y() + origin.y(), pz = y.z() + origin.z();
-    const float near = acc.nearestValue(px, py, pz);
-    if (near > screen) {
-      lowest = std::min(lowest, near - kHalfDiagonal_vox);
+    // A whole run of nodes outside the culling sphere is skipped on its bounding sphere.
+    const Eigen::Vector3f yc = r * clusters[c].head<3>() + t;
+    const float far = yc.norm() - scale * clusters[c].w() - reach;
+    if (far > 0.f) {
+      lowest = std::min(lowest, far + reach - s.nodeExtent_vox() - 0.25f);
       continue;
     }
-    ++result.nodeChecks;
-    const PhiGrad sample = acc.sample(px, py, pz);
-    lowest = std::min(lowest, sample.outsideBand ? std::min(sample.phi, near - kHalfDiagonal_vox) : sample.phi);
-    const bool inside = sample.phi < 0.f;
-    if (!inside && (!nearest || sample.outsideBand || sample.phi > gap ||
-                    -double(sample.phi) * voxS <= nearest->overlap_m))
-      continue;
-    Eigen::Vector3d g(sample.grad[0], sample.grad[1], sample.grad[2]);
-    const double gn = g.norm();
-    g = gn > 0.0 ? Eigen::Vector3d(g / gn) : Eigen::Vector3d(y.cast<double>().normalized());
-    const NodeHit h{uint32_t(n) | sideBit, -double(sample.phi) * voxS,
-                    surface.position_m + surface.rotation * (y.cast<double>() * voxS), surface.rotation * g,
-                    sample.outsideBand};
-    if (inside) hits.push_back(h);
-    keepNearest(nearest, h);
-   }
+    const std::size_t end = std::min(count, (c + 1) * Avatar::kClusterSize);
+    for (std::size_t n = c * Avatar::kClusterSize; n < end; ++n) {
+      const Eigen::Vector3f y = r * m.node(n) + t;
+      if (y.squaredNorm() > reach2) continue;
+      const float px = y.x() + origin.x(), py = y.y() + origin.y(), pz = y.z() + origin.z();
+      const float near = acc.nearestValue(px, py, pz);
+      if (near > screen) {
+        lowest = std::min(lowest, near - kHalfDiagonal_vox);
+        continue;
+      }
+      ++result.nodeChecks;
+      const PhiGrad sample = acc.sample(px, py, pz);
+      lowest = std::min(
+          lowest, sample.outsideBand ? std::min(sample.phi, near - kHalfDiagonal_vox) : sample.phi);
+      const bool inside = sample.phi < 0.f;
+      if (!inside && (!nearest || sample.outsideBand || sample.phi > gap ||
+                      -double(sample.phi) * voxS <= nearest->overlap_m))
+        continue;
+      Eigen::Vector3d g(sample.grad[0], sample.grad[1], sample.grad[2]);
+      const double gn = g.norm();
+      g = gn > 0.0 ? Eigen::Vector3d(g / gn) : Eigen::Vector3d(y.cast<double>().normalized());
+      const NodeHit h{uint32_t(n) | sideBit, -double(sample.phi) * voxS,
+                      surface.position_m + surface.rotation * (y.cast<double>() * voxS),
+                      surface.rotation * g, sample.outsideBand};
+      if (inside) hits.push_back(h);
+      keepNearest(nearest, h);
+    }
   }
   clearance_m = std::min(clearance_m, double(lowest) * voxS);
 }
@@ -127,8 +131,8 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
 /// near master's surface) by projected gradient steps along master's surface (backtracking), each
 /// re-projected onto phi_master = 0. Why: between nodes the true deepest point can be deeper by
 /// O(spacing^2 / R); the pair laws need the true overlap. `step_m`: the first step.
-NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface, const Eigen::Vector3d& start,
-                      double step_m) {
+NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
+                      const Eigen::Vector3d& start, double step_m) {
   SparseSdf::Accessor accM(master.avatar->field());
   std::unique_ptr<SparseSdf::Accessor> accS;
   if (surface.avatar) accS = std::make_unique<SparseSdf::Accessor>(surface.avatar->field());
@@ -171,14 +175,16 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface, con
 
 }  // namespace
 
-void collide(const ContactSide& a, const ContactSide& b, const ContactModel& model, const NarrowPhaseOptions& options,
-             double dt_s, std::vector<ContactRecord>& records, PairResult& result) {
+void collide(const ContactSide& a, const ContactSide& b, const ContactModel& model,
+             const NarrowPhaseOptions& options, double dt_s, std::vector<ContactRecord>& records,
+             PairResult& result) {
   thread_local std::vector<NodeHit> hits;
   thread_local std::vector<ContactRecord> next;
   hits.clear();
   const bool perPair = options.mode == ContactMode::PerPair;
   // Per pair: the nearest node on each side, touching or within a voxel of touching.
-  NodeHit nearA{0, -std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), false};
+  NodeHit nearA{0, -std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(),
+                Eigen::Vector3d::UnitZ(), false};
   NodeHit nearB = nearA;
   // Per pair, a contact that existed last step is tracked from its point (the search follows it
   // as the grains move) instead of re-checking every node: contact tracking. The nodes are
@@ -190,7 +196,9 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   if (!tracked) {
     findNodeHits(a, b, 0u, hits, result, perPair ? &nearA : nullptr, clearance);
     fromA = hits.size();
-    if (!b.wall) findNodeHits(b, a, ContactRecord::kSideBit, hits, result, perPair ? &nearB : nullptr, clearance);
+    if (!b.wall)
+      findNodeHits(b, a, ContactRecord::kSideBit, hits, result, perPair ? &nearB : nullptr,
+                   clearance);
   }
   // Per pair the surfaces may be closer between nodes than at any node by the node gap.
   if (perPair)
@@ -212,7 +220,8 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
     }
     if (std::isfinite(overlap) || tracked) {
       NodeHit best = node;
-      if (options.refineDeepestPoint) best = onA ? refineDeepest(a, b, start, step) : refineDeepest(b, a, start, step);
+      if (options.refineDeepestPoint)
+        best = onA ? refineDeepest(a, b, start, step) : refineDeepest(b, a, start, step);
       if (best.overlap_m > 0.0) {
         best.key = onA ? 0u : ContactRecord::kSideBit;  // which side's surface holds the point
         best.normal = onA ? best.normal : Eigen::Vector3d(-best.normal);  // push A away from B
@@ -252,7 +261,8 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
     g.effectiveMass_kg = mEff;
     if (accA) {
       g.radiusA_m = curvatureRadius_m(a, *accA, h.point_m);
-      g.radiusB_m = b.avatar ? curvatureRadius_m(b, *accB, h.point_m) : curvatureRadius_m(b, *accA, h.point_m);
+      g.radiusB_m = b.avatar ? curvatureRadius_m(b, *accB, h.point_m)
+                             : curvatureRadius_m(b, *accA, h.point_m);
     }
     const ContactForce f = model.evaluate(g, dt_s, rec.history);
     rec.point_m = h.point_m;
@@ -268,7 +278,8 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   }
   // Node keys are already ascending (A's nodes, then B's with the side bit).
   records.swap(next);
-  result.clearance_m = records.empty() && !tracked && std::isfinite(clearance) ? std::max(0.0, clearance) : 0.0;
+  result.clearance_m =
+      records.empty() && !tracked && std::isfinite(clearance) ? std::max(0.0, clearance) : 0.0;
 }
 
 }  // namespace avatar

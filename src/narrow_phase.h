@@ -37,12 +37,12 @@ struct ContactRecord {
 
 /// What one pair (or grain-wall pair) contributes this step.
 struct PairResult {
-  Eigen::Vector3d forceA_N = Eigen::Vector3d::Zero();  ///< B receives the opposite
+  Eigen::Vector3d forceA_N = Eigen::Vector3d::Zero();    ///< B receives the opposite
   Eigen::Vector3d torqueA_Nm = Eigen::Vector3d::Zero();  ///< about A's centroid
   Eigen::Vector3d torqueB_Nm = Eigen::Vector3d::Zero();  ///< about B's centroid
-  double stiffness_N_m = 0.0;   ///< sum of the normal stiffnesses engaged (time-step check)
-  uint32_t nodeChecks = 0;      ///< nodes that passed the bounding test and were sampled
-  uint32_t deepNodes = 0;       ///< penetrating nodes deeper than the stored band
+  double stiffness_N_m = 0.0;  ///< sum of the normal stiffnesses engaged (time-step check)
+  uint32_t nodeChecks = 0;     ///< nodes that passed the bounding test and were sampled
+  uint32_t deepNodes = 0;      ///< penetrating nodes deeper than the stored band
   /// When not touching: a lower bound of the distance the two must move relative to each other
   /// before they can touch (m); 0 when touching or unknown. Lets the caller skip the pair.
   double clearance_m = 0.0;

@@ -18,7 +18,8 @@ Eigen::Quaterniond randomOrientation(std::mt19937& rng) {
 
 }  // namespace
 
-PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& id, const PeriodicPackingOptions& o) {
+PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& id,
+                             const PeriodicPackingOptions& o) {
   if (o.grains < 2) throw std::invalid_argument("a periodic packing needs at least 2 grains");
   const int perAxis = std::max(3, int(std::ceil(std::cbrt(double(o.grains)))));
   const double spacing = 2.05 * avatar->boundingRadius_m();
@@ -27,7 +28,8 @@ PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& id, con
   for (int k = 0; k < perAxis && bodies.size() < o.grains; ++k)
     for (int j = 0; j < perAxis && bodies.size() < o.grains; ++j)
       for (int i = 0; i < perAxis && bodies.size() < o.grains; ++i)
-        bodies.push_back(makeBody(avatar, spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), randomOrientation(rng)));
+        bodies.push_back(makeBody(avatar, spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5),
+                                  randomOrientation(rng)));
 
   SimulationOptions so;
   so.timeStep_s = o.timeStep_s;
@@ -67,7 +69,8 @@ PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& id, con
       ++out.steps;
       calm = atRest() ? calm + 1 : 0;
       if (o.progress && out.steps % 500 == 0)
-        *o.progress << "packing: step " << out.steps << "  p = " << meanStress() << " Pa  coordination "
+        *o.progress << "packing: step " << out.steps << "  p = " << meanStress()
+                    << " Pa  coordination "
                     << 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) << "\n"
                     << std::flush;
       if (calm >= 200) break;
@@ -104,7 +107,8 @@ std::array<int, 3> tileCounts(int copies) {
       if (copies % (a * b) == 0) {
         const int c = copies / (a * b);
         const int spread = std::max({a, b, c}) - std::min({a, b, c});
-        if (spread < std::max({best[0], best[1], best[2]}) - std::min({best[0], best[1], best[2]})) best = {a, b, c};
+        if (spread < std::max({best[0], best[1], best[2]}) - std::min({best[0], best[1], best[2]}))
+          best = {a, b, c};
       }
   return best;
 }

@@ -15,8 +15,8 @@ namespace avatar {
 
 struct PeriodicPackingOptions {
   std::size_t grains = 2000;
-  double pressure_Pa = 1e4;          ///< isotropic target stress (compression > 0)
-  ContactParameters contact;         ///< friction used after the frictionless compression
+  double pressure_Pa = 1e4;   ///< isotropic target stress (compression > 0)
+  ContactParameters contact;  ///< friction used after the frictionless compression
   double timeStep_s = 4.14e-5;
   double maxStrainRate_1_s = 2.0;
   std::size_t maxSteps = 20000;
@@ -25,15 +25,16 @@ struct PeriodicPackingOptions {
 };
 
 struct PeriodicPacking {
-  GrainState state;                  ///< cell and grains (avatar id "grain")
-  double coordination = 0.0;         ///< 2 x touching pairs / grains
+  GrainState state;           ///< cell and grains (avatar id "grain")
+  double coordination = 0.0;  ///< 2 x touching pairs / grains
   double solidFraction = 0.0;
-  double pressure_Pa = 0.0;          ///< mean contact stress reached
+  double pressure_Pa = 0.0;  ///< mean contact stress reached
   std::size_t steps = 0;
 };
 
 /// Packs `options.grains` copies of one avatar (id `avatarId`) in a cubic periodic cell.
-PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& avatarId, const PeriodicPackingOptions& options);
+PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& avatarId,
+                             const PeriodicPackingOptions& options);
 
 /// Repeats a periodic state tiles[0] x tiles[1] x tiles[2] times (still periodic).
 GrainState tilePeriodic(const GrainState& state, const std::array<int, 3>& tiles);

@@ -2,9 +2,9 @@
 // memory per grain or per avatar.
 #pragma once
 
+#include <unistd.h>
 #include <cstddef>
 #include <fstream>
-#include <unistd.h>
 
 namespace avatar {
 
@@ -15,4 +15,4 @@ inline std::size_t residentBytes() {
   return resident * std::size_t(::sysconf(_SC_PAGESIZE));
 }
 
-}  // namespace avatar::bench
+}  // namespace avatar

@@ -26,7 +26,8 @@ void integrateBody(Body& b, const Eigen::Vector3d& force, const Eigen::Vector3d&
                    const Eigen::Vector3d& flow, const Damping& damping, double dt) {
   if (b.fixed) {
     b.position_m += (b.velocity_m_s + flow) * dt;
-    b.orientation = (b.orientation * rotationIncrement(b.angularVelocityBody_rad_s, dt)).normalized();
+    b.orientation =
+        (b.orientation * rotationIncrement(b.angularVelocityBody_rad_s, dt)).normalized();
     return;
   }
   const Eigen::Vector3d& I = b.inertia_kgm2;

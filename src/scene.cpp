@@ -34,7 +34,8 @@ openvdb::FloatGrid::Ptr sceneToGrid(const std::vector<PlacedGrain>& grains, doub
     for (int k = int(std::floor(c.z() - r)); k <= int(std::ceil(c.z() + r)); ++k)
       for (int j = int(std::floor(c.y() - r)); j <= int(std::ceil(c.y() + r)); ++j)
         for (int i = int(std::floor(c.x() - r)); i <= int(std::ceil(c.x() + r)); ++i) {
-          const float phi = float(phiWorld_m(g, Eigen::Vector3d(i, j, k) * sceneVoxel_m) / sceneVoxel_m);
+          const float phi =
+              float(phiWorld_m(g, Eigen::Vector3d(i, j, k) * sceneVoxel_m) / sceneVoxel_m);
           if (std::abs(phi) >= background) continue;
           const openvdb::Coord ijk(i, j, k);
           if (!acc.isValueOn(ijk) || phi < acc.getValue(ijk)) acc.setValueOn(ijk, phi);
@@ -44,7 +45,8 @@ openvdb::FloatGrid::Ptr sceneToGrid(const std::vector<PlacedGrain>& grains, doub
   return grid;
 }
 
-void writeSceneVdb(const std::string& path, const std::vector<PlacedGrain>& grains, double sceneVoxel_m) {
+void writeSceneVdb(const std::string& path, const std::vector<PlacedGrain>& grains,
+                   double sceneVoxel_m) {
   writeVdbFile(path, openvdb::GridPtrVec{sceneToGrid(grains, sceneVoxel_m)});
 }
 

@@ -29,6 +29,7 @@ double phiWorld_m(const PlacedGrain& grain, const Eigen::Vector3d& world_m);
 openvdb::FloatGrid::Ptr sceneToGrid(const std::vector<PlacedGrain>& grains, double sceneVoxel_m);
 
 /// Writes the scene grid (atomically).
-void writeSceneVdb(const std::string& path, const std::vector<PlacedGrain>& grains, double sceneVoxel_m);
+void writeSceneVdb(const std::string& path, const std::vector<PlacedGrain>& grains,
+                   double sceneVoxel_m);
 
 }  // namespace avatar

@@ -29,11 +29,13 @@ Simulation::Simulation(std::vector<Body> bodies, const SimulationOptions& option
     const Body& b = bodies_[i];
     if (!b.avatar) throw std::invalid_argument("body " + std::to_string(i) + " has no avatar");
     if (!(b.mass_kg > 0.0) || !(b.inertia_kgm2.minCoeff() > 0.0))
-      throw std::invalid_argument("body " + std::to_string(i) + " needs a positive mass and inertia (use makeBody)");
+      throw std::invalid_argument("body " + std::to_string(i) +
+                                  " needs a positive mass and inertia (use makeBody)");
     rMax = std::max(rMax, b.avatar->boundingRadius_m());
   }
   if (!(options_.timeStep_s > 0.0) || !std::isfinite(options_.timeStep_s))
-    throw std::invalid_argument("time step must be positive (s), got " + format(options_.timeStep_s));
+    throw std::invalid_argument("time step must be positive (s), got " +
+                                format(options_.timeStep_s));
   broadPhase_.setSkin(options_.skin_m > 0.0 ? options_.skin_m : 0.2 * rMax);
   force_.assign(bodies_.size(), Eigen::Vector3d::Zero());
   torque_.assign(bodies_.size(), Eigen::Vector3d::Zero());
@@ -64,7 +66,8 @@ double Simulation::criticalTimeStep_s() const {
     const double d = b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
     // Grain-grain springs only where there is another grain; wall springs always.
     double k = bodies_.size() > 1 ? model_.nominalStiffness_N_m(0.01 * d, 0.5 * d) : 0.0;
-    for (const ContactModel& w : wallModels_) k = std::max(k, w.nominalStiffness_N_m(0.01 * d, 0.5 * d));
+    for (const ContactModel& w : wallModels_)
+      k = std::max(k, w.nominalStiffness_N_m(0.01 * d, 0.5 * d));
     if (!(k > 0.0)) continue;
     const double K = springs * k;
     const double r = b.avatar->boundingRadius_m();
@@ -77,12 +80,14 @@ double Simulation::criticalTimeStep_s() const {
 void Simulation::checkTimeStep() const {
   const double limit = criticalTimeStep_s();
   if (options_.timeStep_s > limit && !options_.allowUnstableTimeStep)
-    throw std::runtime_error("time step " + format(options_.timeStep_s) + " s exceeds the critical estimate " +
-                             format(limit) + " s (2 sqrt(m/K) over the bodies); use a step <= " + format(limit) +
+    throw std::runtime_error("time step " + format(options_.timeStep_s) +
+                             " s exceeds the critical estimate " + format(limit) +
+                             " s (2 sqrt(m/K) over the bodies); use a step <= " + format(limit) +
                              " s, or force it (allowUnstableTimeStep / --force-time-step)");
 }
 
-double Simulation::relativeMotion_m(const Body& a, const Body& b, const Eigen::Vector3d& shift) const {
+double Simulation::relativeMotion_m(const Body& a, const Body& b,
+                                    const Eigen::Vector3d& shift) const {
   Eigen::Vector3d v = a.velocity_m_s - b.velocity_m_s;
   if (cell_.enabled) v += cell_.flowVelocity_m_s(a.position_m - b.position_m - shift);
   return (v.norm() + a.angularVelocity_rad_s().norm() * a.avatar->boundingRadius_m() +
@@ -119,7 +124,8 @@ void Simulation::updateWallCandidates() {
     auto old = wallContacts_[w].begin();
     for (uint32_t i = 0; i < bodies_.size(); ++i) {
       Eigen::Vector3d g;
-      if (walls_[w].phi_m(bodies_[i].position_m, g) > bodies_[i].avatar->boundingRadius_m()) continue;
+      if (walls_[w].phi_m(bodies_[i].position_m, g) > bodies_[i].avatar->boundingRadius_m())
+        continue;
       WallContact c;
       c.body = i;
       while (old != wallContacts_[w].end() && old->body < i) ++old;
@@ -143,47 +149,59 @@ void Simulation::step() {
   updateWallCandidates();
 
   // Contacts: every pair independent, each writing only its own state.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs_.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t n = r.begin(); n < r.end(); ++n) {
-      PairState& p = pairs_[n];
-      p.result = PairResult();
-      const Body& a = bodies_[p.key.a];
-      const Body& b = bodies_[p.key.b];
-      const Eigen::Vector3d shift = imageShift_m(p.key);
-      const double reach = a.avatar->boundingRadius_m() + b.avatar->boundingRadius_m();
-      if ((a.position_m - b.position_m - shift).squaredNorm() > reach * reach) {
-        p.records.clear();
-        continue;
-      }
-      if (p.clearance_m > 0.0) {
-        p.clearance_m -= relativeMotion_m(a, b, shift);
-        if (p.clearance_m > 0.0) continue;  // cannot touch yet: nothing to compute
-      }
-      const ContactSide sa = grainSide(a, Eigen::Vector3d::Zero(), cell_.enabled ? cell_.flowVelocity_m_s(a.position_m) : Eigen::Vector3d::Zero());
-      const ContactSide sb = grainSide(b, shift, cell_.enabled ? cell_.flowVelocity_m_s(b.position_m + shift) : Eigen::Vector3d::Zero());
-      collide(sa, sb, model_, options_.narrowPhase, dt, p.records, p.result);
-      p.result.checked = true;
-      p.clearance_m = p.result.clearance_m;
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, pairs_.size(), 16),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t n = r.begin(); n < r.end(); ++n) {
+          PairState& p = pairs_[n];
+          p.result = PairResult();
+          const Body& a = bodies_[p.key.a];
+          const Body& b = bodies_[p.key.b];
+          const Eigen::Vector3d shift = imageShift_m(p.key);
+          const double reach = a.avatar->boundingRadius_m() + b.avatar->boundingRadius_m();
+          if ((a.position_m - b.position_m - shift).squaredNorm() > reach * reach) {
+            p.records.clear();
+            continue;
+          }
+          if (p.clearance_m > 0.0) {
+            p.clearance_m -= relativeMotion_m(a, b, shift);
+            if (p.clearance_m > 0.0) continue;  // cannot touch yet: nothing to compute
+          }
+          const ContactSide sa = grainSide(
+              a, Eigen::Vector3d::Zero(),
+              cell_.enabled ? cell_.flowVelocity_m_s(a.position_m) : Eigen::Vector3d::Zero());
+          const ContactSide sb =
+              grainSide(b, shift,
+                        cell_.enabled ? cell_.flowVelocity_m_s(b.position_m + shift)
+                                      : Eigen::Vector3d::Zero());
+          collide(sa, sb, model_, options_.narrowPhase, dt, p.records, p.result);
+          p.result.checked = true;
+          p.clearance_m = p.result.clearance_m;
+        }
+      });
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const ContactSide sw = wallSide(walls_[w]);
     auto& list = wallContacts_[w];
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, list.size(), 8), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t n = r.begin(); n < r.end(); ++n) {
-        WallContact& c = list[n];
-        c.result = PairResult();
-        const Body& b = bodies_[c.body];
-        if (c.clearance_m > 0.0) {
-          const Wall& wall = walls_[w];
-          c.clearance_m -= ((b.velocity_m_s - wall.velocity_m_s).norm() + std::abs(wall.radialVelocity_m_s) +
-                            b.angularVelocity_rad_s().norm() * b.avatar->boundingRadius_m()) * dt;
-          if (c.clearance_m > 0.0) continue;
-        }
-        collide(grainSide(b), sw, wallModels_[w], options_.narrowPhase, dt, c.records, c.result);
-        c.clearance_m = c.result.clearance_m;
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, list.size(), 8),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t n = r.begin(); n < r.end(); ++n) {
+                          WallContact& c = list[n];
+                          c.result = PairResult();
+                          const Body& b = bodies_[c.body];
+                          if (c.clearance_m > 0.0) {
+                            const Wall& wall = walls_[w];
+                            c.clearance_m -=
+                                ((b.velocity_m_s - wall.velocity_m_s).norm() +
+                                 std::abs(wall.radialVelocity_m_s) +
+                                 b.angularVelocity_rad_s().norm() * b.avatar->boundingRadius_m()) *
+                                dt;
+                            if (c.clearance_m > 0.0) continue;
+                          }
+                          collide(grainSide(b), sw, wallModels_[w], options_.narrowPhase, dt,
+                                  c.records, c.result);
+                          c.clearance_m = c.result.clearance_m;
+                        }
+                      });
   }
 
   // Sum in a fixed order: the same floating-point result for any thread count.
@@ -222,15 +240,18 @@ void Simulation::step() {
   }
   for (std::size_t i = 0; i < bodies_.size(); ++i)
     if (stiffness[i] > 0.0)
-      stats_.largestStiffnessRatio =
-          std::max(stats_.largestStiffnessRatio, dt / (2.0 * std::sqrt(bodies_[i].mass_kg / stiffness[i])));
+      stats_.largestStiffnessRatio = std::max(
+          stats_.largestStiffnessRatio, dt / (2.0 * std::sqrt(bodies_[i].mass_kg / stiffness[i])));
 
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bodies_.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      const Eigen::Vector3d flow = cell_.enabled ? cell_.flowVelocity_m_s(bodies_[i].position_m) : Eigen::Vector3d::Zero();
-      integrateBody(bodies_[i], force_[i], torque_[i], flow, options_.damping, dt);
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, bodies_.size(), 64),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+          const Eigen::Vector3d flow = cell_.enabled ? cell_.flowVelocity_m_s(bodies_[i].position_m)
+                                                     : Eigen::Vector3d::Zero();
+          integrateBody(bodies_[i], force_[i], torque_[i], flow, options_.damping, dt);
+        }
+      });
   for (Wall& w : walls_) w.advance(dt);
   if (cell_.enabled) {
     cell_.servo(contactStress_Pa().diagonal());
@@ -240,9 +261,11 @@ void Simulation::step() {
   ++step_;
   for (std::size_t i = 0; i < bodies_.size(); ++i)
     if (!bodies_[i].position_m.allFinite() || !bodies_[i].velocity_m_s.allFinite())
-      throw std::runtime_error("step " + std::to_string(step_) + ": body " + std::to_string(i) +
-                               " has a non-finite position or velocity: the run is unstable; reduce the time step "
-                               "(critical estimate " + format(criticalTimeStep_s()) + " s)");
+      throw std::runtime_error(
+          "step " + std::to_string(step_) + ": body " + std::to_string(i) +
+          " has a non-finite position or velocity: the run is unstable; reduce the time step "
+          "(critical estimate " +
+          format(criticalTimeStep_s()) + " s)");
 }
 
 void Simulation::run(const RunOptions& o) {
@@ -255,12 +278,14 @@ void Simulation::run(const RunOptions& o) {
     if (o.checkpointEvery && !o.checkpointPath.empty() && (n + 1) % o.checkpointEvery == 0)
       saveCheckpoint(o.checkpointPath);
     const auto now = Clock::now();
-    if (o.progress && (std::chrono::duration<double>(now - lastReport).count() >= o.progressEvery_s || n + 1 == o.steps)) {
+    if (o.progress &&
+        (std::chrono::duration<double>(now - lastReport).count() >= o.progressEvery_s ||
+         n + 1 == o.steps)) {
       lastReport = now;
       const double elapsed = std::chrono::duration<double>(now - start).count();
       const double rate = double(n + 1) / std::max(elapsed, 1e-9);
-      *o.progress << "step " << step_ << "  t = " << format(time_s_) << " s  " << format(rate) << " steps/s  "
-                  << format(double(o.steps - n - 1) / rate) << " s left\n"
+      *o.progress << "step " << step_ << "  t = " << format(time_s_) << " s  " << format(rate)
+                  << " steps/s  " << format(double(o.steps - n - 1) / rate) << " s left\n"
                   << std::flush;
     }
   }
@@ -268,11 +293,13 @@ void Simulation::run(const RunOptions& o) {
 
 Eigen::Matrix3d Simulation::contactStress_Pa(double volume_m3) const {
   const double v = volume_m3 > 0.0 ? volume_m3 : (cell_.enabled ? cell_.volume_m3() : 0.0);
-  if (!(v > 0.0)) throw std::invalid_argument("contact stress needs a volume (m^3) outside a periodic cell");
+  if (!(v > 0.0))
+    throw std::invalid_argument("contact stress needs a volume (m^3) outside a periodic cell");
   Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
   for (const PairState& p : pairs_) {
     if (p.records.empty()) continue;
-    const Eigen::Vector3d branch = bodies_[p.key.a].position_m - bodies_[p.key.b].position_m - imageShift_m(p.key);
+    const Eigen::Vector3d branch =
+        bodies_[p.key.a].position_m - bodies_[p.key.b].position_m - imageShift_m(p.key);
     s += p.result.forceA_N * branch.transpose();
   }
   return s / v;
@@ -281,14 +308,16 @@ Eigen::Matrix3d Simulation::contactStress_Pa(double volume_m3) const {
 std::vector<ContactOutput> Simulation::contacts() const {
   std::vector<ContactOutput> out;
   for (const PairState& p : pairs_) {
-    const Eigen::Vector3d branch = bodies_[p.key.a].position_m - bodies_[p.key.b].position_m - imageShift_m(p.key);
+    const Eigen::Vector3d branch =
+        bodies_[p.key.a].position_m - bodies_[p.key.b].position_m - imageShift_m(p.key);
     for (const ContactRecord& r : p.records)
       out.push_back({p.key.a, p.key.b, r.point_m, r.normal, r.force_N, branch, r.overlap_m});
   }
   for (std::size_t w = 0; w < walls_.size(); ++w)
     for (const WallContact& c : wallContacts_[w])
       for (const ContactRecord& r : c.records)
-        out.push_back({c.body, -1 - int64_t(w), r.point_m, r.normal, r.force_N, Eigen::Vector3d::Zero(), r.overlap_m});
+        out.push_back({c.body, -1 - int64_t(w), r.point_m, r.normal, r.force_N,
+                       Eigen::Vector3d::Zero(), r.overlap_m});
   return out;
 }
 

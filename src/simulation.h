@@ -35,8 +35,8 @@ struct SimulationOptions {
 
 /// One contact as the analysis sees it (SI, world frame).
 struct ContactOutput {
-  int64_t a = 0;      ///< body index
-  int64_t b = 0;      ///< body index, or -1 - wall index for a wall
+  int64_t a = 0;                             ///< body index
+  int64_t b = 0;                             ///< body index, or -1 - wall index for a wall
   Eigen::Vector3d point_m, normal, force_N;  ///< normal and force act on a
   Eigen::Vector3d branch_m;  ///< from b's centroid (its periodic image) to a's; zero for walls
   double overlap_m = 0.0;
@@ -70,7 +70,7 @@ class Simulation {
 
   struct RunOptions {
     std::size_t steps = 0;
-    std::string checkpointPath;      ///< written atomically every checkpointEvery steps
+    std::string checkpointPath;  ///< written atomically every checkpointEvery steps
     std::size_t checkpointEvery = 0;
     std::ostream* progress = nullptr;  ///< steps, time, steps/s, time left; every progressEvery_s
     double progressEvery_s = 5.0;

@@ -28,7 +28,8 @@ GrainState readGrainState(const std::string& path) {
     std::string first;
     if (!(words >> first) || first[0] == '#') continue;
     if (first == "cell") {
-      if (!state.grains.empty() || state.periodicCell_m) fail(path, line, "'cell' must be the first line");
+      if (!state.grains.empty() || state.periodicCell_m)
+        fail(path, line, "'cell' must be the first line");
       Eigen::Vector3d c;
       if (!(words >> c.x() >> c.y() >> c.z()) || !c.allFinite() || !(c.minCoeff() > 0.0))
         fail(path, line, "cell needs three positive side lengths in metres: cell LX LY LZ");
@@ -43,7 +44,8 @@ GrainState readGrainState(const std::string& path) {
     std::string extra;
     if (words >> extra) fail(path, line, "unexpected '" + extra + "' after the quaternion");
     g.orientation = Eigen::Quaterniond(w, x, y, z);
-    if (!g.position_m.allFinite() || !g.orientation.coeffs().allFinite() || !(g.orientation.norm() > 1e-12))
+    if (!g.position_m.allFinite() || !g.orientation.coeffs().allFinite() ||
+        !(g.orientation.norm() > 1e-12))
       fail(path, line, "position must be finite and the quaternion non-zero");
     g.orientation.normalize();
     state.grains.push_back(g);
@@ -57,11 +59,13 @@ void writeGrainState(const std::string& path, const GrainState& state) {
     std::ofstream out(tmp);
     out << std::setprecision(17);
     if (state.periodicCell_m)
-      out << "cell " << state.periodicCell_m->x() << " " << state.periodicCell_m->y() << " " << state.periodicCell_m->z() << "\n";
+      out << "cell " << state.periodicCell_m->x() << " " << state.periodicCell_m->y() << " "
+          << state.periodicCell_m->z() << "\n";
     for (const GrainPlacement& g : state.grains) {
       const Eigen::Quaterniond& q = g.orientation;
-      out << g.avatarId << " " << g.position_m.x() << " " << g.position_m.y() << " " << g.position_m.z() << " " << q.w()
-          << " " << q.x() << " " << q.y() << " " << q.z() << "\n";
+      out << g.avatarId << " " << g.position_m.x() << " " << g.position_m.y() << " "
+          << g.position_m.z() << " " << q.w() << " " << q.x() << " " << q.y() << " " << q.z()
+          << "\n";
     }
     out.close();
     if (!out) throwFileError(tmp, "write failed");

@@ -14,10 +14,12 @@ AvatarPtr benchSuperellipsoid(int cells, std::size_t targetNodes, double density
   AvatarOptions o;
   o.material.voxelSize_m = 2.0 * kBenchGrainRadius_m / cells;
   o.material.density_kg_m3 = density_kg_m3;
-  const std::size_t target = targetNodes ? targetNodes : std::size_t(std::lround(M_PI * cells * cells));
+  const std::size_t target =
+      targetNodes ? targetNodes : std::size_t(std::lround(M_PI * cells * cells));
   const Eigen::Vector3d axes = half * Eigen::Vector3d(1.0, 0.8, 0.7);
   // Node count goes as spacing^-2: a few secant steps from the area estimate reach it within 1 %.
-  o.nodeSpacing_vox = float(std::sqrt(4.0 * M_PI * std::pow(axes.prod(), 2.0 / 3.0) / (0.9 * double(target))));
+  o.nodeSpacing_vox =
+      float(std::sqrt(4.0 * M_PI * std::pow(axes.prod(), 2.0 / 3.0) / (0.9 * double(target))));
   AvatarPtr a;
   for (int it = 0; it < 6; ++it) {
     a = makeSuperquadricAvatar(axes, 0.8, 0.8, o);
@@ -28,13 +30,14 @@ AvatarPtr benchSuperellipsoid(int cells, std::size_t targetNodes, double density
   return a;
 }
 
-std::vector<Body> bodiesFromState(const GrainState& state, const std::map<std::string, AvatarPtr>& avatars,
-                                  bool distinct) {
+std::vector<Body> bodiesFromState(const GrainState& state,
+                                  const std::map<std::string, AvatarPtr>& avatars, bool distinct) {
   std::vector<Body> bodies;
   bodies.reserve(state.grains.size());
   for (const GrainPlacement& g : state.grains) {
     const auto it = avatars.find(g.avatarId);
-    if (it == avatars.end()) throw std::invalid_argument("state names avatar '" + g.avatarId + "', which was not loaded");
+    if (it == avatars.end())
+      throw std::invalid_argument("state names avatar '" + g.avatarId + "', which was not loaded");
     AvatarPtr a = distinct ? std::make_shared<const Avatar>(*it->second) : it->second;
     bodies.push_back(makeBody(std::move(a), g.position_m, g.orientation));
   }
@@ -54,7 +57,8 @@ StepBenchResult timeSteps(Simulation& sim, std::size_t steps) {
     touching += double(sim.statistics().touchingPairs);
     checked += double(sim.statistics().checkedPairs);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.secondsPerStep = seconds / double(steps);
   r.nodeChecksPerStep = checks / double(steps);
   r.touchingPairs = std::size_t(touching / double(steps) + 0.5);

@@ -16,11 +16,13 @@ constexpr double kBenchGrainRadius_m = 0.01;
 
 /// The reference grain at `cells` voxels across its largest axis with about `targetNodes` surface
 /// nodes (0: pi cells^2, which gives Yade's 314 at 10 cells and 1257 at 20).
-AvatarPtr benchSuperellipsoid(int cells, std::size_t targetNodes = 0, double density_kg_m3 = 2650.0);
+AvatarPtr benchSuperellipsoid(int cells, std::size_t targetNodes = 0,
+                              double density_kg_m3 = 2650.0);
 
 /// Bodies for a state, avatars looked up by id (throws naming a missing id). `distinct`: every
 /// grain gets its own copy of its avatar (as imaged grains would), else grains share.
-std::vector<Body> bodiesFromState(const GrainState& state, const std::map<std::string, AvatarPtr>& avatars,
+std::vector<Body> bodiesFromState(const GrainState& state,
+                                  const std::map<std::string, AvatarPtr>& avatars,
                                   bool distinct = false);
 
 struct StepBenchResult {

@@ -35,8 +35,8 @@ void Wall::advance(double dt_s) {
   if (shape == Shape::Cylinder) radius_m += radialVelocity_m_s * dt_s;
 }
 
-Wall planeWall(const Eigen::Vector3d& point_m, const Eigen::Vector3d& normal, const ContactParameters& c,
-               const std::string& name) {
+Wall planeWall(const Eigen::Vector3d& point_m, const Eigen::Vector3d& normal,
+               const ContactParameters& c, const std::string& name) {
   if (!(normal.norm() > 0.0)) throw std::invalid_argument("plane wall '" + name + "': zero normal");
   Wall w;
   w.shape = Wall::Shape::Plane;
@@ -50,7 +50,8 @@ Wall planeWall(const Eigen::Vector3d& point_m, const Eigen::Vector3d& normal, co
 Wall cylinderWall(const Eigen::Vector3d& axisPoint_m, const Eigen::Vector3d& axis, double radius_m,
                   const ContactParameters& c, const std::string& name) {
   if (!(axis.norm() > 0.0)) throw std::invalid_argument("cylinder wall '" + name + "': zero axis");
-  if (!(radius_m > 0.0)) throw std::invalid_argument("cylinder wall '" + name + "': radius must be positive (m)");
+  if (!(radius_m > 0.0))
+    throw std::invalid_argument("cylinder wall '" + name + "': radius must be positive (m)");
   Wall w;
   w.shape = Wall::Shape::Cylinder;
   w.name = name;

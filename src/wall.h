@@ -15,12 +15,14 @@ struct Wall {
   enum class Shape { Plane, Cylinder };
   Shape shape = Shape::Plane;
   std::string name;
-  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();  ///< plane: a point on it; cylinder: on the axis
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  ///< plane: unit normal into the grains; cylinder: unit axis
-  double radius_m = 0.0;                               ///< cylinder
-  bool grainsInside = true;                            ///< cylinder: grains inside (a cell wall)
+  Eigen::Vector3d point_m =
+      Eigen::Vector3d::Zero();  ///< plane: a point on it; cylinder: on the axis
+  Eigen::Vector3d direction =
+      Eigen::Vector3d::UnitZ();  ///< plane: unit normal into the grains; cylinder: unit axis
+  double radius_m = 0.0;         ///< cylinder
+  bool grainsInside = true;      ///< cylinder: grains inside (a cell wall)
   Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  ///< prescribed translation
-  double radialVelocity_m_s = 0.0;                     ///< cylinder: rate of change of the radius
+  double radialVelocity_m_s = 0.0;  ///< cylinder: rate of change of the radius
   ContactParameters contact;
 
   /// Signed distance from the wall surface (m), positive on the grains' side, and its unit

@@ -8,7 +8,8 @@
 namespace avatar::test {
 
 /// A sphere avatar of `diameter_vox` voxels of 10 um (quartz density).
-inline AvatarPtr sphereAvatar(double diameter_vox, double voxel_m = 1e-5, float nodeSpacing_vox = 0.f) {
+inline AvatarPtr sphereAvatar(double diameter_vox, double voxel_m = 1e-5,
+                              float nodeSpacing_vox = 0.f) {
   AvatarOptions o;
   o.material.voxelSize_m = voxel_m;
   o.nodeSpacing_vox = nodeSpacing_vox;
@@ -16,8 +17,8 @@ inline AvatarPtr sphereAvatar(double diameter_vox, double voxel_m = 1e-5, float 
 }
 
 /// The contact of two bodies as one collide() call sees it.
-inline PairResult contactOf(const Body& a, const Body& b, const ContactParameters& p, ContactMode mode,
-                            std::vector<ContactRecord>* recordsOut = nullptr) {
+inline PairResult contactOf(const Body& a, const Body& b, const ContactParameters& p,
+                            ContactMode mode, std::vector<ContactRecord>* recordsOut = nullptr) {
   ContactModel model(p);
   NarrowPhaseOptions o;
   o.mode = mode;

@@ -1,13 +1,14 @@
 // Contact between two level-set spheres against closed forms: linear and Hertz laws per pair,
 // the per-node sum against the exact node depths, and moments about the centroids.
-#include "dem_fixtures.h"
 #include "../test_helpers.h"
+#include "dem_fixtures.h"
 
 #include <catch2/catch.hpp>
 
 using namespace avatar;
 
-TEST_CASE("two LS spheres pressed together: per-pair linear force = k_n overlap within 1 %", "[dem][contact]") {
+TEST_CASE("two LS spheres pressed together: per-pair linear force = k_n overlap within 1 %",
+          "[dem][contact]") {
   const AvatarPtr s = test::sphereAvatar(46);
   const double d = s->equivalentDiameter_vox() * s->voxelSize_m();
   ContactParameters p;
@@ -32,7 +33,8 @@ TEST_CASE("two LS spheres pressed together: per-pair linear force = k_n overlap 
   }
 }
 
-TEST_CASE("two LS spheres pressed together: Hertz force from the level-set curvature within 1 %", "[dem][contact]") {
+TEST_CASE("two LS spheres pressed together: Hertz force from the level-set curvature within 1 %",
+          "[dem][contact]") {
   const AvatarPtr s = test::sphereAvatar(46);
   const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
   ContactParameters p;
@@ -50,7 +52,8 @@ TEST_CASE("two LS spheres pressed together: Hertz force from the level-set curva
   }
 }
 
-TEST_CASE("per-node contact: force = k_n x the sum of the exact node depths within 1 %", "[dem][contact]") {
+TEST_CASE("per-node contact: force = k_n x the sum of the exact node depths within 1 %",
+          "[dem][contact]") {
   const AvatarPtr s = test::sphereAvatar(46, 1e-5, 1.5f);  // dense nodes: a dozen in the contact
   const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
   ContactParameters p;
@@ -58,7 +61,8 @@ TEST_CASE("per-node contact: force = k_n x the sum of the exact node depths with
   const Eigen::Vector3d dir = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
   const double overlap = 0.6 * s->voxelSize_m();
   const Body a = makeBody(s, Eigen::Vector3d::Zero());
-  const Body b = makeBody(s, dir * (2 * radius - overlap), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY())));
+  const Body b = makeBody(s, dir * (2 * radius - overlap),
+                          Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY())));
   std::vector<ContactRecord> records;
   const PairResult r = test::contactOf(a, b, p, ContactMode::PerNode, &records);
   // Independent computation: every node of each sphere, exactly placed, against the exact sphere.
@@ -69,12 +73,14 @@ TEST_CASE("per-node contact: force = k_n x the sum of the exact node depths with
     const Body& m = *sides[side];
     const Body& o = *sides[1 - side];
     for (std::size_t n = 0; n < s->nodeCount(); ++n) {
-      const Eigen::Vector3d node = m.position_m + m.orientation * (s->node(n).cast<double>() * s->voxelSize_m());
+      const Eigen::Vector3d node =
+          m.position_m + m.orientation * (s->node(n).cast<double>() * s->voxelSize_m());
       const Eigen::Vector3d fromO = node - o.position_m;
       const double depth = radius - fromO.norm();
       if (depth <= 0) continue;
       ++expectedNodes;
-      const Eigen::Vector3d pushA = side == 0 ? Eigen::Vector3d(fromO.normalized()) : Eigen::Vector3d(-fromO.normalized());
+      const Eigen::Vector3d pushA =
+          side == 0 ? Eigen::Vector3d(fromO.normalized()) : Eigen::Vector3d(-fromO.normalized());
       expected += p.normalStiffness_N_m * depth * pushA;
     }
   }
@@ -84,7 +90,8 @@ TEST_CASE("per-node contact: force = k_n x the sum of the exact node depths with
   CHECK((r.forceA_N - expected).norm() < 0.01 * expected.norm());
 }
 
-TEST_CASE("LS sphere pressed on an analytic plane wall: force = k_n overlap within 1 %", "[dem][contact]") {
+TEST_CASE("LS sphere pressed on an analytic plane wall: force = k_n overlap within 1 %",
+          "[dem][contact]") {
   // The per-pair deepest point is refined between nodes to the sphere's pole.
   const AvatarPtr s = test::sphereAvatar(46);
   const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
@@ -96,8 +103,9 @@ TEST_CASE("LS sphere pressed on an analytic plane wall: force = k_n overlap with
   o.mode = ContactMode::PerPair;
   for (double overlapVox : {0.25, 0.5}) {
     const double overlap = overlapVox * s->voxelSize_m();
-    const Body ball = makeBody(s, Eigen::Vector3d(0, 0, radius - overlap),
-                               Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized())));
+    const Body ball =
+        makeBody(s, Eigen::Vector3d(0, 0, radius - overlap),
+                 Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized())));
     std::vector<ContactRecord> rec;
     PairResult r;
     collide(grainSide(ball), wallSide(floor), model, o, 1e-9, rec, r);
@@ -109,7 +117,8 @@ TEST_CASE("LS sphere pressed on an analytic plane wall: force = k_n overlap with
 TEST_CASE("contact laws are found by name and bad parameters are refused", "[dem][contact]") {
   ContactParameters p;
   p.normalLaw = "plastic";
-  CHECK_THROWS_WITH(ContactModel(p), Catch::Contains("unknown normal law 'plastic'") && Catch::Contains("hertz"));
+  CHECK_THROWS_WITH(ContactModel(p),
+                    Catch::Contains("unknown normal law 'plastic'") && Catch::Contains("hertz"));
   p = ContactParameters();
   p.friction = -0.1;
   CHECK_THROWS_WITH(ContactModel(p), Catch::Contains("friction"));

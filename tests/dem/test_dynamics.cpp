@@ -1,8 +1,8 @@
 // Motion against closed forms: head-on impact (energy, restitution), a block sliding to rest, a
 // sphere going from sliding to rolling at 5/7 of its speed, a grain resting on a wall, torque-free
 // rotation, and the time-step guard.
-#include "dem_fixtures.h"
 #include "../test_helpers.h"
+#include "dem_fixtures.h"
 
 #include <catch2/catch.hpp>
 
@@ -15,7 +15,8 @@ double headOnRestitution(ContactMode mode, double restitution, double* energyRat
   const AvatarPtr s = test::sphereAvatar(46);
   const double d = s->equivalentDiameter_vox() * s->voxelSize_m();
   const double gap = 0.5 * s->voxelSize_m(), vRel = 0.4;
-  std::vector<Body> bodies = {makeBody(s, Eigen::Vector3d::Zero()), makeBody(s, Eigen::Vector3d(d + gap, 0, 0))};
+  std::vector<Body> bodies = {makeBody(s, Eigen::Vector3d::Zero()),
+                              makeBody(s, Eigen::Vector3d(d + gap, 0, 0))};
   bodies[0].velocity_m_s = Eigen::Vector3d(0.5 * vRel, 0, 0);
   bodies[1].velocity_m_s = Eigen::Vector3d(-0.5 * vRel, 0, 0);
   SimulationOptions o;
@@ -24,7 +25,8 @@ double headOnRestitution(ContactMode mode, double restitution, double* energyRat
   o.contact.restitution = restitution;
   o.narrowPhase.mode = mode;
   const double mEff = 0.5 * bodies[0].mass_kg;
-  o.timeStep_s = M_PI * std::sqrt(mEff / o.contact.normalStiffness_N_m) / 200.0;  // 200 steps per contact
+  o.timeStep_s =
+      M_PI * std::sqrt(mEff / o.contact.normalStiffness_N_m) / 200.0;  // 200 steps per contact
   Simulation sim(bodies, o);
   const double before = sim.kineticEnergy_J();
   sim.run(3000);
@@ -35,7 +37,8 @@ double headOnRestitution(ContactMode mode, double restitution, double* energyRat
 
 }  // namespace
 
-TEST_CASE("head-on impact without damping conserves kinetic energy within 0.5 %", "[dem][dynamics]") {
+TEST_CASE("head-on impact without damping conserves kinetic energy within 0.5 %",
+          "[dem][dynamics]") {
   double ratio = 0.0;
   CHECK(headOnRestitution(ContactMode::PerPair, 1.0, &ratio) == Approx(1.0).margin(0.005));
   CHECK(ratio == Approx(1.0).margin(0.005));
@@ -45,10 +48,12 @@ TEST_CASE("head-on impact without damping conserves kinetic energy within 0.5 %"
   CHECK(ratio == Approx(1.0).margin(0.005));
 }
 
-TEST_CASE("head-on impact with contact damping gives the restitution coefficient", "[dem][dynamics]") {
+TEST_CASE("head-on impact with contact damping gives the restitution coefficient",
+          "[dem][dynamics]") {
   // Linear spring-dashpot: the restitution is exact for the pair law; 2 % covers the time
   // discretisation (200 steps per contact) and the no-attraction cut at the end of the contact.
-  for (double e : {0.9, 0.5}) CHECK(headOnRestitution(ContactMode::PerPair, e, nullptr) == Approx(e).epsilon(0.02));
+  for (double e : {0.9, 0.5})
+    CHECK(headOnRestitution(ContactMode::PerPair, e, nullptr) == Approx(e).epsilon(0.02));
 }
 
 TEST_CASE("a block sliding on a plane stops where Coulomb friction says", "[dem][dynamics]") {
@@ -63,7 +68,8 @@ TEST_CASE("a block sliding on a plane stops where Coulomb friction says", "[dem]
   wallContact.friction = mu;
   // The cube's lowest face is at -half-size along z of the avatar frame (its axes are the cube's).
   double zMin = 0.0;
-  for (std::size_t n = 0; n < cube->nodeCount(); ++n) zMin = std::min(zMin, double(cube->node(n).z()));
+  for (std::size_t n = 0; n < cube->nodeCount(); ++n)
+    zMin = std::min(zMin, double(cube->node(n).z()));
   Body b = makeBody(cube, Eigen::Vector3d(0, 0, -zMin * 1e-4));
   SimulationOptions o;
   o.gravity_m_s2 = Eigen::Vector3d(0, 0, -g);
@@ -87,7 +93,8 @@ TEST_CASE("a block sliding on a plane stops where Coulomb friction says", "[dem]
   CHECK(distance == Approx(v0 * v0 / (2 * mu * g)).epsilon(0.02));
 }
 
-TEST_CASE("a sphere sliding without spin rolls off at 5/7 of its initial speed", "[dem][dynamics]") {
+TEST_CASE("a sphere sliding without spin rolls off at 5/7 of its initial speed",
+          "[dem][dynamics]") {
   const AvatarPtr s = test::sphereAvatar(46, 1e-4, 1.5f);
   const double radius = 0.5 * s->equivalentDiameter_vox() * 1e-4, g = 9.81, v0 = 0.1;
   ContactParameters wallContact;
@@ -137,7 +144,8 @@ TEST_CASE("a grain resting on a wall carries m g", "[dem][dynamics]") {
     o.narrowPhase.mode = mode;
     const Eigen::Quaterniond q(Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 2, 0).normalized()));
     Simulation sim({makeBody(e, Eigen::Vector3d(0, 0, 1.6e-3), q)}, o);
-    const std::size_t floor = sim.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wallContact));
+    const std::size_t floor =
+        sim.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wallContact));
     sim.run(40000);
     const double mg = sim.bodies()[0].mass_kg * g;
     INFO("mode " << int(mode));
@@ -149,7 +157,8 @@ TEST_CASE("a grain resting on a wall carries m g", "[dem][dynamics]") {
   }
 }
 
-TEST_CASE("torque-free rotation of an asymmetric grain conserves energy and angular momentum", "[dem][dynamics]") {
+TEST_CASE("torque-free rotation of an asymmetric grain conserves energy and angular momentum",
+          "[dem][dynamics]") {
   AvatarOptions ao;
   ao.material.voxelSize_m = 1e-4;
   const AvatarPtr e = makeEllipsoidAvatar(Eigen::Vector3d(14, 10, 7), ao);
@@ -159,7 +168,8 @@ TEST_CASE("torque-free rotation of an asymmetric grain conserves energy and angu
   o.timeStep_s = 1e-4;
   Simulation sim({b}, o);
   auto momentum = [](const Body& x) {
-    return Eigen::Vector3d(x.orientation * x.inertia_kgm2.cwiseProduct(x.angularVelocityBody_rad_s));
+    return Eigen::Vector3d(x.orientation *
+                           x.inertia_kgm2.cwiseProduct(x.angularVelocityBody_rad_s));
   };
   const double e0 = sim.bodies()[0].kineticEnergy_J();
   const Eigen::Vector3d l0 = momentum(sim.bodies()[0]);
@@ -172,16 +182,19 @@ TEST_CASE("a time step above the critical estimate is refused with the limit", "
   const AvatarPtr s = test::sphereAvatar(23);
   SimulationOptions o;
   o.contact.normalStiffness_N_m = 1e5;
-  const std::vector<Body> pair = {makeBody(s, Eigen::Vector3d::Zero()), makeBody(s, Eigen::Vector3d(1e-3, 0, 0))};
+  const std::vector<Body> pair = {makeBody(s, Eigen::Vector3d::Zero()),
+                                  makeBody(s, Eigen::Vector3d(1e-3, 0, 0))};
   Simulation probe(pair, o);
   const double limit = probe.criticalTimeStep_s();
   REQUIRE(limit > 0.0);
   o.timeStep_s = 2.0 * limit;
   Simulation sim(pair, o);
-  CHECK_THROWS_WITH(sim.step(), Catch::Contains("exceeds the critical estimate") && Catch::Contains("use a step <="));
+  CHECK_THROWS_WITH(sim.step(), Catch::Contains("exceeds the critical estimate") &&
+                                    Catch::Contains("use a step <="));
   o.allowUnstableTimeStep = true;
   Simulation forced(pair, o);
   CHECK_NOTHROW(forced.step());
   o.timeStep_s = -1.0;
-  CHECK_THROWS_WITH(Simulation({makeBody(s, Eigen::Vector3d::Zero())}, o), Catch::Contains("time step must be positive"));
+  CHECK_THROWS_WITH(Simulation({makeBody(s, Eigen::Vector3d::Zero())}, o),
+                    Catch::Contains("time step must be positive"));
 }

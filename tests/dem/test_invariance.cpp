@@ -1,7 +1,7 @@
 // Invariances: a rigidly moved scene gives the moved result, 1 and 2 threads give bit-identical
 // trajectories, and a run resumed from a checkpoint continues exactly; bad checkpoints are refused.
-#include "dem_fixtures.h"
 #include "../test_helpers.h"
+#include "dem_fixtures.h"
 
 #include <tbb/global_control.h>
 
@@ -44,9 +44,11 @@ BoxScene boxScene(const Eigen::Isometry3d& move = Eigen::Isometry3d::Identity())
   wc.normalStiffness_N_m = 200;
   wc.shearStiffness_N_m = 150;
   wc.friction = 0.4;
-  const std::pair<Eigen::Vector3d, Eigen::Vector3d> planes[] = {
-      {{0, 0, 0}, {0, 0, 1}}, {{-0.2e-3, 0, 0}, {1, 0, 0}}, {{0.95e-3, 0, 0}, {-1, 0, 0}},
-      {{0, -0.2e-3, 0}, {0, 1, 0}}, {{0, 0.57e-3, 0}, {0, -1, 0}}};
+  const std::pair<Eigen::Vector3d, Eigen::Vector3d> planes[] = {{{0, 0, 0}, {0, 0, 1}},
+                                                                {{-0.2e-3, 0, 0}, {1, 0, 0}},
+                                                                {{0.95e-3, 0, 0}, {-1, 0, 0}},
+                                                                {{0, -0.2e-3, 0}, {0, 1, 0}},
+                                                                {{0, 0.57e-3, 0}, {0, -1, 0}}};
   for (const auto& pl : planes) s.walls.push_back(planeWall(move * pl.first, R * pl.second, wc));
   s.options.timeStep_s = 2e-7;
   s.options.gravity_m_s2 = R * Eigen::Vector3d(0, 0, -9.81);
@@ -97,10 +99,12 @@ TEST_CASE("rotating and translating the whole scene changes nothing", "[dem][inv
     const Body& p = a.bodies()[i];
     const Body& q = b.bodies()[i];
     CHECK((move * p.position_m - q.position_m).norm() < 2e-9);
-    CHECK((move.linear() * p.velocity_m_s - q.velocity_m_s).norm() < 1e-4 * std::max(1e-3, p.velocity_m_s.norm()) + 1e-6);
+    CHECK((move.linear() * p.velocity_m_s - q.velocity_m_s).norm() <
+          1e-4 * std::max(1e-3, p.velocity_m_s.norm()) + 1e-6);
   }
   for (std::size_t w = 0; w < a.walls().size(); ++w)
-    CHECK((move.linear() * a.wallForce_N(w) - b.wallForce_N(w)).norm() <= 1e-3 * a.wallForce_N(w).norm() + 1e-9);
+    CHECK((move.linear() * a.wallForce_N(w) - b.wallForce_N(w)).norm() <=
+          1e-3 * a.wallForce_N(w).norm() + 1e-9);
 }
 
 TEST_CASE("1 and 2 threads give bit-identical trajectories", "[dem][invariance]") {
@@ -145,7 +149,8 @@ TEST_CASE("a run resumed from a checkpoint continues exactly", "[dem][invariance
     std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   }
   Simulation fresh = makeSim(boxScene());
-  CHECK_THROWS_WITH(fresh.loadCheckpoint(cut), Catch::Contains(cut) && Catch::Contains("truncated"));
+  CHECK_THROWS_WITH(fresh.loadCheckpoint(cut),
+                    Catch::Contains(cut) && Catch::Contains("truncated"));
   CHECK(fresh.stepCount() == 0);
   // A checkpoint of another scene is refused.
   BoxScene other = boxScene();

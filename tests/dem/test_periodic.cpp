@@ -1,5 +1,6 @@
 // The periodic cell: contacts through the boundary, the contact stress against a closed form, and
-// the stress servo of a simple cubic lattice reaching its target with the overlap k_n delta = s a^2.
+// the stress servo of a simple cubic lattice reaching its target with the overlap k_n delta = s
+// a^2.
 #include "dem_fixtures.h"
 
 #include <catch2/catch.hpp>
@@ -17,7 +18,8 @@ PeriodicCell cube(double side_m) {
 
 }  // namespace
 
-TEST_CASE("two spheres touching through the periodic boundary: k_n overlap and the contact stress", "[dem][periodic]") {
+TEST_CASE("two spheres touching through the periodic boundary: k_n overlap and the contact stress",
+          "[dem][periodic]") {
   const AvatarPtr s = test::sphereAvatar(46);
   const double d = s->equivalentDiameter_vox() * s->voxelSize_m(), overlap = 0.4 * s->voxelSize_m();
   const double side = 2.5 * d;
@@ -44,7 +46,8 @@ TEST_CASE("two spheres touching through the periodic boundary: k_n overlap and t
   CHECK(std::abs(sigma(0, 1)) < 1e-3 * sigma(0, 0));
 }
 
-TEST_CASE("stress servo: an FCC lattice reaches the target with k_n delta = sigma a^2 / (2 sqrt 2)", "[dem][periodic]") {
+TEST_CASE("stress servo: an FCC lattice reaches the target with k_n delta = sigma a^2 / (2 sqrt 2)",
+          "[dem][periodic]") {
   // Face-centred cubic (stable without friction): 12 contacts per sphere along <110>, sphere
   // volume a^3 / sqrt 2 at contact spacing a, so sigma = 2 sqrt(2) k_n delta / a^2 on every axis.
   const AvatarPtr s = test::sphereAvatar(16);
@@ -62,7 +65,8 @@ TEST_CASE("stress servo: an FCC lattice reaches the target with k_n delta = sigm
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k)
         for (const Eigen::Vector3d& b : basis)
-          bodies.push_back(makeBody(s, cubic0 * (Eigen::Vector3d(i + 0.25, j + 0.25, k + 0.25) + b)));
+          bodies.push_back(
+              makeBody(s, cubic0 * (Eigen::Vector3d(i + 0.25, j + 0.25, k + 0.25) + b)));
   o.timeStep_s = 0.1 * std::sqrt(bodies[0].mass_kg / o.contact.normalStiffness_N_m);
   Simulation sim(bodies, o);
   PeriodicCell cell = cube(n * cubic0);
@@ -77,6 +81,7 @@ TEST_CASE("stress servo: an FCC lattice reaches the target with k_n delta = sigm
   for (int a = 0; a < 3; ++a) CHECK(sigma(a, a) == Approx(target).epsilon(0.02));
   const double spacing = sim.periodicCell().size_m.x() / n / std::sqrt(2.0);
   const double overlap = d - spacing;
-  CHECK(o.contact.normalStiffness_N_m * overlap == Approx(target * spacing * spacing / (2 * std::sqrt(2.0))).epsilon(0.02));
+  CHECK(o.contact.normalStiffness_N_m * overlap ==
+        Approx(target * spacing * spacing / (2 * std::sqrt(2.0))).epsilon(0.02));
   CHECK(sim.statistics().touchingPairs == bodies.size() * 6);
 }

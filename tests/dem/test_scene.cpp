@@ -25,11 +25,12 @@ TEST_CASE("a scene grid holds every grain at its place", "[dem]") {
   o.material.voxelSize_m = 1e-5;
   const AvatarPtr s = makeSphereAvatar(12.0, o);
   std::vector<PlacedGrain> grains;
-  for (int i = 0; i < 3; ++i) grains.push_back({s, Eigen::Vector3d(2e-4 * i, 0, 0), Eigen::Quaterniond::Identity()});
+  for (int i = 0; i < 3; ++i)
+    grains.push_back({s, Eigen::Vector3d(2e-4 * i, 0, 0), Eigen::Quaterniond::Identity()});
   const auto grid = sceneToGrid(grains, 1e-5);
   auto acc = grid->getConstAccessor();
   for (int i = 0; i < 3; ++i) {
-    CHECK(acc.getValue(openvdb::Coord(20 * i, 0, 0)) < -2.f);    // centres are inside
+    CHECK(acc.getValue(openvdb::Coord(20 * i, 0, 0)) < -2.f);  // centres are inside
     CHECK(acc.getValue(openvdb::Coord(20 * i, 6, 0)) == Approx(0.f).margin(0.02));  // surface
   }
   CHECK(acc.getValue(openvdb::Coord(10, 0, 0)) > 3.f - 1e-3f);  // between the grains: outside
