@@ -2,11 +2,13 @@
 # cell, integration, checkpoints, output.
 add_library(avatar_dem
   body.cpp
+  box_deposition.cpp
   broad_phase.cpp
   checkpoint.cpp
   contact_law_registry.cpp
   contact_laws.cpp
   contact_side.cpp
+  dem_output.cpp
   narrow_phase.cpp
   periodic_packing.cpp
   rigid_body_motion.cpp

@@ -13,6 +13,7 @@ add_executable(avatar_tests
   vdb/shape/test_sand_grains.cpp
   dem/test_scene.cpp
   dem/test_contact.cpp
+  dem/test_deposition.cpp
   dem/test_dynamics.cpp
   dem/test_invariance.cpp
   dem/test_periodic.cpp

@@ -1,0 +1,121 @@
+#include "avatar/dem/dem_output.h"
+
+#include "avatar/vdb/atomic_file.h"
+#include "avatar/vdb/level_set_mesh.h"
+
+#include <Eigen/Geometry>
+
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace avatar {
+namespace {
+
+void writeText(const std::string& path, const std::function<void(std::ostream&)>& body) {
+  writeFileAtomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp);
+    if (!out) throwFileError(tmp, "cannot open for writing");
+    out << std::setprecision(9);
+    body(out);
+    out.close();
+    if (!out) throwFileError(tmp, "write failed (disk full?)");
+  });
+}
+
+Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q) {
+  const Eigen::AngleAxisd aa(q);
+  return aa.axis() * aa.angle();
+}
+
+}  // namespace
+
+void TimeSeries::record(const Simulation& sim) {
+  if (wallNames_.empty())
+    for (std::size_t w = 0; w < sim.walls().size(); ++w)
+      wallNames_.push_back(sim.walls()[w].name.empty() ? "wall" + std::to_string(w) : sim.walls()[w].name);
+  std::ostringstream row;
+  row << std::setprecision(9) << sim.stepCount() << "," << sim.time_s() << "," << sim.kineticEnergy_J() << ","
+      << sim.statistics().contacts << "," << sim.statistics().touchingPairs;
+  for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+    const Eigen::Vector3d& f = sim.wallForce_N(w);
+    row << "," << f.x() << "," << f.y() << "," << f.z();
+  }
+  rows_.push_back(row.str());
+}
+
+void TimeSeries::write(const std::string& path) const {
+  writeText(path, [&](std::ostream& out) {
+    out << "step,time_s,kinetic_energy_J,contacts,touching_pairs";
+    for (const std::string& n : wallNames_) out << "," << n << "_fx_N," << n << "_fy_N," << n << "_fz_N";
+    out << "\n";
+    for (const std::string& r : rows_) out << r << "\n";
+  });
+}
+
+void GrainVtkWriter::write(const std::string& path, const Simulation& sim) {
+  const std::vector<Body>& bodies = sim.bodies();
+  std::size_t points = 0, triangles = 0;
+  for (const Body& b : bodies) {
+    auto it = meshes_.find(b.avatar.get());
+    if (it == meshes_.end()) it = meshes_.emplace(b.avatar.get(), surfaceMesh(*b.avatar)).first;
+    points += it->second.vertices.size();
+    triangles += it->second.triangles.size();
+  }
+  writeText(path, [&](std::ostream& out) {
+    out << "# vtk DataFile Version 3.0\navatar grains at step " << sim.stepCount() << " (t = " << sim.time_s()
+        << " s)\nASCII\nDATASET POLYDATA\nPOINTS " << points << " double\n";
+    for (const Body& b : bodies) {
+      const Eigen::Matrix3d r = b.orientation.toRotationMatrix();
+      const double voxel = b.avatar->voxelSize_m();
+      for (const Eigen::Vector3d& v : meshes_.at(b.avatar.get()).vertices) {
+        const Eigen::Vector3d p = b.position_m + r * (v * voxel);
+        out << p.x() << " " << p.y() << " " << p.z() << "\n";
+      }
+    }
+    out << "POLYGONS " << triangles << " " << 4 * triangles << "\n";
+    std::size_t base = 0;
+    for (const Body& b : bodies) {
+      const TriangleMesh& m = meshes_.at(b.avatar.get());
+      for (const auto& t : m.triangles) out << "3 " << base + t[0] << " " << base + t[1] << " " << base + t[2] << "\n";
+      base += m.vertices.size();
+    }
+    out << "CELL_DATA " << triangles << "\nSCALARS grain_id int 1\nLOOKUP_TABLE default\n";
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      for (std::size_t t = 0; t < meshes_.at(bodies[i].avatar.get()).triangles.size(); ++t) out << i << "\n";
+    auto vectors = [&](const char* name, const std::function<Eigen::Vector3d(const Body&)>& f) {
+      out << "VECTORS " << name << " double\n";
+      for (const Body& b : bodies) {
+        const Eigen::Vector3d v = f(b);
+        for (std::size_t t = 0; t < meshes_.at(b.avatar.get()).triangles.size(); ++t)
+          out << v.x() << " " << v.y() << " " << v.z() << "\n";
+      }
+    };
+    vectors("velocity_m_s", [](const Body& b) { return b.velocity_m_s; });
+    vectors("angular_velocity_rad_s", [](const Body& b) { return b.angularVelocity_rad_s(); });
+    vectors("rotation_vector_rad", [](const Body& b) { return rotationVector(b.orientation); });
+  });
+}
+
+void writeContactsVtk(const std::string& path, const Simulation& sim) {
+  const std::vector<ContactOutput> contacts = sim.contacts();
+  writeText(path, [&](std::ostream& out) {
+    out << "# vtk DataFile Version 3.0\navatar contacts at step " << sim.stepCount()
+        << "\nASCII\nDATASET POLYDATA\nPOINTS " << 2 * contacts.size() << " double\n";
+    for (const ContactOutput& c : contacts) {
+      const Eigen::Vector3d a = sim.bodies()[std::size_t(c.a)].position_m;
+      const Eigen::Vector3d b = c.b >= 0 ? Eigen::Vector3d(a - c.branch_m) : c.point_m;
+      out << b.x() << " " << b.y() << " " << b.z() << "\n" << a.x() << " " << a.y() << " " << a.z() << "\n";
+    }
+    out << "LINES " << contacts.size() << " " << 3 * contacts.size() << "\n";
+    for (std::size_t n = 0; n < contacts.size(); ++n) out << "2 " << 2 * n << " " << 2 * n + 1 << "\n";
+    out << "CELL_DATA " << contacts.size() << "\nVECTORS force_N double\n";
+    for (const ContactOutput& c : contacts) out << c.force_N.x() << " " << c.force_N.y() << " " << c.force_N.z() << "\n";
+    out << "SCALARS normal_force_N double 1\nLOOKUP_TABLE default\n";
+    for (const ContactOutput& c : contacts) out << c.force_N.dot(c.normal) << "\n";
+    out << "SCALARS overlap_m double 1\nLOOKUP_TABLE default\n";
+    for (const ContactOutput& c : contacts) out << c.overlap_m << "\n";
+  });
+}
+
+}  // namespace avatar

@@ -1,0 +1,42 @@
+// What a run writes: a time series (CSV), grains and contacts for ParaView (legacy VTK), and the
+// scene as one .vdb on request (scene.h). Every file is written whole (temporary file + rename).
+#pragma once
+
+#include "avatar/dem/simulation.h"
+#include "avatar/vdb/triangle_mesh.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace avatar {
+
+/// Rows of time, kinetic energy, contacts and the force on every wall, one per record() call;
+/// write() rewrites the whole file (atomically), so a crash never leaves a torn CSV.
+class TimeSeries {
+ public:
+  void record(const Simulation& sim);
+  void write(const std::string& path) const;
+  std::size_t rows() const { return rows_.size(); }
+
+ private:
+  std::vector<std::string> wallNames_;
+  std::vector<std::string> rows_;
+};
+
+/// Grain surfaces as triangle meshes (one mesh per avatar, placed per grain), with cell data per
+/// grain: id, velocity (m/s), angular velocity (rad/s) and rotation vector (axis * angle, rad,
+/// of the orientation). ParaView opens it directly.
+class GrainVtkWriter {
+ public:
+  void write(const std::string& path, const Simulation& sim);
+
+ private:
+  std::map<const Avatar*, TriangleMesh> meshes_;  ///< voxel units, avatar frame
+};
+
+/// Contacts as lines from b's centroid to a's (to the contact point for walls), with cell data:
+/// force on a (N), normal force (N) and overlap (m).
+void writeContactsVtk(const std::string& path, const Simulation& sim);
+
+}  // namespace avatar
