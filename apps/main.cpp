@@ -21,6 +21,11 @@ void usage(std::ostream& out) {
       << "  info  FILE.vdb|FILE.txt [--voxel-size M --density KG_M3]   print an avatar's properties\n"
       << "  sand  TABLE.csv --voxel-size M [--count N] [--diameter D_VOX] [--seed N] -o DIR\n"
       << "        sand-like grains matching a Sand Atlas table's median shape statistics\n"
+      << "  deposit [--grains N] [--shape irregular|sphere] [--diameter M] [--voxels-per-diameter V]\n"
+      << "        [--kn N_M] [--ks N_M] [--mu MU] [--mode per-node|per-pair] [--steps N] [--dt S]\n"
+      << "        [--output-every N] [--checkpoint-every N] [--resume FILE] [--scene-vdb VOXEL_M] -o DIR\n"
+      << "        grains falling into a box: timeseries.csv, grains_*.vtk, contacts_*.vtk, checkpoint.bin,\n"
+      << "        final_state.txt + avatars/*.txt, scene.vdb\n"
       << "  step-bench --generate N --cells C [--nodes N] [--pressure PA] [--seed N] -o DIR\n"
       << "        a dense periodic packing of the Yade reference superellipsoid (morphology + state)\n"
       << "  step-bench --avatars DIR --state FILE --voxel-size M [--steps N] [--threads T]\n"
@@ -47,6 +52,7 @@ int main(int argc, char** argv) {
     if (verb == "info") return avatar::cli::runInfo(argc, argv);
     if (verb == "sand") return avatar::cli::runSand(argc, argv);
     if (verb == "step-bench") return avatar::cli::runStepBench(argc, argv);
+    if (verb == "deposit") return avatar::cli::runDeposit(argc, argv);
     std::cerr << "avatar: unknown verb '" << verb << "'\n";
     usage(std::cerr);
     return 2;

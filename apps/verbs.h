@@ -8,5 +8,6 @@ int runBuild(int argc, char** argv);
 int runInfo(int argc, char** argv);
 int runSand(int argc, char** argv);
 int runStepBench(int argc, char** argv);
+int runDeposit(int argc, char** argv);
 
 }  // namespace avatar::cli

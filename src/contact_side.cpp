@@ -1,5 +1,7 @@
 #include "avatar/dem/contact_side.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <limits>
 
@@ -53,17 +55,20 @@ double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc,
     return side.wall->grainsInside ? std::numeric_limits<double>::infinity() : side.wall->radius_m;
   }
   const double voxel = side.avatar->voxelSize_m();
-  const Eigen::Vector3f c =
-      (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
-      side.avatar->originIndex();
+  const Eigen::Vector3f c = (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
+                            side.avatar->originIndex();
+  // For a signed distance, div grad phi = k1 + k2 comes from the two tangential directions alone
+  // (d2 phi / dn2 = 0), and tangential steps stay inside the stored band, where steps along the
+  // normal would leave it.
+  const PhiGrad at = acc.sample(c.x(), c.y(), c.z());
+  const Eigen::Vector3f n = Eigen::Vector3f(at.grad[0], at.grad[1], at.grad[2]).normalized();
+  const Eigen::Vector3f t1 = n.unitOrthogonal(), t2 = n.cross(t1);
   double divergence = 0.0;  // 1/voxel
-  for (int a = 0; a < 3; ++a) {
-    Eigen::Vector3f plus = c, minus = c;
-    plus[a] += 1.f;
-    minus[a] -= 1.f;
+  for (const Eigen::Vector3f& t : {t1, t2}) {
+    const Eigen::Vector3f plus = c + t, minus = c - t;
     const PhiGrad gp = acc.sample(plus.x(), plus.y(), plus.z());
     const PhiGrad gm = acc.sample(minus.x(), minus.y(), minus.z());
-    divergence += 0.5 * (double(gp.grad[a]) - double(gm.grad[a]));
+    divergence += 0.5 * double(t.dot(Eigen::Vector3f(gp.grad[0] - gm.grad[0], gp.grad[1] - gm.grad[1], gp.grad[2] - gm.grad[2])));
   }
   if (!(divergence > 1e-6)) return std::numeric_limits<double>::infinity();
   return 2.0 / divergence * voxel;

@@ -119,3 +119,20 @@ void writeContactsVtk(const std::string& path, const Simulation& sim) {
 }
 
 }  // namespace avatar
+
+namespace avatar {
+
+std::vector<PlacedGrain> placedGrains(const Simulation& sim) {
+  std::vector<PlacedGrain> out;
+  for (const Body& b : sim.bodies()) out.push_back({b.avatar, b.position_m, b.orientation});
+  return out;
+}
+
+GrainState grainState(const Simulation& sim, const std::function<std::string(const Avatar*)>& idOf) {
+  GrainState s;
+  if (sim.periodicCell().enabled) s.periodicCell_m = sim.periodicCell().size_m;
+  for (const Body& b : sim.bodies()) s.grains.push_back({idOf(b.avatar.get()), b.position_m, b.orientation});
+  return s;
+}
+
+}  // namespace avatar

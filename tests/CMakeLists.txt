@@ -16,6 +16,7 @@ add_executable(avatar_tests
   dem/test_deposition.cpp
   dem/test_dynamics.cpp
   dem/test_invariance.cpp
+  dem/test_output.cpp
   dem/test_periodic.cpp
   imaging/test_labels.cpp)
 target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_dem avatar_shape avatar_vdb Catch2::Catch2 avatar_warnings)

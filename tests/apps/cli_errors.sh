@@ -27,5 +27,19 @@ if [[ -e "$dir/a.vdb" ]]; then echo "FAIL: a partial output file was left behind
 "$app" build --sphere 16 --voxel-size 2e-5 -o "$dir/s.vdb" > /dev/null || { echo "FAIL: build"; fail=1; }
 "$app" info "$dir/s.vdb" | grep -q "nodes=" || { echo "FAIL: info"; fail=1; }
 "$app" build --morphology "$dir/none.txt" --voxel-size 2e-5 -o "$dir/m.vdb" 2>&1 | grep -q "none.txt" || { echo "FAIL: missing morphology file not named"; fail=1; }
+# LS-DEM verbs: a malformed state file is named with its line; a resumed run equals a whole one.
+mkdir -p "$dir/avatars"
+"$app" build --sphere 12 --voxel-size 1e-4 -o "$dir/avatars/ball.txt" > /dev/null || { echo "FAIL: build morphology"; fail=1; }
+printf 'cell 0.01 0.01 0.01\nball 0.001 0.002 0.003 1 0 0\n' > "$dir/bad_state.txt"
+expect_error "bad_state.txt:2" step-bench --avatars "$dir/avatars" --state "$dir/bad_state.txt" --voxel-size 1e-4
+expect_error "missing --voxel-size" step-bench --avatars "$dir/avatars" --state "$dir/bad_state.txt"
+printf 'rock 0.001 0.002 0.003 1 0 0 0\n' > "$dir/unknown_state.txt"
+expect_error "'rock'" step-bench --avatars "$dir/avatars" --state "$dir/unknown_state.txt" --voxel-size 1e-4
+expect_error "exceeds the critical estimate" deposit --grains 20 --steps 10 --dt 1 -o "$dir/dt"
+whole=$("$app" deposit --grains 40 --steps 600 --checkpoint-every 300 --output-every 300 -o "$dir/whole" 2>/dev/null | grep DEPOSIT)
+"$app" deposit --grains 40 --steps 300 --checkpoint-every 300 --output-every 300 -o "$dir/part" > /dev/null 2>&1
+resumed=$("$app" deposit --grains 40 --steps 600 --checkpoint-every 300 --output-every 300 --resume "$dir/part/checkpoint.bin" -o "$dir/part" 2>/dev/null | grep DEPOSIT)
+if [[ -z "$whole" || "$whole" != "$resumed" ]]; then echo "FAIL: resumed deposit differs: '$whole' vs '$resumed'"; fail=1; fi
+[[ -s "$dir/whole/timeseries.csv" && -s "$dir/whole/grains_00000600.vtk" && -s "$dir/whole/final_state.txt" ]] || { echo "FAIL: deposit outputs missing"; fail=1; }
 [[ $fail -eq 0 ]] && echo "cli_errors: all checks passed"
 exit $fail

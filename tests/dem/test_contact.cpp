@@ -127,3 +127,18 @@ TEST_CASE("contact laws are found by name and bad parameters are refused", "[dem
   CHECK_THROWS_WITH(ContactModel(p), Catch::Contains("restitution"));
   CHECK(normalLawNames() == std::vector<std::string>{"hertz", "linear"});
 }
+
+TEST_CASE("local radius of curvature from the level set: a sphere's radius within 2 %", "[dem][contact]") {
+  // Hertz and rolling resistance read it; points on and just inside the surface, any direction.
+  const AvatarPtr s = test::sphereAvatar(46);
+  const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
+  const Body b = makeBody(s, Eigen::Vector3d(1e-3, 2e-3, 3e-3), Eigen::Quaterniond(Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitX())));
+  const ContactSide side = grainSide(b);
+  SparseSdf::Accessor acc(s->field());
+  std::mt19937 rng(5);
+  for (int n = 0; n < 50; ++n) {
+    const double depth = (n % 3) * 0.3 * s->voxelSize_m();
+    const Eigen::Vector3d p = b.position_m + (radius - depth) * test::randomDirection(rng);
+    CHECK(curvatureRadius_m(side, acc, p) == Approx(radius - depth).epsilon(0.02));
+  }
+}

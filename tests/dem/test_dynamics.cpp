@@ -198,3 +198,37 @@ TEST_CASE("a time step above the critical estimate is refused with the limit", "
   CHECK_THROWS_WITH(Simulation({makeBody(s, Eigen::Vector3d::Zero())}, o),
                     Catch::Contains("time step must be positive"));
 }
+
+TEST_CASE("rolling resistance decelerates a rolling sphere at 5/7 mu_r g", "[dem][dynamics]") {
+  // Constant-moment rolling resistance M = mu_r R* F_n (R* = R against a plane): a sphere rolling
+  // without slip decelerates at a = (5/7) mu_r g, so it stops after v0^2 / (2 a).
+  const AvatarPtr s = test::sphereAvatar(46, 1e-4);
+  const double radius = 0.5 * s->equivalentDiameter_vox() * 1e-4, g = 9.81, v0 = 0.05, muR = 0.05;
+  ContactParameters wallContact;
+  wallContact.normalStiffness_N_m = 20.0;
+  wallContact.shearStiffness_N_m = 20.0;
+  wallContact.friction = 0.5;
+  wallContact.rollingFriction = muR;
+  SimulationOptions o;
+  o.gravity_m_s2 = Eigen::Vector3d(0, 0, -g);
+  o.timeStep_s = 5e-5;
+  o.narrowPhase.mode = ContactMode::PerPair;
+  o.damping = {Damping::Kind::NonViscous, 0.5};
+  Simulation settle({makeBody(s, Eigen::Vector3d(0, 0, radius))}, o);
+  settle.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wallContact));
+  settle.run(3000);
+  std::vector<Body> bodies = settle.bodies();
+  bodies[0].velocity_m_s = Eigen::Vector3d(v0, 0, 0);
+  bodies[0].setAngularVelocity(Eigen::Vector3d(0, v0 / radius, 0));
+  o.damping = Damping();
+  Simulation roll(bodies, o);
+  roll.addWall(settle.walls()[0]);
+  const double x0 = roll.bodies()[0].position_m.x();
+  double stopped = 0.0;
+  for (int n = 0; n < 4000 && stopped == 0.0; ++n) {
+    roll.step();
+    if (roll.bodies()[0].velocity_m_s.x() <= 0.0) stopped = roll.bodies()[0].position_m.x() - x0;
+  }
+  // 3 %: the stop is read to one step, and the contact's shear spring takes a little slack.
+  CHECK(stopped == Approx(v0 * v0 / (2.0 * 5.0 / 7.0 * muR * g)).epsilon(0.03));
+}
