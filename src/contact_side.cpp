@@ -63,12 +63,15 @@ double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc,
   const PhiGrad at = acc.sample(c.x(), c.y(), c.z());
   const Eigen::Vector3f n = Eigen::Vector3f(at.grad[0], at.grad[1], at.grad[2]).normalized();
   const Eigen::Vector3f t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+  // Two voxels apart each way: the gradient's own error (~1e-3) then costs about 1 % of the
+  // curvature of a 23-voxel radius; the offset points leave the surface by only h^2 / (2 R).
+  constexpr float h = 2.f;
   double divergence = 0.0;  // 1/voxel
   for (const Eigen::Vector3f& t : {t1, t2}) {
-    const Eigen::Vector3f plus = c + t, minus = c - t;
+    const Eigen::Vector3f plus = c + h * t, minus = c - h * t;
     const PhiGrad gp = acc.sample(plus.x(), plus.y(), plus.z());
     const PhiGrad gm = acc.sample(minus.x(), minus.y(), minus.z());
-    divergence += 0.5 * double(t.dot(Eigen::Vector3f(gp.grad[0] - gm.grad[0], gp.grad[1] - gm.grad[1], gp.grad[2] - gm.grad[2])));
+    divergence += 0.5 / double(h) * double(t.dot(Eigen::Vector3f(gp.grad[0] - gm.grad[0], gp.grad[1] - gm.grad[1], gp.grad[2] - gm.grad[2])));
   }
   if (!(divergence > 1e-6)) return std::numeric_limits<double>::infinity();
   return 2.0 / divergence * voxel;
