@@ -98,11 +98,12 @@ int runStepBench(int argc, char** argv) {
       "BENCH step grains=%zu nodes_per_grain=%.0f threads=%d contacts=%zu s_per_step=%.5f "
       "ns_per_node_check=%.1f "
       "bytes_per_grain=%.0f mode=%s coordination=%.2f avatars=%s candidate_pairs=%zu "
-      "checked_pairs=%.0f\n",
+      "checked_pairs=%.0f ns_per_checked_pair=%.0f\n",
       r.grains, r.nodesPerGrain, threads, r.touchingPairs, r.secondsPerStep,
       1e9 * r.secondsPerStep / std::max(1.0, r.nodeChecksPerStep), bytesPerGrain,
       args.has("per-node") ? "per_node" : "per_pair", r.coordination,
-      args.has("distinct-avatars") ? "distinct" : "shared", r.candidatePairs, r.checkedPairs);
+      args.has("distinct-avatars") ? "distinct" : "shared", r.candidatePairs, r.checkedPairs,
+              1e9 * r.secondsPerStep / std::max(1.0, r.checkedPairs));
   return 0;
 }
 
