@@ -142,3 +142,25 @@ TEST_CASE("local radius of curvature from the level set: a sphere's radius withi
     CHECK(curvatureRadius_m(side, acc, p) == Approx(radius - depth).epsilon(0.02));
   }
 }
+
+TEST_CASE("LS sphere against the inside of a cylinder wall: k_n overlap along the radius", "[dem][contact]") {
+  const AvatarPtr s = test::sphereAvatar(46);
+  const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
+  ContactParameters p;
+  p.normalStiffness_N_m = 2e3;
+  const double cell = 10 * radius;  // cylinder radius
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 1, 3).normalized();
+  const Wall wall = cylinderWall(Eigen::Vector3d(1e-3, 0, 0), axis, cell, p);
+  ContactModel model(p);
+  NarrowPhaseOptions o;
+  o.mode = ContactMode::PerPair;
+  const Eigen::Vector3d out = axis.unitOrthogonal();
+  const double overlap = 0.5 * s->voxelSize_m();
+  const Body ball = makeBody(s, wall.point_m + 2e-3 * axis + (cell - radius + overlap) * out);
+  std::vector<ContactRecord> rec;
+  PairResult r;
+  collide(grainSide(ball), wallSide(wall), model, o, 1e-9, rec, r);
+  // The concave wall touches the sphere a little off its pole; its depth is still the overlap.
+  CHECK(r.forceA_N.norm() == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
+  CHECK(test::angleDeg(r.forceA_N, -out) < 0.5);
+}
