@@ -46,7 +46,8 @@ std::string Args::text(const std::string& name, const std::string& fallback) con
   return has(name) ? text(name) : fallback;
 }
 
-std::vector<double> Args::numbers(const std::string& name, std::size_t count, const std::string& unit) const {
+std::vector<double> Args::numbers(const std::string& name, std::size_t count,
+                                  const std::string& unit) const {
   std::istringstream ss(text(name));
   std::vector<double> out;
   std::string token;
@@ -69,7 +70,8 @@ double Args::number(const std::string& name, const std::string& unit, bool posit
   return v;
 }
 
-double Args::number(const std::string& name, const std::string& unit, bool positive, double fallback) const {
+double Args::number(const std::string& name, const std::string& unit, bool positive,
+                    double fallback) const {
   return has(name) ? number(name, unit, positive) : fallback;
 }
 

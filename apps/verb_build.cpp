@@ -15,7 +15,8 @@ namespace avatar::cli {
 namespace {
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace
@@ -40,8 +41,10 @@ int runBuild(int argc, char** argv) {
     const auto a = args.numbers("superquadric", 5, "semi-axes in voxels, then exponents e1 e2");
     avatar = makeSuperquadricAvatar(Eigen::Vector3d(a[0], a[1], a[2]), a[3], a[4], options);
   } else if (args.has("mesh")) {
-    const double unit_m = args.number("mesh-unit-m", "metres per mesh unit", true, options.material.voxelSize_m);
-    avatar = makeMeshAvatar(readMesh(args.text("mesh"), unit_m / options.material.voxelSize_m), options);
+    const double unit_m =
+        args.number("mesh-unit-m", "metres per mesh unit", true, options.material.voxelSize_m);
+    avatar =
+        makeMeshAvatar(readMesh(args.text("mesh"), unit_m / options.material.voxelSize_m), options);
   } else if (args.has("morphology")) {
     avatar = readMorphology(args.text("morphology"), options);
   } else {

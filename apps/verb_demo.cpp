@@ -25,12 +25,16 @@ int runDemo(int argc, char** argv) {
   std::vector<std::pair<std::string, AvatarPtr>> avatars;
   avatars.emplace_back("sphere", makeSphereAvatar(d, options));
   avatars.emplace_back("ellipsoid", makeEllipsoidAvatar(Eigen::Vector3d(14, 11, 8), options));
-  avatars.emplace_back("superquadric", makeSuperquadricAvatar(Eigen::Vector3d(13, 11, 9), 0.6, 0.8, options));
-  avatars.emplace_back("irregular", makeStarShapedAvatar(
-      [](const Eigen::Vector3d& u) {
-        return 11.0 * (1.0 + 0.12 * std::sin(3.0 * u.x() + 1.0) * std::cos(2.0 * u.y()) + 0.08 * u.z() * u.z());
-      },
-      options));
+  avatars.emplace_back("superquadric",
+                       makeSuperquadricAvatar(Eigen::Vector3d(13, 11, 9), 0.6, 0.8, options));
+  avatars.emplace_back(
+      "irregular", makeStarShapedAvatar(
+                       [](const Eigen::Vector3d& u) {
+                         return 11.0 *
+                                (1.0 + 0.12 * std::sin(3.0 * u.x() + 1.0) * std::cos(2.0 * u.y()) +
+                                 0.08 * u.z() * u.z());
+                       },
+                       options));
   std::vector<PlacedGrain> scene;
   for (std::size_t i = 0; i < avatars.size(); ++i) {
     const std::string path = dir + "/" + avatars[i].first + ".vdb";
@@ -39,7 +43,8 @@ int runDemo(int argc, char** argv) {
     PlacedGrain g;
     g.avatar = avatars[i].second;
     g.position_m = Eigen::Vector3d(0.4e-3 * double(i), 0.0, 0.0);
-    g.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * double(i), Eigen::Vector3d(1, 1, 0).normalized()));
+    g.orientation = Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.5 * double(i), Eigen::Vector3d(1, 1, 0).normalized()));
     scene.push_back(g);
   }
   writeSceneVdb(dir + "/scene.vdb", scene, options.material.voxelSize_m);

@@ -25,9 +25,12 @@ int runDeposit(int argc, char** argv) {
   std::vector<AvatarPtr> library;
   const int shapes = int(args.number("shapes", "distinct avatars", true, 8.0));
   for (int s = 1; s <= shapes; ++s) {
-    if (shape == "irregular") library.push_back(makeIrregularGrain(voxels, uint32_t(s), ao));
-    else if (shape == "sphere") library.push_back(makeSphereAvatar(voxels, ao));
-    else throw UsageError("--shape must be irregular or sphere");
+    if (shape == "irregular")
+      library.push_back(makeIrregularGrain(voxels, uint32_t(s), ao));
+    else if (shape == "sphere")
+      library.push_back(makeSphereAvatar(voxels, ao));
+    else
+      throw UsageError("--shape must be irregular or sphere");
   }
   BoxDepositionOptions o;
   o.grains = std::size_t(args.number("grains", "count", true, 500.0));
@@ -38,7 +41,8 @@ int runDeposit(int argc, char** argv) {
   o.timeStep_s = args.number("dt", "s (0 = critical estimate)", false, 0.0);
   o.seed = uint32_t(args.number("seed", "integer", false, 1.0));
   const std::string mode = args.text("mode", "per-node");
-  if (mode != "per-node" && mode != "per-pair") throw UsageError("--mode must be per-node or per-pair");
+  if (mode != "per-node" && mode != "per-pair")
+    throw UsageError("--mode must be per-node or per-pair");
   o.mode = mode == "per-node" ? ContactMode::PerNode : ContactMode::PerPair;
   Simulation sim = makeBoxDeposition(library, o);
   if (args.has("force-time-step")) {
@@ -67,14 +71,15 @@ int runDeposit(int argc, char** argv) {
     if (s.stepCount() % 100 == 0) series.record(s);
     if (s.stepCount() % every == 0) {
       char name[64];
-      std::snprintf(name, sizeof(name), "%08llu.vtk", static_cast<unsigned long long>(s.stepCount()));
+      std::snprintf(name, sizeof(name), "%08llu.vtk",
+                    static_cast<unsigned long long>(s.stepCount()));
       vtk.write(dir + "/grains_" + name, s);
       writeContactsVtk(dir + "/contacts_" + name, s);
       series.write(dir + "/timeseries.csv");
     }
   };
-  std::cerr << sim.bodies().size() << " grains, time step " << sim.options().timeStep_s << " s (critical estimate "
-            << sim.criticalTimeStep_s() << " s)\n";
+  std::cerr << sim.bodies().size() << " grains, time step " << sim.options().timeStep_s
+            << " s (critical estimate " << sim.criticalTimeStep_s() << " s)\n";
   sim.run(ro);
   series.record(sim);
   series.write(dir + "/timeseries.csv");
@@ -83,13 +88,17 @@ int runDeposit(int argc, char** argv) {
     ids[library[a].get()] = "shape" + std::to_string(a);
     writeMorphology(dir + "/avatars/shape" + std::to_string(a) + ".txt", *library[a]);
   }
-  writeGrainState(dir + "/final_state.txt", grainState(sim, [&](const Avatar* a) { return ids.at(a); }));
-  if (args.has("scene-vdb")) writeSceneVdb(dir + "/scene.vdb", placedGrains(sim), args.number("scene-vdb", "m", true));
+  writeGrainState(dir + "/final_state.txt",
+                  grainState(sim, [&](const Avatar* a) { return ids.at(a); }));
+  if (args.has("scene-vdb"))
+    writeSceneVdb(dir + "/scene.vdb", placedGrains(sim), args.number("scene-vdb", "m", true));
   double weight = 0.0;
   for (const Body& b : sim.bodies()) weight += b.mass_kg * o.gravity_m_s2;
-  std::printf("DEPOSIT grains=%zu steps=%llu time_s=%.4f kinetic_J=%.3e floor_force_N=%.6g weight_N=%.6g contacts=%zu\n",
-              sim.bodies().size(), static_cast<unsigned long long>(sim.stepCount()), sim.time_s(), sim.kineticEnergy_J(),
-              -sim.wallForce_N(0).z(), weight, sim.statistics().contacts);
+  std::printf(
+      "DEPOSIT grains=%zu steps=%llu time_s=%.4f kinetic_J=%.3e floor_force_N=%.6g weight_N=%.6g "
+      "contacts=%zu\n",
+      sim.bodies().size(), static_cast<unsigned long long>(sim.stepCount()), sim.time_s(),
+      sim.kineticEnergy_J(), -sim.wallForce_N(0).z(), weight, sim.statistics().contacts);
   return 0;
 }
 

@@ -12,7 +12,8 @@ namespace avatar::cli {
 
 int runInfo(int argc, char** argv) {
   const Args args(argc, argv, 2, {});
-  if (args.positional().size() != 1) throw UsageError("give one avatar file (.vdb or morphology .txt)");
+  if (args.positional().size() != 1)
+    throw UsageError("give one avatar file (.vdb or morphology .txt)");
   const std::string path = args.positional()[0];
   AvatarMaterial material;
   const bool given = args.has("voxel-size");

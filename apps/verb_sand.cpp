@@ -25,7 +25,8 @@ int runSand(int argc, char** argv) {
   const uint64_t seed = uint64_t(args.number("seed", "integer", false, 1.0));
   const std::string dir = args.text("o");
   std::filesystem::create_directories(dir);
-  std::cerr << "calibrating on " << table.size() << " grains of " << args.positional()[0] << " ...\n";
+  std::cerr << "calibrating on " << table.size() << " grains of " << args.positional()[0]
+            << " ...\n";
   const SandGrainModel model = calibrateSandGrains(table, 16, seed);
   std::vector<double> f, e, s, c;
   for (int g = 0; g < count; ++g) {
@@ -41,10 +42,13 @@ int runSand(int argc, char** argv) {
     c.push_back(st.convexity);
   }
   const ShapeMedians t = medians(table);
-  std::printf("SAND table=%s grains=%d roughness=%.4f spectral_slope=%.1f\n", args.positional()[0].c_str(), count,
-              model.roughness, model.spectralSlope);
-  std::printf("SAND median flatness=%.3f (table %.3f) elongation=%.3f (%.3f) sphericity=%.3f (%.3f) convexity=%.3f (%.3f)\n",
-              median(f), t.flatness, median(e), t.elongation, median(s), t.sphericity, median(c), t.convexity);
+  std::printf("SAND table=%s grains=%d roughness=%.4f spectral_slope=%.1f\n",
+              args.positional()[0].c_str(), count, model.roughness, model.spectralSlope);
+  std::printf(
+      "SAND median flatness=%.3f (table %.3f) elongation=%.3f (%.3f) sphericity=%.3f (%.3f) "
+      "convexity=%.3f (%.3f)\n",
+      median(f), t.flatness, median(e), t.elongation, median(s), t.sphericity, median(c),
+      t.convexity);
   return 0;
 }
 

@@ -32,11 +32,24 @@ int generate(const Args& args) {
   const int copies = grains > 4000 ? (grains + 1999) / 2000 : 1;
   if (grains % copies != 0)
     throw UsageError("--generate above 4000 must be a multiple of " + std::to_string(copies));
-  const AvatarPtr avatar =
-      benchSuperellipsoid(cells, std::size_t(args.number("nodes", "nodes per grain", false, 0.0)));
-  // Pack with a coarse avatar (10 cells, nodes D / 10): the packing is in metres and holds for
-  // any resolution of the same shape.
-  const AvatarPtr coarse = benchSuperellipsoid(10, 100);
+  // Pack with coarse avatars (10 cells, about 100 nodes): the packing is in metres and holds for
+  // any resolution of the same shapes.
+  const std::string shape = args.text("shape", "superellipsoid");
+  if (shape != "superellipsoid" && shape != "irregular")
+    throw UsageError("--shape must be superellipsoid or irregular");
+  const int shapes =
+      shape == "irregular" ? int(args.number("shapes", "distinct grains", true, 8.0)) : 1;
+  const std::size_t nodes = std::size_t(args.number("nodes", "nodes per grain", false, 0.0));
+  std::vector<AvatarPtr> avatars, coarse;
+  std::vector<std::string> ids;
+  for (int k = 0; k < shapes; ++k) {
+    const uint32_t seed = uint32_t(k + 1);
+    const bool irregular = shape == "irregular";
+    avatars.push_back(irregular ? benchIrregularGrain(cells, seed, nodes)
+                                : benchSuperellipsoid(cells, nodes));
+    coarse.push_back(irregular ? benchIrregularGrain(10, seed, 100) : benchSuperellipsoid(10, 100));
+    ids.push_back(shapes == 1 ? std::string("grain") : "grain" + std::to_string(k));
+  }
   PeriodicPackingOptions po;
   po.grains = std::size_t(grains / copies);
   po.contact = contactFromFlags(args);
@@ -44,20 +57,21 @@ int generate(const Args& args) {
   po.pressure_Pa = args.number("pressure", "Pa", true, 1e4);
   po.seed = uint32_t(args.number("seed", "integer", false, 1.0));
   po.progress = &std::cerr;
-  PeriodicPacking packing = packPeriodic(coarse, "grain", po);
+  PeriodicPacking packing = packPeriodic(coarse, ids, po);
   if (copies > 1) packing.state = tilePeriodic(packing.state, tileCounts(copies));
   std::filesystem::create_directories(dir + "/avatars");
-  writeMorphology(dir + "/avatars/grain.txt", *avatar);
+  for (std::size_t k = 0; k < avatars.size(); ++k)
+    writeMorphology(dir + "/avatars/" + ids[k] + ".txt", *avatars[k]);
   writeGrainState(dir + "/state.txt", packing.state);
   std::printf(
       "PACKING grains=%zu cells=%d nodes_per_grain=%zu coordination=%.2f solid_fraction=%.3f "
       "pressure_Pa=%.0f steps=%zu\n",
-      packing.state.grains.size(), cells, avatar->nodeCount(), packing.coordination,
+      packing.state.grains.size(), cells, avatars[0]->nodeCount(), packing.coordination,
       packing.solidFraction, packing.pressure_Pa, packing.steps);
   std::printf(
       "run: avatar step-bench --avatars %s/avatars --state %s/state.txt --voxel-size %.9g --steps "
       "20 --threads 1\n",
-      dir.c_str(), dir.c_str(), avatar->voxelSize_m());
+      dir.c_str(), dir.c_str(), avatars[0]->voxelSize_m());
   return 0;
 }
 
@@ -103,7 +117,7 @@ int runStepBench(int argc, char** argv) {
       1e9 * r.secondsPerStep / std::max(1.0, r.nodeChecksPerStep), bytesPerGrain,
       args.has("per-node") ? "per_node" : "per_pair", r.coordination,
       args.has("distinct-avatars") ? "distinct" : "shared", r.candidatePairs, r.checkedPairs,
-              1e9 * r.secondsPerStep / std::max(1.0, r.checkedPairs));
+      1e9 * r.secondsPerStep / std::max(1.0, r.checkedPairs));
   return 0;
 }
 

@@ -42,7 +42,8 @@ AvatarPtr makeIrregularGrain(double diameter_vox, uint32_t seed, const AvatarOpt
 
 Simulation makeBoxDeposition(const std::vector<AvatarPtr>& library, const BoxDepositionOptions& o) {
   if (library.empty()) throw std::invalid_argument("box deposition: empty avatar library");
-  if (o.grainsAcross < 1) throw std::invalid_argument("box deposition: grainsAcross must be at least 1");
+  if (o.grainsAcross < 1)
+    throw std::invalid_argument("box deposition: grainsAcross must be at least 1");
   double rMax = 0.0;
   for (const AvatarPtr& a : library) rMax = std::max(rMax, a->boundingRadius_m());
   const double spacing = 2.1 * rMax;
@@ -53,7 +54,8 @@ Simulation makeBoxDeposition(const std::vector<AvatarPtr>& library, const BoxDep
   for (std::size_t n = 0; n < o.grains; ++n) {
     const std::size_t i = n % o.grainsAcross, j = (n / o.grainsAcross) % o.grainsAcross;
     const std::size_t k = n / (o.grainsAcross * o.grainsAcross);
-    const Eigen::Vector3d p((double(i) + 0.5) * spacing, (double(j) + 0.5) * spacing, (double(k) + 0.5) * spacing);
+    const Eigen::Vector3d p((double(i) + 0.5) * spacing, (double(j) + 0.5) * spacing,
+                            (double(k) + 0.5) * spacing);
     bodies.push_back(makeBody(library[pick(rng)], p, randomOrientation(rng)));
   }
   SimulationOptions so;

@@ -55,8 +55,9 @@ double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc,
     return side.wall->grainsInside ? std::numeric_limits<double>::infinity() : side.wall->radius_m;
   }
   const double voxel = side.avatar->voxelSize_m();
-  const Eigen::Vector3f c = (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
-                            side.avatar->originIndex();
+  const Eigen::Vector3f c =
+      (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
+      side.avatar->originIndex();
   // For a signed distance, div grad phi = k1 + k2 comes from the two tangential directions alone
   // (d2 phi / dn2 = 0), and tangential steps stay inside the stored band, where steps along the
   // normal would leave it.
@@ -71,7 +72,9 @@ double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc,
     const Eigen::Vector3f plus = c + h * t, minus = c - h * t;
     const PhiGrad gp = acc.sample(plus.x(), plus.y(), plus.z());
     const PhiGrad gm = acc.sample(minus.x(), minus.y(), minus.z());
-    divergence += 0.5 / double(h) * double(t.dot(Eigen::Vector3f(gp.grad[0] - gm.grad[0], gp.grad[1] - gm.grad[1], gp.grad[2] - gm.grad[2])));
+    divergence += 0.5 / double(h) *
+                  double(t.dot(Eigen::Vector3f(gp.grad[0] - gm.grad[0], gp.grad[1] - gm.grad[1],
+                                               gp.grad[2] - gm.grad[2])));
   }
   if (!(divergence > 1e-6)) return std::numeric_limits<double>::infinity();
   return 2.0 / divergence * voxel;

@@ -42,8 +42,8 @@ SideSample sampleSide(const ContactSide& side, SparseSdf::Accessor* accessor,
                       const Eigen::Vector3d& p_m);
 
 /// Local radius of curvature (m) of a grain's level set at a world point, 2 / (k1 + k2) from
-/// central differences of the gradient two voxels either side along two tangents; infinity where flat
-/// or concave.
+/// central differences of the gradient two voxels either side along two tangents; infinity where
+/// flat or concave.
 double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& accessor,
                          const Eigen::Vector3d& p_m);
 

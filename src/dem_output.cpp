@@ -33,10 +33,12 @@ Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q) {
 void TimeSeries::record(const Simulation& sim) {
   if (wallNames_.empty())
     for (std::size_t w = 0; w < sim.walls().size(); ++w)
-      wallNames_.push_back(sim.walls()[w].name.empty() ? "wall" + std::to_string(w) : sim.walls()[w].name);
+      wallNames_.push_back(sim.walls()[w].name.empty() ? "wall" + std::to_string(w)
+                                                       : sim.walls()[w].name);
   std::ostringstream row;
-  row << std::setprecision(9) << sim.stepCount() << "," << sim.time_s() << "," << sim.kineticEnergy_J() << ","
-      << sim.statistics().contacts << "," << sim.statistics().touchingPairs;
+  row << std::setprecision(9) << sim.stepCount() << "," << sim.time_s() << ","
+      << sim.kineticEnergy_J() << "," << sim.statistics().contacts << ","
+      << sim.statistics().touchingPairs;
   for (std::size_t w = 0; w < sim.walls().size(); ++w) {
     const Eigen::Vector3d& f = sim.wallForce_N(w);
     row << "," << f.x() << "," << f.y() << "," << f.z();
@@ -47,7 +49,8 @@ void TimeSeries::record(const Simulation& sim) {
 void TimeSeries::write(const std::string& path) const {
   writeText(path, [&](std::ostream& out) {
     out << "step,time_s,kinetic_energy_J,contacts,touching_pairs";
-    for (const std::string& n : wallNames_) out << "," << n << "_fx_N," << n << "_fy_N," << n << "_fz_N";
+    for (const std::string& n : wallNames_)
+      out << "," << n << "_fx_N," << n << "_fy_N," << n << "_fz_N";
     out << "\n";
     for (const std::string& r : rows_) out << r << "\n";
   });
@@ -63,8 +66,9 @@ void GrainVtkWriter::write(const std::string& path, const Simulation& sim) {
     triangles += it->second.triangles.size();
   }
   writeText(path, [&](std::ostream& out) {
-    out << "# vtk DataFile Version 3.0\navatar grains at step " << sim.stepCount() << " (t = " << sim.time_s()
-        << " s)\nASCII\nDATASET POLYDATA\nPOINTS " << points << " double\n";
+    out << "# vtk DataFile Version 3.0\navatar grains at step " << sim.stepCount()
+        << " (t = " << sim.time_s() << " s)\nASCII\nDATASET POLYDATA\nPOINTS " << points
+        << " double\n";
     for (const Body& b : bodies) {
       const Eigen::Matrix3d r = b.orientation.toRotationMatrix();
       const double voxel = b.avatar->voxelSize_m();
@@ -77,12 +81,14 @@ void GrainVtkWriter::write(const std::string& path, const Simulation& sim) {
     std::size_t base = 0;
     for (const Body& b : bodies) {
       const TriangleMesh& m = meshes_.at(b.avatar.get());
-      for (const auto& t : m.triangles) out << "3 " << base + t[0] << " " << base + t[1] << " " << base + t[2] << "\n";
+      for (const auto& t : m.triangles)
+        out << "3 " << base + t[0] << " " << base + t[1] << " " << base + t[2] << "\n";
       base += m.vertices.size();
     }
     out << "CELL_DATA " << triangles << "\nSCALARS grain_id int 1\nLOOKUP_TABLE default\n";
     for (std::size_t i = 0; i < bodies.size(); ++i)
-      for (std::size_t t = 0; t < meshes_.at(bodies[i].avatar.get()).triangles.size(); ++t) out << i << "\n";
+      for (std::size_t t = 0; t < meshes_.at(bodies[i].avatar.get()).triangles.size(); ++t)
+        out << i << "\n";
     auto vectors = [&](const char* name, const std::function<Eigen::Vector3d(const Body&)>& f) {
       out << "VECTORS " << name << " double\n";
       for (const Body& b : bodies) {
@@ -105,12 +111,15 @@ void writeContactsVtk(const std::string& path, const Simulation& sim) {
     for (const ContactOutput& c : contacts) {
       const Eigen::Vector3d a = sim.bodies()[std::size_t(c.a)].position_m;
       const Eigen::Vector3d b = c.b >= 0 ? Eigen::Vector3d(a - c.branch_m) : c.point_m;
-      out << b.x() << " " << b.y() << " " << b.z() << "\n" << a.x() << " " << a.y() << " " << a.z() << "\n";
+      out << b.x() << " " << b.y() << " " << b.z() << "\n"
+          << a.x() << " " << a.y() << " " << a.z() << "\n";
     }
     out << "LINES " << contacts.size() << " " << 3 * contacts.size() << "\n";
-    for (std::size_t n = 0; n < contacts.size(); ++n) out << "2 " << 2 * n << " " << 2 * n + 1 << "\n";
+    for (std::size_t n = 0; n < contacts.size(); ++n)
+      out << "2 " << 2 * n << " " << 2 * n + 1 << "\n";
     out << "CELL_DATA " << contacts.size() << "\nVECTORS force_N double\n";
-    for (const ContactOutput& c : contacts) out << c.force_N.x() << " " << c.force_N.y() << " " << c.force_N.z() << "\n";
+    for (const ContactOutput& c : contacts)
+      out << c.force_N.x() << " " << c.force_N.y() << " " << c.force_N.z() << "\n";
     out << "SCALARS normal_force_N double 1\nLOOKUP_TABLE default\n";
     for (const ContactOutput& c : contacts) out << c.force_N.dot(c.normal) << "\n";
     out << "SCALARS overlap_m double 1\nLOOKUP_TABLE default\n";
@@ -128,10 +137,12 @@ std::vector<PlacedGrain> placedGrains(const Simulation& sim) {
   return out;
 }
 
-GrainState grainState(const Simulation& sim, const std::function<std::string(const Avatar*)>& idOf) {
+GrainState grainState(const Simulation& sim,
+                      const std::function<std::string(const Avatar*)>& idOf) {
   GrainState s;
   if (sim.periodicCell().enabled) s.periodicCell_m = sim.periodicCell().size_m;
-  for (const Body& b : sim.bodies()) s.grains.push_back({idOf(b.avatar.get()), b.position_m, b.orientation});
+  for (const Body& b : sim.bodies())
+    s.grains.push_back({idOf(b.avatar.get()), b.position_m, b.orientation});
   return s;
 }
 

@@ -18,17 +18,22 @@ Eigen::Quaterniond randomOrientation(std::mt19937& rng) {
 
 }  // namespace
 
-PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& id,
-                             const PeriodicPackingOptions& o) {
+PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
+                             const std::vector<std::string>& ids, const PeriodicPackingOptions& o) {
   if (o.grains < 2) throw std::invalid_argument("a periodic packing needs at least 2 grains");
+  if (avatars.empty() || avatars.size() != ids.size())
+    throw std::invalid_argument("a periodic packing needs one id per avatar");
+  double reach = 0.0, solid = 0.0;
+  for (const AvatarPtr& a : avatars) reach = std::max(reach, a->boundingRadius_m());
   const int perAxis = std::max(3, int(std::ceil(std::cbrt(double(o.grains)))));
-  const double spacing = 2.05 * avatar->boundingRadius_m();
+  const double spacing = 2.05 * reach;
   std::mt19937 rng(o.seed);
   std::vector<Body> bodies;
   for (int k = 0; k < perAxis && bodies.size() < o.grains; ++k)
     for (int j = 0; j < perAxis && bodies.size() < o.grains; ++j)
       for (int i = 0; i < perAxis && bodies.size() < o.grains; ++i)
-        bodies.push_back(makeBody(avatar, spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5),
+        bodies.push_back(makeBody(avatars[bodies.size() % avatars.size()],
+                                  spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5),
                                   randomOrientation(rng)));
 
   SimulationOptions so;
@@ -78,10 +83,14 @@ PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& id,
   }
   out.pressure_Pa = meanStress();
   out.coordination = 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size());
-  out.solidFraction = double(bodies.size()) * avatar->volume_m3() / sim.periodicCell().volume_m3();
+  for (const Body& b : sim.bodies()) solid += b.avatar->volume_m3();
+  out.solidFraction = solid / sim.periodicCell().volume_m3();
   out.state.periodicCell_m = sim.periodicCell().size_m;
-  for (const Body& b : sim.bodies())
-    out.state.grains.push_back({id, sim.periodicCell().wrap(b.position_m), b.orientation});
+  for (std::size_t n = 0; n < sim.bodies().size(); ++n) {
+    const Body& b = sim.bodies()[n];
+    out.state.grains.push_back(
+        {ids[n % ids.size()], sim.periodicCell().wrap(b.position_m), b.orientation});
+  }
   return out;
 }
 

@@ -25,15 +25,17 @@ struct PeriodicPackingOptions {
 };
 
 struct PeriodicPacking {
-  GrainState state;           ///< cell and grains (avatar id "grain")
+  GrainState state;           ///< cell and grains
   double coordination = 0.0;  ///< 2 x touching pairs / grains
   double solidFraction = 0.0;
   double pressure_Pa = 0.0;  ///< mean contact stress reached
   std::size_t steps = 0;
 };
 
-/// Packs `options.grains` copies of one avatar (id `avatarId`) in a cubic periodic cell.
-PeriodicPacking packPeriodic(const AvatarPtr& avatar, const std::string& avatarId,
+/// Packs `options.grains` grains in a cubic periodic cell, grain n of avatars[n % size] with id
+/// ids[n % size] (one id per avatar).
+PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
+                             const std::vector<std::string>& ids,
                              const PeriodicPackingOptions& options);
 
 /// Repeats a periodic state tiles[0] x tiles[1] x tiles[2] times (still periodic).

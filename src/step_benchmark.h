@@ -18,6 +18,10 @@ constexpr double kBenchGrainRadius_m = 0.01;
 /// nodes (0: pi cells^2, which gives Yade's 314 at 10 cells and 1257 at 20).
 AvatarPtr benchSuperellipsoid(int cells, std::size_t targetNodes = 0,
                               double density_kg_m3 = 2650.0);
+/// An irregular grain (makeIrregularGrain, seeded) of about the same size: equivalent diameter
+/// 0.8 x `cells` voxels of 2 cm / cells, node count as above.
+AvatarPtr benchIrregularGrain(int cells, uint32_t seed, std::size_t targetNodes = 0,
+                              double density_kg_m3 = 2650.0);
 
 /// Bodies for a state, avatars looked up by id (throws naming a missing id). `distinct`: every
 /// grain gets its own copy of its avatar (as imaged grains would), else grains share.
