@@ -273,6 +273,7 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
     result.torqueA_Nm += (h.point_m - a.position_m).cross(f.force_N) + f.momentA_Nm;
     result.torqueB_Nm -= (h.point_m - b.position_m).cross(f.force_N) + f.momentA_Nm;
     result.stiffness_N_m += f.stiffness_N_m;
+    result.normalForce_N += f.normalForce_N;
     result.deepNodes += h.deep ? 1u : 0u;
     next.push_back(rec);
   }

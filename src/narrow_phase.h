@@ -41,6 +41,7 @@ struct PairResult {
   Eigen::Vector3d torqueA_Nm = Eigen::Vector3d::Zero();  ///< about A's centroid
   Eigen::Vector3d torqueB_Nm = Eigen::Vector3d::Zero();  ///< about B's centroid
   double stiffness_N_m = 0.0;  ///< sum of the normal stiffnesses engaged (time-step check)
+  double normalForce_N = 0.0;  ///< sum of the contacts' normal force magnitudes
   uint32_t nodeChecks = 0;     ///< nodes that passed the bounding test and were sampled
   uint32_t deepNodes = 0;      ///< penetrating nodes deeper than the stored band
   /// When not touching: a lower bound of the distance the two must move relative to each other

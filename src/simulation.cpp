@@ -46,6 +46,7 @@ std::size_t Simulation::addWall(const Wall& wall) {
   walls_.push_back(wall);
   wallContacts_.emplace_back();
   wallForce_.push_back(Eigen::Vector3d::Zero());
+  wallNormalForce_.push_back(0.0);
   return walls_.size() - 1;
 }
 
@@ -228,11 +229,13 @@ void Simulation::step() {
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     wallForce_[w].setZero();
+    wallNormalForce_[w] = 0.0;
     for (const WallContact& c : wallContacts_[w]) {
       force_[c.body] += c.result.forceA_N;
       torque_[c.body] += c.result.torqueA_Nm;
       stiffness[c.body] += c.result.stiffness_N_m;
       wallForce_[w] -= c.result.forceA_N;
+      wallNormalForce_[w] += c.result.normalForce_N;
       stats_.nodeChecks += c.result.nodeChecks;
       stats_.deepNodes += c.result.deepNodes;
       stats_.contacts += c.records.size();

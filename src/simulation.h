@@ -97,6 +97,9 @@ class Simulation {
   // --- results of the last step ---
   /// Force the grains exert on wall w (N).
   const Eigen::Vector3d& wallForce_N(std::size_t w) const { return wallForce_[w]; }
+  /// Sum of the normal force magnitudes on wall w (N): for a cylinder, whose force vector sums
+  /// to about zero, this over its area is the radial stress.
+  double wallNormalForce_N(std::size_t w) const { return wallNormalForce_[w]; }
   const Eigen::Vector3d& force_N(std::size_t body) const { return force_[body]; }
   const Eigen::Vector3d& torque_Nm(std::size_t body) const { return torque_[body]; }
   const StepStatistics& statistics() const { return stats_; }
@@ -146,6 +149,7 @@ class Simulation {
   std::vector<PairState> pairs_;
   std::vector<std::vector<WallContact>> wallContacts_;  ///< per wall, sorted by body
   std::vector<Eigen::Vector3d> force_, torque_, wallForce_;
+  std::vector<double> wallNormalForce_;
   StepStatistics stats_;
   double time_s_ = 0.0;
   uint64_t step_ = 0;

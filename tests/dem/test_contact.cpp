@@ -128,11 +128,13 @@ TEST_CASE("contact laws are found by name and bad parameters are refused", "[dem
   CHECK(normalLawNames() == std::vector<std::string>{"hertz", "linear"});
 }
 
-TEST_CASE("local radius of curvature from the level set: a sphere's radius within 2 %", "[dem][contact]") {
+TEST_CASE("local radius of curvature from the level set: a sphere's radius within 2 %",
+          "[dem][contact]") {
   // Hertz and rolling resistance read it; points on and just inside the surface, any direction.
   const AvatarPtr s = test::sphereAvatar(46);
   const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
-  const Body b = makeBody(s, Eigen::Vector3d(1e-3, 2e-3, 3e-3), Eigen::Quaterniond(Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitX())));
+  const Body b = makeBody(s, Eigen::Vector3d(1e-3, 2e-3, 3e-3),
+                          Eigen::Quaterniond(Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitX())));
   const ContactSide side = grainSide(b);
   SparseSdf::Accessor acc(s->field());
   std::mt19937 rng(5);
@@ -143,7 +145,8 @@ TEST_CASE("local radius of curvature from the level set: a sphere's radius withi
   }
 }
 
-TEST_CASE("LS sphere against the inside of a cylinder wall: k_n overlap along the radius", "[dem][contact]") {
+TEST_CASE("LS sphere against the inside of a cylinder wall: k_n overlap along the radius",
+          "[dem][contact]") {
   const AvatarPtr s = test::sphereAvatar(46);
   const double radius = 0.5 * s->equivalentDiameter_vox() * s->voxelSize_m();
   ContactParameters p;
@@ -163,4 +166,16 @@ TEST_CASE("LS sphere against the inside of a cylinder wall: k_n overlap along th
   // The concave wall touches the sphere a little off its pole; its depth is still the overlap.
   CHECK(r.forceA_N.norm() == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
   CHECK(test::angleDeg(r.forceA_N, -out) < 0.5);
+  CHECK(r.normalForce_N == Approx(r.forceA_N.norm()).epsilon(1e-9));  // frictionless here
+
+  // In a simulation, the cylinder's recorded normal force is that magnitude, while its force
+  // vector is the opposite of the ball's.
+  SimulationOptions so;
+  so.timeStep_s = 1e-9;
+  so.narrowPhase.mode = ContactMode::PerPair;
+  Simulation sim({ball}, so);
+  const std::size_t w = sim.addWall(wall);
+  sim.step();
+  CHECK(sim.wallNormalForce_N(w) == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
+  CHECK((sim.wallForce_N(w) + sim.force_N(0)).norm() < 1e-12);
 }

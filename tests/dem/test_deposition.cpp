@@ -40,10 +40,12 @@ TEST_CASE("500 irregular grains deposited in a box come to rest", "[dem][slow]")
   double largestOverlap = 0.0;
   for (const Body& b : sim.bodies()) {
     const Eigen::Vector3d& p = b.position_m;
-    const bool inside = p.x() > 0 && p.x() < width && p.y() > 0 && p.y() < width && p.z() > 0 && p.z() < top;
+    const bool inside =
+        p.x() > 0 && p.x() < width && p.y() > 0 && p.y() < width && p.z() > 0 && p.z() < top;
     CHECK(inside);
   }
-  for (const ContactOutput& c : sim.contacts()) largestOverlap = std::max(largestOverlap, c.overlap_m);
+  for (const ContactOutput& c : sim.contacts())
+    largestOverlap = std::max(largestOverlap, c.overlap_m);
   CHECK(largestOverlap < 0.02 * diameter);
   // Nodes whose stencil reaches past the stored band (thin parts of a grain, not deep overlaps)
   // stay rare.

@@ -1,9 +1,9 @@
 // Run outputs: the grain VTK holds every grain's mesh with its id, the contact VTK one line per
 // contact, the time series one row per record with a column triple per wall, the state round trip.
+#include "../test_helpers.h"
 #include "avatar/dem/dem_output.h"
 #include "avatar/vdb/level_set_mesh.h"
 #include "dem_fixtures.h"
-#include "../test_helpers.h"
 
 #include <catch2/catch.hpp>
 
@@ -31,7 +31,9 @@ TEST_CASE("VTK, CSV and state outputs describe the simulation", "[dem][output]")
   o.gravity_m_s2 = Eigen::Vector3d(0, 0, -9.81);
   o.timeStep_s = 1e-5;
   o.contact.normalStiffness_N_m = 20.0;
-  Simulation sim({makeBody(s, Eigen::Vector3d(0, 0, 0.499 * d)), makeBody(s, Eigen::Vector3d(0, 0, 1.49 * d))}, o);
+  Simulation sim(
+      {makeBody(s, Eigen::Vector3d(0, 0, 0.499 * d)), makeBody(s, Eigen::Vector3d(0, 0, 1.49 * d))},
+      o);
   sim.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), o.contact, "floor"));
   TimeSeries series;
   for (int n = 0; n < 3; ++n) {
@@ -45,7 +47,10 @@ TEST_CASE("VTK, CSV and state outputs describe the simulation", "[dem][output]")
   writeContactsVtk(dir + "/c.vtk", sim);
 
   const std::string csv = slurp(dir + "/ts.csv");
-  CHECK(csv.rfind("step,time_s,kinetic_energy_J,contacts,touching_pairs,floor_fx_N,floor_fy_N,floor_fz_N\n", 0) == 0);
+  CHECK(
+      csv.rfind(
+          "step,time_s,kinetic_energy_J,contacts,touching_pairs,floor_fx_N,floor_fy_N,floor_fz_N\n",
+          0) == 0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);
   const std::string g = slurp(dir + "/g.vtk");
   const std::size_t perGrain = surfaceMesh(*s).triangles.size();
