@@ -41,7 +41,7 @@ void TimeSeries::record(const Simulation& sim) {
       << sim.statistics().touchingPairs;
   for (std::size_t w = 0; w < sim.walls().size(); ++w) {
     const Eigen::Vector3d& f = sim.wallForce_N(w);
-    row << "," << f.x() << "," << f.y() << "," << f.z();
+    row << "," << f.x() << "," << f.y() << "," << f.z() << "," << sim.wallNormalForce_N(w);
   }
   rows_.push_back(row.str());
 }
@@ -50,7 +50,7 @@ void TimeSeries::write(const std::string& path) const {
   writeText(path, [&](std::ostream& out) {
     out << "step,time_s,kinetic_energy_J,contacts,touching_pairs";
     for (const std::string& n : wallNames_)
-      out << "," << n << "_fx_N," << n << "_fy_N," << n << "_fz_N";
+      out << "," << n << "_fx_N," << n << "_fy_N," << n << "_fz_N," << n << "_normal_N";
     out << "\n";
     for (const std::string& r : rows_) out << r << "\n";
   });

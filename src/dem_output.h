@@ -11,7 +11,8 @@
 
 namespace avatar {
 
-/// Rows of time, kinetic energy, contacts and the force on every wall, one per record() call;
+/// Rows of time, kinetic energy, contacts and the force on every wall (vector and normal sum),
+/// one per record() call;
 /// write() rewrites the whole file (atomically), so a crash never leaves a torn CSV.
 class TimeSeries {
  public:
