@@ -12,6 +12,7 @@ add_library(avatar_dem
   narrow_phase.cpp
   periodic_packing.cpp
   rigid_body_motion.cpp
+  rigid_triaxial.cpp
   scene.cpp
   simulation.cpp
   state_io.cpp

@@ -18,6 +18,7 @@ add_executable(avatar_tests
   dem/test_invariance.cpp
   dem/test_output.cpp
   dem/test_periodic.cpp
+  dem/test_rigid_triaxial.cpp
   imaging/test_labels.cpp)
 target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_dem avatar_shape avatar_vdb Catch2::Catch2 avatar_warnings)
 target_compile_definitions(avatar_tests PRIVATE

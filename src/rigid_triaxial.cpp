@@ -1,0 +1,94 @@
+#include "avatar/dem/rigid_triaxial.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace avatar {
+namespace {
+
+constexpr std::size_t kBottom = 0, kTop = 1, kCylinder = 2;
+
+Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxialOptions& o) {
+  if (library.empty()) throw std::invalid_argument("triaxial: empty avatar library");
+  if (!(o.cellPressure_Pa > 0.0))
+    throw std::invalid_argument("triaxial: cell pressure must be positive (Pa)");
+  // Lattice spacing: twice the largest node extent plus half a voxel, so that no two grains
+  // overlap in any orientation and the specimen starts not far from dense.
+  double rMax = 0.0;
+  for (const AvatarPtr& a : library)
+    rMax = std::max(rMax, (a->nodeExtent_vox() + 0.5) * a->voxelSize_m());
+  const double spacing = 2.0 * rMax;
+  const double radius = 0.5 * spacing * double(o.grainsAcross);
+  std::mt19937 rng(o.seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Body> bodies;
+  // Lattice sites inside the cylinder, layer by layer.
+  const int across = int(o.grainsAcross);
+  for (int k = 0; bodies.size() < o.grains; ++k)
+    for (int j = 0; j < across && bodies.size() < o.grains; ++j)
+      for (int i = 0; i < across && bodies.size() < o.grains; ++i) {
+        const Eigen::Vector3d p((i + 0.5) * spacing - radius, (j + 0.5) * spacing - radius,
+                                (k + 0.5) * spacing);
+        if (std::hypot(p.x(), p.y()) > radius - 0.5 * spacing) continue;
+        const Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+        bodies.push_back(makeBody(library[bodies.size() % library.size()], p, q.normalized()));
+      }
+  double top = 0.0;
+  for (const Body& b : bodies) top = std::max(top, b.position_m.z() + 0.5 * spacing);
+  SimulationOptions so;
+  so.contact = o.contact;
+  so.narrowPhase.mode = o.mode;
+  so.damping = {Damping::Kind::NonViscous, o.damping};
+  so.timeStep_s = 1.0;
+  Simulation probe(bodies, so);
+  so.timeStep_s = probe.criticalTimeStep_s();
+  Simulation sim(bodies, so);
+  ContactParameters wall = o.contact;
+  wall.friction = 0.0;  // frictionless platens and wall (the rigid form)
+  sim.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wall, "bottom"));
+  sim.addWall(planeWall(Eigen::Vector3d(0, 0, top), -Eigen::Vector3d::UnitZ(), wall, "top"));
+  sim.addWall(
+      cylinderWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), radius, wall, "cylinder"));
+  return sim;
+}
+
+}  // namespace
+
+RigidTriaxial::RigidTriaxial(const std::vector<AvatarPtr>& library,
+                             const RigidTriaxialOptions& options)
+    : options_(options), sim_(makeSpecimen(library, options)) {}
+
+TriaxialState RigidTriaxial::state() const {
+  TriaxialState s;
+  s.height_m = sim_.walls()[kTop].point_m.z() - sim_.walls()[kBottom].point_m.z();
+  s.radius_m = sim_.walls()[kCylinder].radius_m;
+  s.sigma1_Pa = sim_.wallNormalForce_N(kTop) / (M_PI * s.radius_m * s.radius_m);
+  s.sigma3_Pa = sim_.wallNormalForce_N(kCylinder) / (2.0 * M_PI * s.radius_m * s.height_m);
+  s.volume_m3 = M_PI * s.radius_m * s.radius_m * s.height_m;
+  return s;
+}
+
+double RigidTriaxial::servoSpeed(double sigma) const {
+  // Positive: the wall moves into the specimen (stress below target).
+  const double e = (options_.cellPressure_Pa - sigma) / options_.cellPressure_Pa;
+  return std::clamp(options_.servoGain * e, -1.0, 1.0) * options_.maxWallSpeed_m_s;
+}
+
+void RigidTriaxial::stepIsotropic() {
+  sim_.step();
+  const TriaxialState s = state();
+  sim_.walls()[kTop].velocity_m_s = Eigen::Vector3d(0, 0, -servoSpeed(s.sigma1_Pa));
+  sim_.walls()[kCylinder].radialVelocity_m_s = -servoSpeed(s.sigma3_Pa);
+}
+
+void RigidTriaxial::stepAxial() {
+  sim_.step();
+  const TriaxialState s = state();
+  sim_.walls()[kTop].velocity_m_s =
+      Eigen::Vector3d(0, 0, -options_.axialStrainRate_1_s * s.height_m);
+  sim_.walls()[kCylinder].radialVelocity_m_s = -servoSpeed(s.sigma3_Pa);
+}
+
+}  // namespace avatar

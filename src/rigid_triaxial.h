@@ -1,0 +1,55 @@
+// The rigid form of the triaxial test (the 2016 study): frictionless rigid bottom and top platens
+// and a rigid cylindrical wall whose radius a servo adjusts to hold the cell pressure. Isotropic
+// compression drives both the top platen and the radius to the cell pressure; drained axial
+// loading then moves the top platen down at a constant strain rate while the radius servo keeps
+// sigma3. A first piece of the triaxial issue: no flexible membrane, no platen tilt yet.
+#pragma once
+
+#include "avatar/dem/simulation.h"
+
+#include <vector>
+
+namespace avatar {
+
+struct RigidTriaxialOptions {
+  std::size_t grains = 200;
+  std::size_t grainsAcross = 6;  ///< lattice sites across the initial diameter
+  double cellPressure_Pa = 1e5;
+  double maxWallSpeed_m_s = 0.05;    ///< servo: fastest platen or radius speed
+  double servoGain = 1.0;            ///< speed = gain * maxSpeed * (sigma - target) / target
+  double axialStrainRate_1_s = 1.0;  ///< loading: top platen speed / current height
+  ContactParameters contact;         ///< grain-grain; walls are the same but frictionless
+  ContactMode mode = ContactMode::PerPair;
+  double damping = 0.3;  ///< local damping during both phases
+  uint32_t seed = 1;
+};
+
+/// What the lab measures on the boundaries, SI, compression positive.
+struct TriaxialState {
+  double height_m = 0.0, radius_m = 0.0;
+  double sigma1_Pa = 0.0;  ///< top platen force / platen area
+  double sigma3_Pa = 0.0;  ///< cylinder normal force / lateral area
+  double volume_m3 = 0.0;
+};
+
+class RigidTriaxial {
+ public:
+  /// Grains from `library` on a lattice inside the cylinder (no gravity: at 100 kPa it is
+  /// negligible), walls 0 = bottom, 1 = top, 2 = cylinder.
+  RigidTriaxial(const std::vector<AvatarPtr>& library, const RigidTriaxialOptions& options);
+
+  /// One step of isotropic compression (both servos).
+  void stepIsotropic();
+  /// One step of axial loading (top platen at the strain rate, radius servo).
+  void stepAxial();
+  TriaxialState state() const;
+  Simulation& simulation() { return sim_; }
+  const Simulation& simulation() const { return sim_; }
+
+ private:
+  double servoSpeed(double sigma_Pa) const;
+  RigidTriaxialOptions options_;
+  Simulation sim_;
+};
+
+}  // namespace avatar

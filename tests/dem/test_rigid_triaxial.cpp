@@ -1,0 +1,48 @@
+// The rigid triaxial form: the servos bring a specimen to the cell pressure and the radius servo
+// holds sigma3 within 2 % while the top platen loads it (the triaxial issue's first test).
+#include "avatar/dem/rigid_triaxial.h"
+#include "avatar/vdb/avatar_builders.h"
+
+#include <catch2/catch.hpp>
+
+using namespace avatar;
+
+TEST_CASE(
+    "rigid triaxial: isotropic servo reaches the cell pressure, then holds sigma3 within 2 % under "
+    "loading",
+    "[dem][triaxial]") {
+  AvatarOptions ao;
+  ao.material.voxelSize_m = 2.8e-5;  // D50 = 0.34 mm spheres, 12 voxels across
+  RigidTriaxialOptions o;
+  o.grains = 200;
+  o.contact.normalStiffness_N_m = 1e4;  // overlaps about 0.4 % of a diameter at 100 kPa
+  o.contact.shearStiffness_N_m = 1e4;
+  o.contact.friction = 0.5;
+  o.maxWallSpeed_m_s = 0.1;
+  o.servoGain = 2.0;
+  RigidTriaxial test({makeSphereAvatar(12, ao)}, o);
+  std::size_t calm = 0, steps = 0;
+  while (calm < 500 && steps < 20000) {
+    test.stepIsotropic();
+    ++steps;
+    const TriaxialState s = test.state();
+    const bool near = std::abs(s.sigma1_Pa / o.cellPressure_Pa - 1) < 0.01 &&
+                      std::abs(s.sigma3_Pa / o.cellPressure_Pa - 1) < 0.01;
+    calm = near ? calm + 1 : 0;
+  }
+  INFO("isotropic steps " << steps);
+  REQUIRE(calm >= 500);
+  const double h0 = test.state().height_m;
+  double worst = 0.0;
+  for (int n = 0; n < 6000; ++n) {
+    test.stepAxial();
+    const TriaxialState s = test.state();
+    if (n >= 1000) worst = std::max(worst, std::abs(s.sigma3_Pa / o.cellPressure_Pa - 1));
+  }
+  const TriaxialState end = test.state();
+  CHECK(worst < 0.02);
+  CHECK(1 - end.height_m / h0 ==
+        Approx(1 - std::exp(-o.axialStrainRate_1_s * 6000 * test.simulation().options().timeStep_s))
+            .epsilon(0.01));
+  CHECK(end.sigma1_Pa > 1.1 * end.sigma3_Pa);  // the specimen carries a deviator
+}
