@@ -31,6 +31,9 @@ void usage(std::ostream& out) {
       << "        grains falling into a box: timeseries.csv, grains_*.vtk, contacts_*.vtk, "
          "checkpoint.bin,\n"
       << "        final_state.txt + avatars/*.txt, scene.vdb\n"
+      << "  triaxial CONFIG -o DIR | triaxial --default -o DIR\n"
+      << "        rigid-form triaxial test (isotropic, then axial loading): curves.csv, run.json,\n"
+      << "        grains_*.vtk; CONFIG is 'key = value' lines (the defaults are printed)\n"
       << "  step-bench --generate N --cells C [--shape superellipsoid|irregular] [--shapes K]\n"
       << "        [--nodes N] [--pressure PA] [--seed N] -o DIR\n"
       << "        a dense periodic packing at rest (morphology files + state file)\n"
@@ -59,6 +62,7 @@ int main(int argc, char** argv) {
     if (verb == "sand") return avatar::cli::runSand(argc, argv);
     if (verb == "step-bench") return avatar::cli::runStepBench(argc, argv);
     if (verb == "deposit") return avatar::cli::runDeposit(argc, argv);
+    if (verb == "triaxial") return avatar::cli::runTriaxial(argc, argv);
     std::cerr << "avatar: unknown verb '" << verb << "'\n";
     usage(std::cerr);
     return 2;

@@ -9,5 +9,6 @@ int runInfo(int argc, char** argv);
 int runSand(int argc, char** argv);
 int runStepBench(int argc, char** argv);
 int runDeposit(int argc, char** argv);
+int runTriaxial(int argc, char** argv);
 
 }  // namespace avatar::cli

@@ -16,6 +16,7 @@ add_library(avatar_dem
   scene.cpp
   simulation.cpp
   state_io.cpp
+  triaxial_config.cpp
   step_benchmark.cpp
   wall.cpp)
 add_library(avatar::dem ALIAS avatar_dem)

@@ -91,4 +91,40 @@ void RigidTriaxial::stepAxial() {
   sim_.walls()[kCylinder].radialVelocity_m_s = -servoSpeed(s.sigma3_Pa);
 }
 
+void RigidTriaxial::startLoading() {
+  const TriaxialState s = state();
+  h0_m_ = s.height_m;
+  v0_m3_ = s.volume_m3;
+}
+
+double RigidTriaxial::solidVolume_m3() const {
+  double v = 0.0;
+  for (const Body& b : sim_.bodies()) v += b.avatar->volume_m3();
+  return v;
+}
+
+TriaxialPoint RigidTriaxial::point() const {
+  if (!(h0_m_ > 0.0)) throw std::logic_error("triaxial: call startLoading() before point()");
+  const TriaxialState s = state();
+  TriaxialPoint p;
+  p.axialStrain = 1.0 - s.height_m / h0_m_;
+  p.volumetricStrain = (s.volume_m3 - v0_m3_) / v0_m3_;
+  p.sigma1_Pa = s.sigma1_Pa;
+  p.sigma3_Pa = s.sigma3_Pa;
+  p.stressRatio = s.sigma3_Pa > 0.0 ? s.sigma1_Pa / s.sigma3_Pa : 0.0;
+  p.q_Pa = s.sigma1_Pa - s.sigma3_Pa;
+  p.p_Pa = (s.sigma1_Pa + 2.0 * s.sigma3_Pa) / 3.0;
+  p.porosity = 1.0 - solidVolume_m3() / s.volume_m3;
+  p.coordination = 2.0 * double(sim_.statistics().touchingPairs) / double(sim_.bodies().size());
+  double d = 0.0, rho = 0.0;
+  for (const Body& b : sim_.bodies()) {
+    d += b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
+    rho += b.mass_kg / b.avatar->volume_m3();
+  }
+  d /= double(sim_.bodies().size());
+  rho /= double(sim_.bodies().size());
+  p.inertialNumber = p.p_Pa > 0.0 ? options_.axialStrainRate_1_s * d * std::sqrt(rho / p.p_Pa) : 0.0;
+  return p;
+}
+
 }  // namespace avatar

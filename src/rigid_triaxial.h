@@ -32,6 +32,18 @@ struct TriaxialState {
   double volume_m3 = 0.0;
 };
 
+/// One row of the curves, strains from the start of axial loading.
+struct TriaxialPoint {
+  double axialStrain = 0.0;       ///< 1 - H / H0 (compression positive)
+  double volumetricStrain = 0.0;  ///< (V - V0) / V0 (positive = dilation)
+  double sigma1_Pa = 0.0, sigma3_Pa = 0.0;
+  double stressRatio = 0.0;       ///< sigma1 / sigma3
+  double q_Pa = 0.0, p_Pa = 0.0;  ///< sigma1 - sigma3, (sigma1 + 2 sigma3) / 3
+  double porosity = 0.0;          ///< 1 - solid volume / enclosed volume
+  double coordination = 0.0;      ///< 2 x touching grain pairs / grains
+  double inertialNumber = 0.0;    ///< axial strain rate x d50 x sqrt(density / p)
+};
+
 class RigidTriaxial {
  public:
   /// Grains from `library` on a lattice inside the cylinder (no gravity: at 100 kPa it is
@@ -43,6 +55,12 @@ class RigidTriaxial {
   /// One step of axial loading (top platen at the strain rate, radius servo).
   void stepAxial();
   TriaxialState state() const;
+  /// Marks the start of axial loading: strains are measured from here.
+  void startLoading();
+  /// The current point of the curves (after startLoading()).
+  TriaxialPoint point() const;
+  /// Solid volume of all grains, m^3.
+  double solidVolume_m3() const;
   Simulation& simulation() { return sim_; }
   const Simulation& simulation() const { return sim_; }
 
@@ -50,6 +68,7 @@ class RigidTriaxial {
   double servoSpeed(double sigma_Pa) const;
   RigidTriaxialOptions options_;
   Simulation sim_;
+  double h0_m_ = 0.0, v0_m3_ = 0.0;
 };
 
 }  // namespace avatar

@@ -41,5 +41,15 @@ whole=$("$app" deposit --grains 40 --steps 600 --checkpoint-every 300 --output-e
 resumed=$("$app" deposit --grains 40 --steps 600 --checkpoint-every 300 --output-every 300 --resume "$dir/part/checkpoint.bin" -o "$dir/part" 2>/dev/null | grep DEPOSIT)
 if [[ -z "$whole" || "$whole" != "$resumed" ]]; then echo "FAIL: resumed deposit differs: '$whole' vs '$resumed'"; fail=1; fi
 [[ -s "$dir/whole/timeseries.csv" && -s "$dir/whole/grains_00000600.vtk" && -s "$dir/whole/final_state.txt" ]] || { echo "FAIL: deposit outputs missing"; fail=1; }
+# Triaxial configs: unknown key, wrong sign, a percentage for a strain, not a number.
+printf 'grains = 100\ncell_presure_Pa = 1e5\n' > "$dir/t1.cfg"
+expect_error "t1.cfg:2: unknown key 'cell_presure_Pa'" triaxial "$dir/t1.cfg" -o "$dir/tx"
+printf 'cell_pressure_Pa = -1e5\n' > "$dir/t2.cfg"
+expect_error "cell_pressure_Pa = -1e5 must be positive" triaxial "$dir/t2.cfg" -o "$dir/tx"
+printf 'axial_strain = 15\n' > "$dir/t3.cfg"
+expect_error "axial_strain must be below 0.5" triaxial "$dir/t3.cfg" -o "$dir/tx"
+printf 'd50_m = 0.34mm\n' > "$dir/t4.cfg"
+expect_error "is not a number" triaxial "$dir/t4.cfg" -o "$dir/tx"
+if [[ -e "$dir/tx" ]]; then echo "FAIL: a refused triaxial config left an output folder"; fail=1; fi
 [[ $fail -eq 0 ]] && echo "cli_errors: all checks passed"
 exit $fail

@@ -33,6 +33,7 @@ TEST_CASE(
   INFO("isotropic steps " << steps);
   REQUIRE(calm >= 500);
   const double h0 = test.state().height_m;
+  test.startLoading();
   double worst = 0.0;
   for (int n = 0; n < 6000; ++n) {
     test.stepAxial();
@@ -45,4 +46,14 @@ TEST_CASE(
         Approx(1 - std::exp(-o.axialStrainRate_1_s * 6000 * test.simulation().options().timeStep_s))
             .epsilon(0.01));
   CHECK(end.sigma1_Pa > 1.1 * end.sigma3_Pa);  // the specimen carries a deviator
+  // The curves as the lab reports them, from the same boundary measurements.
+  const TriaxialPoint p = test.point();
+  CHECK(p.axialStrain == Approx(1 - end.height_m / h0));
+  CHECK(p.q_Pa == Approx(end.sigma1_Pa - end.sigma3_Pa));
+  CHECK(p.p_Pa == Approx((end.sigma1_Pa + 2 * end.sigma3_Pa) / 3));
+  CHECK(p.stressRatio == Approx(end.sigma1_Pa / end.sigma3_Pa));
+  CHECK(p.porosity == Approx(1 - test.solidVolume_m3() / end.volume_m3));
+  CHECK(p.porosity > 0.3);
+  CHECK(p.porosity < 0.6);
+  CHECK(p.inertialNumber < 1e-3);
 }

@@ -1,0 +1,116 @@
+#include "avatar/dem/triaxial_config.h"
+
+#include "avatar/vdb/atomic_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+namespace avatar {
+namespace {
+
+/// One key: how to set it from text and how to print it.
+struct Key {
+  std::function<void(double)> set;
+  std::function<double()> get;
+  bool positive;     ///< > 0 (else >= 0)
+  bool integer;
+};
+
+std::map<std::string, Key> keys(TriaxialConfig& c) {
+  RigidTriaxialOptions& t = c.triaxial;
+  auto real = [](double& v, bool positive) {
+    return Key{[&v](double x) { v = x; }, [&v] { return v; }, positive, false};
+  };
+  auto count = [](std::size_t& v) {
+    return Key{[&v](double x) { v = std::size_t(x); }, [&v] { return double(v); }, true, true};
+  };
+  return {
+      {"grains", count(t.grains)},
+      {"grains_across", count(t.grainsAcross)},
+      {"shapes", count(c.shapes)},
+      {"d50_m", real(c.d50_m, true)},
+      {"voxels_per_diameter", real(c.voxelsPerDiameter, true)},
+      {"density_kg_m3", real(c.density_kg_m3, true)},
+      {"cell_pressure_Pa", real(t.cellPressure_Pa, true)},
+      {"axial_strain", real(c.axialStrain, true)},
+      {"axial_strain_rate_1_s", real(t.axialStrainRate_1_s, true)},
+      {"output_every_strain", real(c.outputEveryStrain, true)},
+      {"normal_stiffness_N_m", real(t.contact.normalStiffness_N_m, true)},
+      {"shear_stiffness_N_m", real(t.contact.shearStiffness_N_m, false)},
+      {"friction", real(t.contact.friction, false)},
+      {"max_wall_speed_m_s", real(t.maxWallSpeed_m_s, true)},
+      {"servo_gain", real(t.servoGain, true)},
+      {"damping", real(t.damping, false)},
+  };
+}
+
+}  // namespace
+
+TriaxialConfig::TriaxialConfig() {
+  triaxial.grains = 300;
+  triaxial.grainsAcross = 7;
+  triaxial.contact.normalStiffness_N_m = 1e4;
+  triaxial.contact.shearStiffness_N_m = 1e4;
+  triaxial.contact.friction = 0.5;
+  triaxial.maxWallSpeed_m_s = 0.1;
+  triaxial.servoGain = 2.0;
+  // 5 /s keeps the inertial number near 3e-4 for 0.34 mm grains at 100 kPa (quasi-static < 1e-3)
+  // and reaches 10 % strain in 20 ms of simulated time.
+  triaxial.axialStrainRate_1_s = 5.0;
+}
+
+TriaxialConfig readTriaxialConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throwFileError(path, "cannot open triaxial config");
+  TriaxialConfig c;
+  std::map<std::string, Key> known = keys(c);
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    const std::string where = path + ":" + std::to_string(line);
+    const std::size_t hash = text.find('#');
+    if (hash != std::string::npos) text.resize(hash);
+    std::istringstream words(text);
+    std::string key, eq, value, extra;
+    if (!(words >> key)) continue;
+    if (!(words >> eq >> value) || eq != "=" || (words >> extra))
+      throwFileError(where, "expected 'key = value', got '" + text + "'");
+    if (key == "shape") {
+      if (value != "irregular" && value != "sphere") throwFileError(where, "shape must be irregular or sphere");
+      c.shape = value;
+      continue;
+    }
+    const auto it = known.find(key);
+    if (it == known.end()) {
+      std::string list = "shape";
+      for (const auto& kv : known) list += ", " + kv.first;
+      throwFileError(where, "unknown key '" + key + "' (known: " + list + ")");
+    }
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (end == value.c_str() || *end != '\0' || !std::isfinite(v))
+      throwFileError(where, key + ": '" + value + "' is not a number (SI units, as the key's suffix says)");
+    if (v < 0.0 || (it->second.positive && v == 0.0))
+      throwFileError(where, key + " = " + value + (it->second.positive ? " must be positive" : " must be >= 0"));
+    if (it->second.integer && v != std::floor(v)) throwFileError(where, key + " must be a whole number");
+    it->second.set(v);
+  }
+  if (c.axialStrain >= 0.5) throwFileError(path, "axial_strain must be below 0.5 (a strain, not a percentage)");
+  if (c.triaxial.grains < 10) throwFileError(path, "grains: at least 10");
+  if (c.triaxial.contact.friction > 10.0) throwFileError(path, "friction: a coefficient, not an angle");
+  return c;
+}
+
+void writeTriaxialConfig(std::ostream& out, const TriaxialConfig& config) {
+  TriaxialConfig copy = config;
+  out << "shape = " << copy.shape << "\n" << std::setprecision(9);
+  for (const auto& kv : keys(copy)) out << kv.first << " = " << kv.second.get() << "\n";
+}
+
+}  // namespace avatar

@@ -1,0 +1,29 @@
+// The triaxial run's parameters as a config file: `key = value` lines (SI units in the names),
+// `#` comments; unknown keys, bad numbers and impossible values are refused naming the line.
+#pragma once
+
+#include "avatar/dem/rigid_triaxial.h"
+
+#include <iosfwd>
+#include <string>
+
+namespace avatar {
+
+struct TriaxialConfig {
+  std::string shape = "irregular";   ///< irregular | sphere
+  std::size_t shapes = 8;            ///< distinct avatars in the library
+  double d50_m = 3.4e-4;             ///< equivalent diameter of the grains
+  double voxelsPerDiameter = 12.0;
+  double density_kg_m3 = 2650.0;
+  double axialStrain = 0.10;         ///< loading stops here
+  double outputEveryStrain = 0.01;   ///< a VTK file and a progress line each time
+  RigidTriaxialOptions triaxial;     ///< grains, pressure, rates, contact parameters
+  TriaxialConfig();
+};
+
+/// Reads a config; throws "<path>:<line>: <what>" naming the key and the fix.
+TriaxialConfig readTriaxialConfig(const std::string& path);
+/// Every key with its value, in the config format (the defaults, or what a run used).
+void writeTriaxialConfig(std::ostream& out, const TriaxialConfig& config);
+
+}  // namespace avatar
