@@ -58,7 +58,13 @@ Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxi
 
 RigidTriaxial::RigidTriaxial(const std::vector<AvatarPtr>& library,
                              const RigidTriaxialOptions& options)
-    : options_(options), sim_(makeSpecimen(library, options)) {}
+    : options_(options), sim_(makeSpecimen(library, options)) {
+  if (options_.compactionFriction >= 0.0) {
+    ContactParameters compaction = options_.contact;
+    compaction.friction = options_.compactionFriction;
+    sim_.setContactParameters(compaction);
+  }
+}
 
 TriaxialState RigidTriaxial::state() const {
   TriaxialState s;
@@ -92,6 +98,7 @@ void RigidTriaxial::stepAxial() {
 }
 
 void RigidTriaxial::startLoading() {
+  if (options_.compactionFriction >= 0.0) sim_.setContactParameters(options_.contact);
   const TriaxialState s = state();
   h0_m_ = s.height_m;
   v0_m3_ = s.volume_m3;
@@ -123,7 +130,8 @@ TriaxialPoint RigidTriaxial::point() const {
   }
   d /= double(sim_.bodies().size());
   rho /= double(sim_.bodies().size());
-  p.inertialNumber = p.p_Pa > 0.0 ? options_.axialStrainRate_1_s * d * std::sqrt(rho / p.p_Pa) : 0.0;
+  p.inertialNumber =
+      p.p_Pa > 0.0 ? options_.axialStrainRate_1_s * d * std::sqrt(rho / p.p_Pa) : 0.0;
   return p;
 }
 

@@ -19,6 +19,9 @@ struct RigidTriaxialOptions {
   double servoGain = 1.0;            ///< speed = gain * maxSpeed * (sigma - target) / target
   double axialStrainRate_1_s = 1.0;  ///< loading: top platen speed / current height
   ContactParameters contact;         ///< grain-grain; walls are the same but frictionless
+  /// Grain friction during isotropic compression (then `contact.friction` for loading): low
+  /// packs dense, high packs loose. Negative: the loading friction throughout.
+  double compactionFriction = -1.0;
   ContactMode mode = ContactMode::PerPair;
   double damping = 0.3;  ///< local damping during both phases
   uint32_t seed = 1;

@@ -41,6 +41,12 @@ Simulation::Simulation(std::vector<Body> bodies, const SimulationOptions& option
   torque_.assign(bodies_.size(), Eigen::Vector3d::Zero());
 }
 
+void Simulation::setContactParameters(const ContactParameters& contact) {
+  model_ = ContactModel(contact);
+  options_.contact = contact;
+  timeStepChecked_ = false;
+}
+
 std::size_t Simulation::addWall(const Wall& wall) {
   wallModels_.emplace_back(wall.contact);
   walls_.push_back(wall);

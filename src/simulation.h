@@ -91,6 +91,10 @@ class Simulation {
   PeriodicCell& periodicCell() { return cell_; }
   const SimulationOptions& options() const { return options_; }
   void setTimeStep(double dt_s) { options_.timeStep_s = dt_s; }
+  /// New grain-grain contact parameters from the next step on (contact histories are kept);
+  /// e.g. friction off while a specimen is compacted, on for loading. The time step is checked
+  /// again at the next step.
+  void setContactParameters(const ContactParameters& contact);
   double time_s() const { return time_s_; }
   uint64_t stepCount() const { return step_; }
 

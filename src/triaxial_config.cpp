@@ -17,7 +17,7 @@ namespace {
 struct Key {
   std::function<void(double)> set;
   std::function<double()> get;
-  bool positive;     ///< > 0 (else >= 0)
+  bool positive;  ///< > 0 (else >= 0)
   bool integer;
 };
 
@@ -43,6 +43,7 @@ std::map<std::string, Key> keys(TriaxialConfig& c) {
       {"normal_stiffness_N_m", real(t.contact.normalStiffness_N_m, true)},
       {"shear_stiffness_N_m", real(t.contact.shearStiffness_N_m, false)},
       {"friction", real(t.contact.friction, false)},
+      {"compaction_friction", real(t.compactionFriction, false)},
       {"max_wall_speed_m_s", real(t.maxWallSpeed_m_s, true)},
       {"servo_gain", real(t.servoGain, true)},
       {"damping", real(t.damping, false)},
@@ -62,6 +63,7 @@ TriaxialConfig::TriaxialConfig() {
   // 5 /s keeps the inertial number near 3e-4 for 0.34 mm grains at 100 kPa (quasi-static < 1e-3)
   // and reaches 10 % strain in 20 ms of simulated time.
   triaxial.axialStrainRate_1_s = 5.0;
+  triaxial.compactionFriction = 0.5;  // as loading: a loose specimen; 0 packs it dense
 }
 
 TriaxialConfig readTriaxialConfig(const std::string& path) {
@@ -82,7 +84,8 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
     if (!(words >> eq >> value) || eq != "=" || (words >> extra))
       throwFileError(where, "expected 'key = value', got '" + text + "'");
     if (key == "shape") {
-      if (value != "irregular" && value != "sphere") throwFileError(where, "shape must be irregular or sphere");
+      if (value != "irregular" && value != "sphere")
+        throwFileError(where, "shape must be irregular or sphere");
       c.shape = value;
       continue;
     }
@@ -95,15 +98,20 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
     if (end == value.c_str() || *end != '\0' || !std::isfinite(v))
-      throwFileError(where, key + ": '" + value + "' is not a number (SI units, as the key's suffix says)");
+      throwFileError(
+          where, key + ": '" + value + "' is not a number (SI units, as the key's suffix says)");
     if (v < 0.0 || (it->second.positive && v == 0.0))
-      throwFileError(where, key + " = " + value + (it->second.positive ? " must be positive" : " must be >= 0"));
-    if (it->second.integer && v != std::floor(v)) throwFileError(where, key + " must be a whole number");
+      throwFileError(where, key + " = " + value +
+                                (it->second.positive ? " must be positive" : " must be >= 0"));
+    if (it->second.integer && v != std::floor(v))
+      throwFileError(where, key + " must be a whole number");
     it->second.set(v);
   }
-  if (c.axialStrain >= 0.5) throwFileError(path, "axial_strain must be below 0.5 (a strain, not a percentage)");
+  if (c.axialStrain >= 0.5)
+    throwFileError(path, "axial_strain must be below 0.5 (a strain, not a percentage)");
   if (c.triaxial.grains < 10) throwFileError(path, "grains: at least 10");
-  if (c.triaxial.contact.friction > 10.0) throwFileError(path, "friction: a coefficient, not an angle");
+  if (c.triaxial.contact.friction > 10.0)
+    throwFileError(path, "friction: a coefficient, not an angle");
   return c;
 }
 

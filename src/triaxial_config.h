@@ -10,14 +10,14 @@
 namespace avatar {
 
 struct TriaxialConfig {
-  std::string shape = "irregular";   ///< irregular | sphere
-  std::size_t shapes = 8;            ///< distinct avatars in the library
-  double d50_m = 3.4e-4;             ///< equivalent diameter of the grains
+  std::string shape = "irregular";  ///< irregular | sphere
+  std::size_t shapes = 8;           ///< distinct avatars in the library
+  double d50_m = 3.4e-4;            ///< equivalent diameter of the grains
   double voxelsPerDiameter = 12.0;
   double density_kg_m3 = 2650.0;
-  double axialStrain = 0.10;         ///< loading stops here
-  double outputEveryStrain = 0.01;   ///< a VTK file and a progress line each time
-  RigidTriaxialOptions triaxial;     ///< grains, pressure, rates, contact parameters
+  double axialStrain = 0.10;        ///< loading stops here
+  double outputEveryStrain = 0.01;  ///< a VTK file and a progress line each time
+  RigidTriaxialOptions triaxial;    ///< grains, pressure, rates, contact parameters
   TriaxialConfig();
 };
 
