@@ -44,15 +44,8 @@ int runDeposit(int argc, char** argv) {
   if (mode != "per-node" && mode != "per-pair")
     throw UsageError("--mode must be per-node or per-pair");
   o.mode = mode == "per-node" ? ContactMode::PerNode : ContactMode::PerPair;
+  o.allowUnstableTimeStep = args.has("force-time-step");
   Simulation sim = makeBoxDeposition(library, o);
-  if (args.has("force-time-step")) {
-    // Rebuild with the flag: the check runs at the first step.
-    SimulationOptions so = sim.options();
-    so.allowUnstableTimeStep = true;
-    Simulation forced(sim.bodies(), so);
-    for (const Wall& w : sim.walls()) forced.addWall(w);
-    sim = std::move(forced);
-  }
   std::filesystem::create_directories(dir + "/avatars");
   if (args.has("resume")) {
     sim.loadCheckpoint(args.text("resume"));

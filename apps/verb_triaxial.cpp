@@ -6,8 +6,8 @@
 #include "avatar/dem/box_deposition.h"
 #include "avatar/dem/dem_output.h"
 #include "avatar/dem/triaxial_config.h"
-#include "avatar/version.h"
 #include "avatar/vdb/atomic_file.h"
+#include "avatar/version.h"
 
 #include <chrono>
 #include <cstdio>
@@ -24,12 +24,13 @@ void writeCurves(const std::string& path, const std::vector<TriaxialPoint>& rows
   writeFileAtomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp);
     out << std::setprecision(8)
-        << "axial_strain,volumetric_strain,sigma1_Pa,sigma3_Pa,stress_ratio,q_Pa,p_Pa,porosity,coordination,"
+        << "axial_strain,volumetric_strain,sigma1_Pa,sigma3_Pa,stress_ratio,q_Pa,p_Pa,porosity,"
+           "coordination,"
            "inertial_number\n";
     for (const TriaxialPoint& r : rows)
-      out << r.axialStrain << "," << r.volumetricStrain << "," << r.sigma1_Pa << "," << r.sigma3_Pa << ","
-          << r.stressRatio << "," << r.q_Pa << "," << r.p_Pa << "," << r.porosity << "," << r.coordination << ","
-          << r.inertialNumber << "\n";
+      out << r.axialStrain << "," << r.volumetricStrain << "," << r.sigma1_Pa << "," << r.sigma3_Pa
+          << "," << r.stressRatio << "," << r.q_Pa << "," << r.p_Pa << "," << r.porosity << ","
+          << r.coordination << "," << r.inertialNumber << "\n";
     out.close();
     if (!out) throwFileError(tmp, "write failed");
   });
@@ -40,8 +41,10 @@ void writeCurves(const std::string& path, const std::vector<TriaxialPoint>& rows
 int runTriaxial(int argc, char** argv) {
   const Args args(argc, argv, 2, {"default"});
   const auto start = std::chrono::steady_clock::now();
-  if (!args.has("default") && args.positional().size() != 1) throw UsageError("give a CONFIG file or --default");
-  const TriaxialConfig config = args.has("default") ? TriaxialConfig() : readTriaxialConfig(args.positional()[0]);
+  if (!args.has("default") && args.positional().size() != 1)
+    throw UsageError("give a CONFIG file or --default");
+  const TriaxialConfig config =
+      args.has("default") ? TriaxialConfig() : readTriaxialConfig(args.positional()[0]);
   const std::string dir = args.text("o");
   std::ostringstream used;
   writeTriaxialConfig(used, config);
@@ -51,28 +54,24 @@ int runTriaxial(int argc, char** argv) {
   ao.material.density_kg_m3 = config.density_kg_m3;
   std::vector<AvatarPtr> library;
   for (std::size_t k = 1; k <= config.shapes; ++k)
-    library.push_back(config.shape == "sphere" ? makeSphereAvatar(config.voxelsPerDiameter, ao)
-                                               : makeIrregularGrain(config.voxelsPerDiameter, uint32_t(k), ao));
+    library.push_back(config.shape == "sphere"
+                          ? makeSphereAvatar(config.voxelsPerDiameter, ao)
+                          : makeIrregularGrain(config.voxelsPerDiameter, uint32_t(k), ao));
   RigidTriaxial test(library, config.triaxial);
   std::filesystem::create_directories(dir);
 
   // Isotropic compression: until both stresses stay within 1 % of the cell pressure.
-  const double p0 = config.triaxial.cellPressure_Pa;
-  std::size_t calm = 0, isoSteps = 0;
   const std::size_t maxIso = 400000;
-  while (calm < 500 && isoSteps < maxIso) {
-    test.stepIsotropic();
-    ++isoSteps;
-    const TriaxialState s = test.state();
-    calm = std::abs(s.sigma1_Pa / p0 - 1) < 0.01 && std::abs(s.sigma3_Pa / p0 - 1) < 0.01 ? calm + 1 : 0;
-    if (isoSteps % 5000 == 0)
-      std::cerr << "isotropic: step " << isoSteps << "  sigma1 " << s.sigma1_Pa << " Pa  sigma3 " << s.sigma3_Pa << " Pa\n";
-  }
-  if (calm < 500) throw std::runtime_error("isotropic compression did not reach the cell pressure in " +
-                                           std::to_string(maxIso) + " steps; raise max_wall_speed_m_s or servo_gain");
+  bool reached = false;
+  const std::size_t isoSteps = test.compactIsotropically(0.01, 500, maxIso, reached, &std::cerr);
+  if (!reached)
+    throw std::runtime_error("isotropic compression did not reach the cell pressure in " +
+                             std::to_string(maxIso) +
+                             " steps; raise max_wall_speed_m_s or servo_gain");
   test.startLoading();
   const double porosity0 = test.point().porosity;
-  std::cerr << "isotropic state reached after " << isoSteps << " steps, porosity " << porosity0 << "\n";
+  std::cerr << "isotropic state reached after " << isoSteps << " steps, porosity " << porosity0
+            << "\n";
 
   std::vector<TriaxialPoint> rows{test.point()};
   GrainVtkWriter vtk;
@@ -85,7 +84,8 @@ int runTriaxial(int argc, char** argv) {
     rows.push_back(test.point());
     const TriaxialPoint& r = rows.back();
     if (r.inertialNumber > 1e-3 && !warned) {
-      std::cerr << "warning: inertial number " << r.inertialNumber << " > 1e-3: not quasi-static; lower axial_strain_rate_1_s\n";
+      std::cerr << "warning: inertial number " << r.inertialNumber
+                << " > 1e-3: not quasi-static; lower axial_strain_rate_1_s\n";
       warned = true;
     }
     if (r.axialStrain >= nextOutput) {
@@ -93,19 +93,22 @@ int runTriaxial(int argc, char** argv) {
       std::snprintf(name, sizeof(name), "/grains_%04d.vtk", int(std::lround(r.axialStrain * 1000)));
       vtk.write(dir + name, test.simulation());
       writeCurves(dir + "/curves.csv", rows);
-      std::cerr << "axial strain " << r.axialStrain << "  stress ratio " << r.stressRatio << "  volumetric strain "
-                << r.volumetricStrain << "  sigma3 " << r.sigma3_Pa << " Pa\n";
+      std::cerr << "axial strain " << r.axialStrain << "  stress ratio " << r.stressRatio
+                << "  volumetric strain " << r.volumetricStrain << "  sigma3 " << r.sigma3_Pa
+                << " Pa\n";
       nextOutput += config.outputEveryStrain;
     }
   }
   writeCurves(dir + "/curves.csv", rows);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::size_t peak = 0;
   for (std::size_t n = 0; n < rows.size(); ++n)
     if (rows[n].stressRatio > rows[peak].stressRatio) peak = n;
   writeFileAtomically(dir + "/run.json", [&](const std::string& tmp) {
     std::ofstream out(tmp);
-    out << std::setprecision(9) << "{\n  \"software\": \"avatar " << version() << "\",\n  \"form\": \"rigid\",\n";
+    out << std::setprecision(9) << "{\n  \"software\": \"avatar " << version()
+        << "\",\n  \"form\": \"rigid\",\n";
     std::istringstream lines(used.str());
     std::string line;
     while (std::getline(lines, line)) {
@@ -113,14 +116,16 @@ int runTriaxial(int argc, char** argv) {
       const std::string key = line.substr(0, eq), value = line.substr(eq + 3);
       out << "  \"" << key << "\": " << (key == "shape" ? "\"" + value + "\"" : value) << ",\n";
     }
-    out << "  \"time_step_s\": " << test.simulation().options().timeStep_s << ",\n  \"isotropic_steps\": " << isoSteps
-        << ",\n  \"loading_steps\": " << steps << ",\n  \"porosity_after_isotropic\": " << porosity0
+    out << "  \"time_step_s\": " << test.simulation().options().timeStep_s
+        << ",\n  \"isotropic_steps\": " << isoSteps << ",\n  \"loading_steps\": " << steps
+        << ",\n  \"porosity_after_isotropic\": " << porosity0
         << ",\n  \"mass_scaling\": \"none\",\n  \"wall_time_s\": " << wall << "\n}\n";
   });
-  std::printf("TRIAXIAL form=rigid grains=%zu porosity0=%.4f peak_stress_ratio=%.3f at_axial_strain=%.4f "
-              "final_volumetric_strain=%.5f wall_s=%.1f\n",
-              test.simulation().bodies().size(), porosity0, rows[peak].stressRatio, rows[peak].axialStrain,
-              rows.back().volumetricStrain, wall);
+  std::printf(
+      "TRIAXIAL form=rigid grains=%zu porosity0=%.4f peak_stress_ratio=%.3f at_axial_strain=%.4f "
+      "final_volumetric_strain=%.5f wall_s=%.1f\n",
+      test.simulation().bodies().size(), porosity0, rows[peak].stressRatio, rows[peak].axialStrain,
+      rows.back().volumetricStrain, wall);
   return 0;
 }
 

@@ -4,6 +4,11 @@
 
 namespace avatar {
 
+Eigen::Quaterniond randomOrientation(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized();
+}
+
 Body makeBody(AvatarPtr avatar, const Eigen::Vector3d& position_m,
               const Eigen::Quaterniond& orientation, double density_kg_m3) {
   if (!avatar) throw std::invalid_argument("makeBody: no avatar");

@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include <random>
+
 namespace avatar {
 
 /// Velocities are leapfrog half-step values: between steps they belong to t - dt/2. In a periodic
@@ -29,6 +31,9 @@ struct Body {
     return 0.5 * mass_kg * velocity_m_s.squaredNorm() + 0.5 * w.dot(inertia_kgm2.cwiseProduct(w));
   }
 };
+
+/// A uniformly random orientation (a normalised quaternion of four normal draws).
+Eigen::Quaterniond randomOrientation(std::mt19937& rng);
 
 /// A body at rest with the avatar's mass and inertia at its own density (or `density_kg_m3` > 0).
 Body makeBody(AvatarPtr avatar, const Eigen::Vector3d& position_m,

@@ -8,15 +8,6 @@
 #include <stdexcept>
 
 namespace avatar {
-namespace {
-
-Eigen::Quaterniond randomOrientation(std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized();
-}
-
-}  // namespace
-
 AvatarPtr makeIrregularGrain(double diameter_vox, uint32_t seed, const AvatarOptions& options) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> axis(0.7, 1.0), amp(-0.12, 0.12);
@@ -63,16 +54,15 @@ Simulation makeBoxDeposition(const std::vector<AvatarPtr>& library, const BoxDep
   so.contact = o.contact;
   so.narrowPhase.mode = o.mode;
   so.damping = {Damping::Kind::NonViscous, o.damping};
-  so.timeStep_s = o.timeStep_s > 0.0 ? o.timeStep_s : 1.0;
-  Simulation probe(bodies, so);
-  probe.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), o.contact, "floor"));
-  if (!(o.timeStep_s > 0.0)) so.timeStep_s = probe.criticalTimeStep_s();
+  so.timeStep_s = o.timeStep_s > 0.0 ? o.timeStep_s : 1.0;  // 1.0: replaced below
+  so.allowUnstableTimeStep = o.allowUnstableTimeStep;
   Simulation sim(bodies, so);
   sim.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), o.contact, "floor"));
   sim.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), o.contact, "x-"));
   sim.addWall(planeWall(Eigen::Vector3d(width, 0, 0), -Eigen::Vector3d::UnitX(), o.contact, "x+"));
   sim.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(), o.contact, "y-"));
   sim.addWall(planeWall(Eigen::Vector3d(0, width, 0), -Eigen::Vector3d::UnitY(), o.contact, "y+"));
+  if (!(o.timeStep_s > 0.0)) sim.setTimeStep(sim.criticalTimeStep_s());
   return sim;
 }
 

@@ -17,8 +17,9 @@ struct BoxDepositionOptions {
   std::size_t grainsAcross = 8;  ///< lattice sites along x and y: sets the box width
   ContactParameters contact;     ///< grains and walls alike
   ContactMode mode = ContactMode::PerNode;
-  double timeStep_s = 0.0;  ///< 0: the critical estimate (which is conservative)
-  double damping = 0.5;     ///< local (non-viscous) damping coefficient
+  bool allowUnstableTimeStep = false;  ///< run even above the critical estimate
+  double timeStep_s = 0.0;             ///< 0: the critical estimate (which is conservative)
+  double damping = 0.5;                ///< local (non-viscous) damping coefficient
   double gravity_m_s2 = 9.81;
   uint32_t seed = 1;
 };

@@ -6,6 +6,16 @@
 #include <limits>
 
 namespace avatar {
+namespace {
+
+/// A world point in the index coordinates of a grain side's level set (voxels).
+Eigen::Vector3f indexPoint(const ContactSide& side, const Eigen::Vector3d& p_m) {
+  const double voxel = side.avatar->voxelSize_m();
+  return (side.rotation.transpose() * (p_m - side.position_m) / voxel).cast<float>() +
+         side.avatar->originIndex();
+}
+
+}  // namespace
 
 ContactSide grainSide(const Body& body, const Eigen::Vector3d& shift_m,
                       const Eigen::Vector3d& imageVelocity_m_s) {
@@ -36,9 +46,7 @@ SideSample sampleSide(const ContactSide& side, SparseSdf::Accessor* acc, const E
     return out;
   }
   const double voxel = side.avatar->voxelSize_m();
-  const Eigen::Vector3f local =
-      (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
-      side.avatar->originIndex();
+  const Eigen::Vector3f local = indexPoint(side, p);
   const PhiGrad s = acc->sample(local.x(), local.y(), local.z());
   out.phi_m = double(s.phi) * voxel;
   const Eigen::Vector3d g(s.grad[0], s.grad[1], s.grad[2]);
@@ -55,9 +63,7 @@ double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc,
     return side.wall->grainsInside ? std::numeric_limits<double>::infinity() : side.wall->radius_m;
   }
   const double voxel = side.avatar->voxelSize_m();
-  const Eigen::Vector3f c =
-      (side.rotation.transpose() * (p - side.position_m) / voxel).cast<float>() +
-      side.avatar->originIndex();
+  const Eigen::Vector3f c = indexPoint(side, p);
   // For a signed distance, div grad phi = k1 + k2 comes from the two tangential directions alone
   // (d2 phi / dn2 = 0), and tangential steps stay inside the stored band, where steps along the
   // normal would leave it.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace avatar {
 namespace {
@@ -134,8 +135,10 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
 NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
                       const Eigen::Vector3d& start, double step_m) {
   SparseSdf::Accessor accM(master.avatar->field());
-  std::unique_ptr<SparseSdf::Accessor> accS;
-  if (surface.avatar) accS = std::make_unique<SparseSdf::Accessor>(surface.avatar->field());
+  // On the stack: this runs for every tracked contact every step.
+  std::optional<SparseSdf::Accessor> accS;
+  if (surface.avatar) accS.emplace(surface.avatar->field());
+  SparseSdf::Accessor* const surfaceAcc = accS ? &*accS : nullptr;
   // One Newton step onto phi_master = 0 from a point within a fraction of a voxel of it (a node,
   // last step's point, or a tangent step away), keeping the normal there for the next tangent.
   Eigen::Vector3d normalM;
@@ -145,7 +148,7 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
     return Eigen::Vector3d(p - onM.phi_m * onM.normal);
   };
   NodeHit hit{0, 0.0, onMaster(start), Eigen::Vector3d::UnitZ(), false};
-  SideSample sS = sampleSide(surface, accS.get(), hit.point_m);
+  SideSample sS = sampleSide(surface, surfaceAcc, hit.point_m);
   hit.overlap_m = -sS.phi_m;
   Eigen::Vector3d normalAtHit = normalM;
   // Lateral accuracy of 1/20 voxel is plenty: the depth error is offset^2 / (2 R*), under 1e-3
@@ -157,7 +160,7 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
     const double size = tangent.norm();
     if (size < 1e-4) break;
     const Eigen::Vector3d trial = onMaster(hit.point_m - step * tangent / size);
-    const SideSample sTrial = sampleSide(surface, accS.get(), trial);
+    const SideSample sTrial = sampleSide(surface, surfaceAcc, trial);
     if (-sTrial.phi_m > hit.overlap_m && !sTrial.outsideBand) {
       hit.point_m = trial;
       normalAtHit = normalM;
@@ -237,10 +240,10 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   next.clear();
   const double mEff = effectiveMass_kg(a, b);
   const Eigen::Vector3d relativeSpin = a.angularVelocity_rad_s - b.angularVelocity_rad_s;
-  std::unique_ptr<SparseSdf::Accessor> accA, accB;
-  if (model.needsCurvature()) {
-    accA = std::make_unique<SparseSdf::Accessor>(a.avatar->field());
-    if (b.avatar) accB = std::make_unique<SparseSdf::Accessor>(b.avatar->field());
+  std::optional<SparseSdf::Accessor> accA, accB;
+  if (model.needsCurvature() && !hits.empty()) {
+    accA.emplace(a.avatar->field());
+    if (b.avatar) accB.emplace(b.avatar->field());
   }
   auto previous = records.begin();
   for (const NodeHit& h : hits) {

@@ -8,16 +8,6 @@
 #include <stdexcept>
 
 namespace avatar {
-namespace {
-
-Eigen::Quaterniond randomOrientation(std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
-  return q.normalized();
-}
-
-}  // namespace
-
 PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
                              const std::vector<std::string>& ids, const PeriodicPackingOptions& o) {
   if (o.grains < 2) throw std::invalid_argument("a periodic packing needs at least 2 grains");
@@ -62,11 +52,9 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
   // Phase 1: frictionless servo compression; phase 2: switch friction on and settle.
   for (int phase = 0; phase < 2; ++phase) {
     if (phase == 1) {
-      SimulationOptions withFriction = sim.options();
-      withFriction.contact.friction = o.contact.friction;
-      Simulation next(sim.bodies(), withFriction);
-      next.setPeriodicCell(sim.periodicCell());
-      sim = std::move(next);
+      ContactParameters withFriction = sim.options().contact;
+      withFriction.friction = o.contact.friction;
+      sim.setContactParameters(withFriction);
     }
     std::size_t calm = 0;
     for (std::size_t n = 0; n < o.maxSteps / 2; ++n) {

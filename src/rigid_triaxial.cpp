@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ostream>
 #include <random>
 #include <stdexcept>
 
@@ -22,7 +23,6 @@ Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxi
   const double spacing = 2.0 * rMax;
   const double radius = 0.5 * spacing * double(o.grainsAcross);
   std::mt19937 rng(o.seed);
-  std::normal_distribution<double> n(0.0, 1.0);
   std::vector<Body> bodies;
   // Lattice sites inside the cylinder, layer by layer.
   const int across = int(o.grainsAcross);
@@ -32,8 +32,8 @@ Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxi
         const Eigen::Vector3d p((i + 0.5) * spacing - radius, (j + 0.5) * spacing - radius,
                                 (k + 0.5) * spacing);
         if (std::hypot(p.x(), p.y()) > radius - 0.5 * spacing) continue;
-        const Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
-        bodies.push_back(makeBody(library[bodies.size() % library.size()], p, q.normalized()));
+        bodies.push_back(
+            makeBody(library[bodies.size() % library.size()], p, randomOrientation(rng)));
       }
   double top = 0.0;
   for (const Body& b : bodies) top = std::max(top, b.position_m.z() + 0.5 * spacing);
@@ -41,9 +41,7 @@ Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxi
   so.contact = o.contact;
   so.narrowPhase.mode = o.mode;
   so.damping = {Damping::Kind::NonViscous, o.damping};
-  so.timeStep_s = 1.0;
-  Simulation probe(bodies, so);
-  so.timeStep_s = probe.criticalTimeStep_s();
+  so.timeStep_s = 1.0;  // replaced by the critical estimate below (checked at the first step)
   Simulation sim(bodies, so);
   ContactParameters wall = o.contact;
   wall.friction = 0.0;  // frictionless platens and wall (the rigid form)
@@ -51,6 +49,7 @@ Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxi
   sim.addWall(planeWall(Eigen::Vector3d(0, 0, top), -Eigen::Vector3d::UnitZ(), wall, "top"));
   sim.addWall(
       cylinderWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), radius, wall, "cylinder"));
+  sim.setTimeStep(sim.criticalTimeStep_s());
   return sim;
 }
 
@@ -64,6 +63,14 @@ RigidTriaxial::RigidTriaxial(const std::vector<AvatarPtr>& library,
     compaction.friction = options_.compactionFriction;
     sim_.setContactParameters(compaction);
   }
+  // Constants of the specimen, for porosity and the inertial number.
+  for (const Body& b : sim_.bodies()) {
+    solid_m3_ += b.avatar->volume_m3();
+    meanDiameter_m_ += b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
+    meanDensity_kg_m3_ += b.mass_kg / b.avatar->volume_m3();
+  }
+  meanDiameter_m_ /= double(sim_.bodies().size());
+  meanDensity_kg_m3_ /= double(sim_.bodies().size());
 }
 
 TriaxialState RigidTriaxial::state() const {
@@ -89,6 +96,26 @@ void RigidTriaxial::stepIsotropic() {
   sim_.walls()[kCylinder].radialVelocity_m_s = -servoSpeed(s.sigma3_Pa);
 }
 
+std::size_t RigidTriaxial::compactIsotropically(double tolerance, std::size_t calmSteps,
+                                                std::size_t maxSteps, bool& reached,
+                                                std::ostream* progress) {
+  const double p0 = options_.cellPressure_Pa;
+  std::size_t calm = 0, steps = 0;
+  while (calm < calmSteps && steps < maxSteps) {
+    stepIsotropic();
+    ++steps;
+    const TriaxialState s = state();
+    const bool near =
+        std::abs(s.sigma1_Pa / p0 - 1) < tolerance && std::abs(s.sigma3_Pa / p0 - 1) < tolerance;
+    calm = near ? calm + 1 : 0;
+    if (progress && steps % 5000 == 0)
+      *progress << "isotropic: step " << steps << "  sigma1 " << s.sigma1_Pa << " Pa  sigma3 "
+                << s.sigma3_Pa << " Pa\n";
+  }
+  reached = calm >= calmSteps;
+  return steps;
+}
+
 void RigidTriaxial::stepAxial() {
   sim_.step();
   const TriaxialState s = state();
@@ -104,12 +131,6 @@ void RigidTriaxial::startLoading() {
   v0_m3_ = s.volume_m3;
 }
 
-double RigidTriaxial::solidVolume_m3() const {
-  double v = 0.0;
-  for (const Body& b : sim_.bodies()) v += b.avatar->volume_m3();
-  return v;
-}
-
 TriaxialPoint RigidTriaxial::point() const {
   if (!(h0_m_ > 0.0)) throw std::logic_error("triaxial: call startLoading() before point()");
   const TriaxialState s = state();
@@ -121,17 +142,11 @@ TriaxialPoint RigidTriaxial::point() const {
   p.stressRatio = s.sigma3_Pa > 0.0 ? s.sigma1_Pa / s.sigma3_Pa : 0.0;
   p.q_Pa = s.sigma1_Pa - s.sigma3_Pa;
   p.p_Pa = (s.sigma1_Pa + 2.0 * s.sigma3_Pa) / 3.0;
-  p.porosity = 1.0 - solidVolume_m3() / s.volume_m3;
+  p.porosity = 1.0 - solid_m3_ / s.volume_m3;
   p.coordination = 2.0 * double(sim_.statistics().touchingPairs) / double(sim_.bodies().size());
-  double d = 0.0, rho = 0.0;
-  for (const Body& b : sim_.bodies()) {
-    d += b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
-    rho += b.mass_kg / b.avatar->volume_m3();
-  }
-  d /= double(sim_.bodies().size());
-  rho /= double(sim_.bodies().size());
-  p.inertialNumber =
-      p.p_Pa > 0.0 ? options_.axialStrainRate_1_s * d * std::sqrt(rho / p.p_Pa) : 0.0;
+  p.inertialNumber = p.p_Pa > 0.0 ? options_.axialStrainRate_1_s * meanDiameter_m_ *
+                                        std::sqrt(meanDensity_kg_m3_ / p.p_Pa)
+                                  : 0.0;
   return p;
 }
 

@@ -7,6 +7,7 @@
 
 #include "avatar/dem/simulation.h"
 
+#include <iosfwd>
 #include <vector>
 
 namespace avatar {
@@ -55,6 +56,11 @@ class RigidTriaxial {
 
   /// One step of isotropic compression (both servos).
   void stepIsotropic();
+  /// Isotropic steps until sigma1 and sigma3 both stay within `tolerance` (relative) of the cell
+  /// pressure for `calmSteps` steps running, at most `maxSteps`. Returns the steps taken;
+  /// `reached` says whether it settled. `progress`: a line every 5,000 steps.
+  std::size_t compactIsotropically(double tolerance, std::size_t calmSteps, std::size_t maxSteps,
+                                   bool& reached, std::ostream* progress = nullptr);
   /// One step of axial loading (top platen at the strain rate, radius servo).
   void stepAxial();
   TriaxialState state() const;
@@ -63,7 +69,7 @@ class RigidTriaxial {
   /// The current point of the curves (after startLoading()).
   TriaxialPoint point() const;
   /// Solid volume of all grains, m^3.
-  double solidVolume_m3() const;
+  double solidVolume_m3() const { return solid_m3_; }
   Simulation& simulation() { return sim_; }
   const Simulation& simulation() const { return sim_; }
 
@@ -72,6 +78,7 @@ class RigidTriaxial {
   RigidTriaxialOptions options_;
   Simulation sim_;
   double h0_m_ = 0.0, v0_m3_ = 0.0;
+  double solid_m3_ = 0.0, meanDiameter_m_ = 0.0, meanDensity_kg_m3_ = 0.0;
 };
 
 }  // namespace avatar

@@ -47,10 +47,9 @@ TEST_CASE("VTK, CSV and state outputs describe the simulation", "[dem][output]")
   writeContactsVtk(dir + "/c.vtk", sim);
 
   const std::string csv = slurp(dir + "/ts.csv");
-  CHECK(
-      csv.rfind(
-          "step,time_s,kinetic_energy_J,contacts,touching_pairs,floor_fx_N,floor_fy_N,floor_fz_N,floor_normal_N\n",
-          0) == 0);
+  CHECK(csv.rfind("step,time_s,kinetic_energy_J,contacts,touching_pairs,floor_fx_N,floor_fy_N,"
+                  "floor_fz_N,floor_normal_N\n",
+                  0) == 0);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);
   const std::string g = slurp(dir + "/g.vtk");
   const std::size_t perGrain = surfaceMesh(*s).triangles.size();

@@ -21,17 +21,10 @@ TEST_CASE(
   o.maxWallSpeed_m_s = 0.1;
   o.servoGain = 2.0;
   RigidTriaxial test({makeSphereAvatar(12, ao)}, o);
-  std::size_t calm = 0, steps = 0;
-  while (calm < 500 && steps < 20000) {
-    test.stepIsotropic();
-    ++steps;
-    const TriaxialState s = test.state();
-    const bool near = std::abs(s.sigma1_Pa / o.cellPressure_Pa - 1) < 0.01 &&
-                      std::abs(s.sigma3_Pa / o.cellPressure_Pa - 1) < 0.01;
-    calm = near ? calm + 1 : 0;
-  }
+  bool reached = false;
+  const std::size_t steps = test.compactIsotropically(0.01, 500, 20000, reached);
   INFO("isotropic steps " << steps);
-  REQUIRE(calm >= 500);
+  REQUIRE(reached);
   const double h0 = test.state().height_m;
   test.startLoading();
   double worst = 0.0;
