@@ -40,6 +40,13 @@ void usage(std::ostream& out) {
       << "  step-bench --avatars DIR --state FILE --voxel-size M [--steps N] [--threads T]\n"
       << "        [--kn N_M] [--ks N_M] [--mu MU] [--dt S] [--per-node] [--distinct-avatars]\n"
       << "        seconds per step on that assembly: one BENCH line\n"
+      << "  analyze STATION0 STATION1 [...] [--tracking] [--d50 M] [--volume M3] [--axis z]\n"
+      << "        [--sigmas 2] [--band-thickness D50S] [--labels L0,L1,...] [--no-figures] -o DIR\n"
+      << "        rotations, local strain, shear band, contact stress and fabric per station pair\n"
+      << "        (stations: id,x_m,y_m,z_m,qw,qx,qy,qz CSV or DEM state files; contacts_X.csv\n"
+      << "        beside station_X.csv is used; --tracking: files after the first are tracking\n"
+      << "        tables relative to it): bands.csv, pair_*/{grains,profile,stress,rose}.csv, "
+         "PNGs\n"
       << "  version                             print the version\n";
 }
 
@@ -63,6 +70,7 @@ int main(int argc, char** argv) {
     if (verb == "step-bench") return avatar::cli::runStepBench(argc, argv);
     if (verb == "deposit") return avatar::cli::runDeposit(argc, argv);
     if (verb == "triaxial") return avatar::cli::runTriaxial(argc, argv);
+    if (verb == "analyze") return avatar::cli::runAnalyze(argc, argv);
     std::cerr << "avatar: unknown verb '" << verb << "'\n";
     usage(std::cerr);
     return 2;

@@ -1,8 +1,11 @@
 // avatar triaxial: the rigid-form triaxial test (isotropic compression to the cell pressure, then
-// drained axial loading) on a generated specimen, with curves.csv, run.json and VTK snapshots.
+// drained axial loading) on a generated specimen, with curves.csv, the two curve plots, run.json,
+// VTK snapshots and stations (grain poses + contacts) for `avatar analyze`.
 #include "cli_args.h"
 #include "verbs.h"
 
+#include "avatar/dem/analysis/simulation_station.h"
+#include "avatar/dem/analysis/triaxial_figures.h"
 #include "avatar/dem/box_deposition.h"
 #include "avatar/dem/dem_output.h"
 #include "avatar/dem/triaxial_config.h"
@@ -58,7 +61,7 @@ int runTriaxial(int argc, char** argv) {
                           ? makeSphereAvatar(config.voxelsPerDiameter, ao)
                           : makeIrregularGrain(config.voxelsPerDiameter, uint32_t(k), ao));
   RigidTriaxial test(library, config.triaxial);
-  std::filesystem::create_directories(dir);
+  std::filesystem::create_directories(dir + "/stations");
 
   // Isotropic compression: until both stresses stay within 1 % of the cell pressure.
   const std::size_t maxIso = 400000;
@@ -92,7 +95,14 @@ int runTriaxial(int argc, char** argv) {
       char name[64];
       std::snprintf(name, sizeof(name), "/grains_%04d.vtk", int(std::lround(r.axialStrain * 1000)));
       vtk.write(dir + name, test.simulation());
+      // Stations for `avatar analyze`: grain poses and contacts at this axial strain.
+      const Station station = stationOf(test.simulation());
+      const std::string tag = std::string(name).substr(8, 4);
+      writeStation(dir + "/stations/station_" + tag + ".csv", station,
+                   {{"axial_strain", r.axialStrain}});
+      writeContacts(dir + "/stations/contacts_" + tag + ".csv", station.contacts);
       writeCurves(dir + "/curves.csv", rows);
+      writeTriaxialCurvePlots(dir, rows, "triaxial test, rigid form");
       std::cerr << "axial strain " << r.axialStrain << "  stress ratio " << r.stressRatio
                 << "  volumetric strain " << r.volumetricStrain << "  sigma3 " << r.sigma3_Pa
                 << " Pa\n";
@@ -100,6 +110,7 @@ int runTriaxial(int argc, char** argv) {
     }
   }
   writeCurves(dir + "/curves.csv", rows);
+  writeTriaxialCurvePlots(dir, rows, "triaxial test, rigid form");
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::size_t peak = 0;

@@ -10,5 +10,6 @@ int runSand(int argc, char** argv);
 int runStepBench(int argc, char** argv);
 int runDeposit(int argc, char** argv);
 int runTriaxial(int argc, char** argv);
+int runAnalyze(int argc, char** argv);
 
 }  // namespace avatar::cli

@@ -21,3 +21,6 @@ add_library(avatar_dem
   wall.cpp)
 add_library(avatar::dem ALIAS avatar_dem)
 target_link_libraries(avatar_dem PUBLIC avatar_vdb TBB::tbb PRIVATE avatar_warnings)
+
+add_subdirectory(plot)
+add_subdirectory(analysis)

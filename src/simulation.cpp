@@ -326,7 +326,7 @@ std::vector<ContactOutput> Simulation::contacts() const {
     for (const WallContact& c : wallContacts_[w])
       for (const ContactRecord& r : c.records)
         out.push_back({c.body, -1 - int64_t(w), r.point_m, r.normal, r.force_N,
-                       Eigen::Vector3d::Zero(), r.overlap_m});
+                       bodies_[c.body].position_m - r.point_m, r.overlap_m});
   return out;
 }
 

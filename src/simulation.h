@@ -38,7 +38,9 @@ struct ContactOutput {
   int64_t a = 0;                             ///< body index
   int64_t b = 0;                             ///< body index, or -1 - wall index for a wall
   Eigen::Vector3d point_m, normal, force_N;  ///< normal and force act on a
-  Eigen::Vector3d branch_m;  ///< from b's centroid (its periodic image) to a's; zero for walls
+  /// From b's centroid (its periodic image) to a's; for a wall, from the contact point to a's
+  /// centroid (so that sum F (x) branch over all contacts / V is the stress in the walled volume).
+  Eigen::Vector3d branch_m;
   double overlap_m = 0.0;
 };
 

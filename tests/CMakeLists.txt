@@ -1,5 +1,7 @@
-# Catch2 v2 suite, mirroring the source tree; tags: [vdb] [dem] [imaging] [tools] [slow] [data].
+# Catch2 v2 suite, mirroring the source tree; tags: [vdb] [dem] [imaging] [analysis] [plot] [tools] [slow]
+# [data].
 find_package(Catch2 2 REQUIRED)
+find_package(ZLIB REQUIRED)  # the PNG test decodes what it wrote
 include(Catch)
 add_executable(avatar_tests
   test_main.cpp
@@ -19,8 +21,15 @@ add_executable(avatar_tests
   dem/test_output.cpp
   dem/test_periodic.cpp
   dem/test_rigid_triaxial.cpp
-  imaging/test_labels.cpp)
-target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_dem avatar_shape avatar_vdb Catch2::Catch2 avatar_warnings)
+  imaging/test_labels.cpp
+  analysis/test_kinematics.cpp
+  analysis/test_shear_band.cpp
+  analysis/test_contact_stress.cpp
+  analysis/test_fabric.cpp
+  analysis/test_station_io.cpp
+  analysis/test_sequence_output.cpp
+  plot/test_plot.cpp)
+target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_analysis avatar_plot avatar_dem avatar_shape avatar_vdb Catch2::Catch2 ZLIB::ZLIB avatar_warnings)
 target_compile_definitions(avatar_tests PRIVATE
   AVATAR_DEFAULT_MEASURED_DATA="${CMAKE_SOURCE_DIR}/../shared/data/measured")
 catch_discover_tests(avatar_tests)

@@ -10,5 +10,6 @@
 #include "avatar/vdb/mesh_io.h"
 #include "avatar/vdb/shape/sand_grains.h"
 
+#include "avatar/dem/analysis/sequence_analysis.h"
 #include "avatar/dem/scene.h"
 #include "avatar/imaging/labels_to_avatars.h"

@@ -51,5 +51,12 @@ expect_error "axial_strain must be below 0.5" triaxial "$dir/t3.cfg" -o "$dir/tx
 printf 'd50_m = 0.34mm\n' > "$dir/t4.cfg"
 expect_error "is not a number" triaxial "$dir/t4.cfg" -o "$dir/tx"
 if [[ -e "$dir/tx" ]]; then echo "FAIL: a refused triaxial config left an output folder"; fail=1; fi
+# Analysis: two stations at least, files named, one label per station; a DEM state file is a
+# station (the same one twice: nothing moved, so no band, but every table is written).
+expect_error "at least two station files" analyze "$dir/whole/final_state.txt" -o "$dir/an"
+expect_error "absent.csv" analyze "$dir/whole/final_state.txt" "$dir/absent.csv" -o "$dir/an"
+expect_error "2 labels given for 3 stations" analyze "$dir/whole/final_state.txt" "$dir/whole/final_state.txt" "$dir/whole/final_state.txt" --labels 0,1 -o "$dir/an"
+"$app" analyze "$dir/whole/final_state.txt" "$dir/whole/final_state.txt" -o "$dir/an2" > /dev/null 2>&1 || { echo "FAIL: analyze of two state files"; fail=1; }
+[[ -s "$dir/an2/bands.csv" && -s "$dir/an2/pair_000_001/grains.csv" ]] || { echo "FAIL: analyze outputs missing"; fail=1; }
 [[ $fail -eq 0 ]] && echo "cli_errors: all checks passed"
 exit $fail

@@ -1,0 +1,12 @@
+// A running simulation as a load station: body index as the grain id, and its contacts (walls
+// included, with b = -1 - wall index).
+#pragma once
+
+#include "avatar/dem/analysis/station.h"
+#include "avatar/dem/simulation.h"
+
+namespace avatar {
+
+Station stationOf(const Simulation& sim);
+
+}  // namespace avatar
