@@ -60,6 +60,16 @@ int runAnalyze(int argc, char** argv) {
   if (axis != "x" && axis != "y" && axis != "z") throw UsageError("--axis must be x, y or z");
   o.analysis.loadingAxis = Eigen::Vector3d::Unit(axis[0] - 'x');
   o.figures = !args.has("no-figures");
+  if (args.has("band-point") || args.has("band-normal")) {
+    const std::vector<double> p = args.numbers("band-point", 3, "metres");
+    const std::vector<double> n = args.numbers("band-normal", 3, "unit vector");
+    BandPlane given;
+    given.found = true;
+    given.point_m = Eigen::Vector3d(p[0], p[1], p[2]);
+    given.normal = Eigen::Vector3d(n[0], n[1], n[2]);
+    if (!(given.normal.norm() > 0)) throw UsageError("--band-normal must not be zero");
+    o.analysis.givenBand = given;
+  }
   o.progress = [](const std::string& line) { std::cerr << line << "\n"; };
 
   // Stations: every file read, or with --tracking the first as the reference and the rest as
@@ -93,6 +103,12 @@ int runAnalyze(int argc, char** argv) {
         p.bandFromStrain.found ? p.bandFromStrain.orientation_deg : NAN,
         p.bandFromRotation.found ? p.bandFromRotation.inclination_deg : NAN,
         p.thickness_m / p.grainDiameter_m, p.roscoe_deg, p.hasContacts ? p.mohrCoulomb_deg : NAN);
+  const PeakPrediction peak = peakPrediction(pairs);
+  std::printf(
+      "ANALYSIS_PEAK friction_max_deg=%.2f dilatancy_max_deg=%.2f theta_mohr_coulomb_deg=%.2f "
+      "theta_roscoe_deg=%.2f theta_last_band_deg=%.2f\n",
+      peak.frictionMax_deg, peak.dilatancyMax_deg, peak.mohrCoulomb_deg, peak.roscoe_deg,
+      peak.lastInclination_deg);
   return 0;
 }
 

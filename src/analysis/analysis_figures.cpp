@@ -51,7 +51,7 @@ void writeMap(const std::string& path, const PairAnalysis& a, const Slice& s, do
   plot::Image image = plot::renderScatterMap(map, width, height);
   // The band's trace on the slice: the line where the plane cuts it.
   const plot::ChartFrame f = plot::scatterMapFrame(map, width, height);
-  const double nx = a.bandFromStrain.normal.dot(s.across), nz = a.bandFromStrain.normal.dot(s.up);
+  const double nx = a.referenceBand.normal.dot(s.across), nz = a.referenceBand.normal.dot(s.up);
   if (std::abs(nz) > 1e-9) {
     // The trace z = -nx x / nz (mm), clipped to the plot area.
     const double slope = -nx / nz;
@@ -136,8 +136,8 @@ void writeHemisphere(const std::string& path, const RegionStress& r,
 
 void writePairFigures(const std::string& dir, const PairAnalysis& a, const AnalysisOptions& o,
                       const EqualAreaHemisphere& bins, const std::string& title) {
-  if (!a.bandFromStrain.found) return;
-  const Slice s = bandSlice(a.bandFromStrain, o.loadingAxis);
+  if (!a.referenceBand.found) return;
+  const Slice s = bandSlice(a.referenceBand, o.loadingAxis);
   const double half = 2.0 * a.grainDiameter_m;  // a slice 4 D50 thick (the thesis: 1.4 mm)
   writeMap(dir + "/strain_map.png", a, s, half, "incremental deviatoric strain, " + title, "eps_s",
            [](const GrainIncrement& g) { return g.strainValid ? g.deviatoricStrain : NAN; });

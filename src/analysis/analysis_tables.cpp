@@ -99,7 +99,8 @@ void writeProfileTable(const std::string& path, const PairAnalysis& a) {
 void writeStressTable(const std::string& path, const PairAnalysis& a) {
   writeText(path, [&](std::ostream& out) {
     out << "region,volume_m3,contacts,sxx_Pa,syy_Pa,szz_Pa,syz_Pa,sxz_Pa,sxy_Pa,sigma1_Pa,"
-           "sigma2_Pa,sigma3_Pa,sigma1_inclination_deg,mobilised_friction_deg,fxx,fyy,fzz,fyz,fxz,"
+           "sigma2_Pa,sigma3_Pa,sigma1_x,sigma1_y,sigma1_z,sigma1_inclination_deg,mobilised_"
+           "friction_deg,fxx,fyy,fzz,fyz,fxz,"
            "fxy,anisotropy\n";
     const std::pair<const char*, const RegionStress*> regions[] = {
         {"specimen", &a.specimen}, {"band", &a.band}, {"outside", &a.outside}};
@@ -108,8 +109,9 @@ void writeStressTable(const std::string& path, const PairAnalysis& a) {
       out << name << ',' << r->volume_m3 << ',' << r->contacts;
       writeSymmetric(out, 0.5 * (r->stress_Pa + r->stress_Pa.transpose()));
       out << ',' << r->principal.values_Pa(0) << ',' << r->principal.values_Pa(1) << ','
-          << r->principal.values_Pa(2) << ',' << r->principal.sigma1Inclination_deg << ','
-          << r->principal.mobilisedFriction_deg;
+          << r->principal.values_Pa(2) << ',' << r->principal.directions(0, 0) << ','
+          << r->principal.directions(1, 0) << ',' << r->principal.directions(2, 0) << ','
+          << r->principal.sigma1Inclination_deg << ',' << r->principal.mobilisedFriction_deg;
       writeSymmetric(out, r->fabric);
       out << ',' << r->anisotropy << '\n';
     }

@@ -5,6 +5,7 @@
 #include "avatar/dem/plot/charts.h"
 #include "avatar/vdb/atomic_file.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -46,6 +47,19 @@ void writeBandTable(const std::string& path, const std::vector<PairSummary>& pai
 }
 
 }  // namespace
+
+PeakPrediction peakPrediction(const std::vector<PairSummary>& pairs) {
+  PeakPrediction p;
+  for (const PairSummary& s : pairs) {
+    if (!s.bandFromStrain.found) continue;
+    if (s.hasContacts) p.frictionMax_deg = std::max(p.frictionMax_deg, s.bandFriction_deg);
+    p.dilatancyMax_deg = std::max(p.dilatancyMax_deg, s.bandDilatancy_deg);
+    p.lastInclination_deg = s.bandFromStrain.inclination_deg;
+  }
+  p.mohrCoulomb_deg = mohrCoulombInclination_deg(p.frictionMax_deg);
+  p.roscoe_deg = roscoeInclination_deg(p.dilatancyMax_deg);
+  return p;
+}
 
 std::vector<PairSummary> analyzeSequence(const std::vector<Station>& stations,
                                          const SequenceOptions& o, const std::string& outputDir) {
@@ -104,6 +118,16 @@ std::vector<PairSummary> analyzeSequence(const std::vector<Station>& stations,
                                          : std::string("none")));
   }
   writeBandTable(outputDir + "/bands.csv", summaries, o.labelName);
+  const PeakPrediction peak = peakPrediction(summaries);
+  writeFileAtomically(outputDir + "/peak.csv", [&](const std::string& tmp) {
+    std::ofstream out(tmp);
+    out << std::setprecision(10)
+        << "friction_max_deg,dilatancy_max_deg,theta_mohr_coulomb_deg,theta_roscoe_deg,"
+           "theta_last_band_deg\n"
+        << peak.frictionMax_deg << ',' << peak.dilatancyMax_deg << ',' << peak.mohrCoulomb_deg
+        << ',' << peak.roscoe_deg << ',' << peak.lastInclination_deg << '\n';
+    if (!out) throwFileError(outputDir + "/peak.csv", "write failed (disk full?)");
+  });
   if (o.figures && summaries.size() > 0)
     writeBandInclinationFigure(outputDir + "/band_inclination.png", summaries, o.labelName);
   return summaries;

@@ -3,6 +3,7 @@
 //   bands.csv                  one row per pair: band planes (strain, rotation), thickness,
 //                              dilatancy and friction angles, Mohr-Coulomb and Roscoe predictions
 //   band_inclination.png       their evolution over the sequence
+//   peak.csv                   the Mohr-Coulomb and Roscoe inclinations at the peak angles
 //   pair_<k-1>_<k>/grains.csv  per grain: displacement, rotation, strain, outlier flags, distance
 //                              from the band;  grains.vtk the same as VTK point data
 //   pair_<k-1>_<k>/profile.csv strain and rotation against distance from the band
@@ -38,6 +39,15 @@ struct PairSummary {
   double bandDilatancy_deg = 0, roscoe_deg = 0, mohrCoulomb_deg = 0, bandFriction_deg = 0;
   bool hasContacts = false;
 };
+
+/// The band inclination predicted at the peak: Mohr-Coulomb from the largest mobilised friction
+/// angle in the band over the sequence, Roscoe from the largest dilatancy angle (thesis 4.5).
+struct PeakPrediction {
+  double frictionMax_deg = 0, dilatancyMax_deg = 0;
+  double mohrCoulomb_deg = 0, roscoe_deg = 0;
+  double lastInclination_deg = 0;  ///< the strain band of the last pair with one
+};
+PeakPrediction peakPrediction(const std::vector<PairSummary>& pairs);
 
 /// Analyses stations[k-1] -> stations[k] for every k and writes `outputDir` (created).
 std::vector<PairSummary> analyzeSequence(const std::vector<Station>& stations,

@@ -80,7 +80,13 @@ PairAnalysis analyzeStationPair(const Station& from, const Station& to, const An
   r.bandFromStrain = fitBandPlane(x, r.strainOutlier, o.loadingAxis);
   r.bandFromRotation = fitBandPlane(x, r.rotationOutlier, o.loadingAxis);
 
-  const BandPlane& band = r.bandFromStrain;
+  r.referenceBand = o.givenBand ? *o.givenBand : r.bandFromStrain;
+  if (o.givenBand) {
+    r.referenceBand.normal.normalize();
+    bandAngles(r.referenceBand.normal, o.loadingAxis, r.referenceBand.inclination_deg,
+               r.referenceBand.orientation_deg);
+  }
+  const BandPlane& band = r.referenceBand;
   r.distanceFromBand_m.assign(g.size(), std::numeric_limits<double>::quiet_NaN());
   if (band.found) {
     for (std::size_t i = 0; i < g.size(); ++i)

@@ -10,6 +10,8 @@
 #include "avatar/dem/analysis/grain_increments.h"
 #include "avatar/dem/analysis/shear_band.h"
 
+#include <optional>
+
 namespace avatar {
 
 struct AnalysisOptions {
@@ -19,6 +21,9 @@ struct AnalysisOptions {
   double bandThickness_D50 = 10;  ///< the band volume for stress and fabric (the thesis's 10 D50)
   double volume_m3 = 0.0;         ///< specimen volume for the stress; 0: the centroids' hull
   int roseBins = 200;             ///< equal-area bins on the hemisphere
+  /// A band given by the user (point and normal; `found` = true) for the profiles, the band
+  /// volume and the inside/outside stress and fabric; unset: the band from strain outliers.
+  std::optional<BandPlane> givenBand;
 };
 
 struct RegionStress {
@@ -35,10 +40,11 @@ struct PairAnalysis {
   Increments increments;
   double grainDiameter_m = 0.0;
   BandPlane bandFromStrain, bandFromRotation;
+  BandPlane referenceBand;  ///< the given band, or bandFromStrain: what the rest refers to
   std::vector<bool> strainOutlier, rotationOutlier;  ///< per grain of `increments`
-  BandProfile profile;                               ///< across bandFromStrain, bins of D50 / 2
+  BandProfile profile;                               ///< across referenceBand, bins of D50 / 2
   double bandThickness_m = 0.0;                      ///< width at half height of the strain profile
-  std::vector<double> distanceFromBand_m;            ///< per grain, signed, from bandFromStrain
+  std::vector<double> distanceFromBand_m;            ///< per grain, signed, from referenceBand
   Eigen::Matrix3d bandStrain = Eigen::Matrix3d::Zero();  ///< best fit over the band volume's grains
   double bandDilatancy_deg = 0.0;
   double roscoe_deg = 0.0, mohrCoulomb_deg = 0.0;  ///< predicted inclinations (contacts needed)

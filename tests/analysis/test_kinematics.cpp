@@ -8,6 +8,7 @@
 #include "avatar/dem/analysis/station_pair_analysis.h"
 #include "avatar/dem/state_io.h"
 
+#include <tbb/global_control.h>
 #include <catch2/catch.hpp>
 
 using namespace avatar;
@@ -122,4 +123,27 @@ TEST_CASE("the same kinematics from DEM state files and from an imaging tracking
   }
   CHECK(a.bandFromStrain.inclination_deg == Approx(b.bandFromStrain.inclination_deg).margin(1e-6));
   CHECK(a.bandThickness_m == Approx(b.bandThickness_m).margin(1e-9));
+}
+
+TEST_CASE("the analysis is the same on 1 and 2 threads", "[analysis]") {
+  std::mt19937 rng(2);
+  const Station s0 = test::latticeStation(12, 1e-3, rng);
+  std::normal_distribution<double> noise(0.0, 2e-5);
+  const Station s1 = test::moved(
+      s0,
+      [&](const Eigen::Vector3d& x) -> Eigen::Vector3d {
+        return Eigen::Vector3d(0.02 * x.z() + noise(rng), noise(rng), noise(rng));
+      },
+      [&](const Eigen::Vector3d&) -> Eigen::Vector3d {
+        return Eigen::Vector3d(noise(rng), noise(rng), noise(rng)) * 100;
+      });
+  auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return analyzeStationPair(s0, s1, {});
+  };
+  const PairAnalysis one = run(1), two = run(2);
+  for (std::size_t i = 0; i < one.increments.grains.size(); ++i)
+    CHECK(one.increments.grains[i].strain == two.increments.grains[i].strain);  // bit-identical
+  CHECK(one.bandFromStrain.normal == two.bandFromStrain.normal);
+  CHECK(one.bandThickness_m == two.bandThickness_m);
 }

@@ -65,6 +65,17 @@ TEST_CASE("a synthetic shear band is found within 1 degree and its thickness wit
   CHECK(peak == Approx(gamma / std::sqrt(3.0)).epsilon(0.15));
   // Simple shear is isochoric: the band's dilatancy angle is near zero, Roscoe's angle 45 deg.
   CHECK(std::abs(a.bandDilatancy_deg) < 3.0);
+  // A band given by the user is what the profile and volumes then refer to.
+  BandPlane given;
+  given.found = true;
+  given.point_m = centre;
+  given.normal = -normal;
+  o.givenBand = given;
+  const PairAnalysis g = analyzeStationPair(s0, s1, o);
+  CHECK(g.referenceBand.inclination_deg == Approx(55.0));
+  CHECK(g.referenceBand.orientation_deg == Approx(30.0));
+  CHECK(std::abs(g.bandThickness_m - thickness) < d);
+  CHECK(g.bandFromStrain.normal == a.bandFromStrain.normal);  // detection is unchanged
 }
 
 TEST_CASE("band angles follow the thesis's convention (fig. 4.12)", "[analysis]") {
