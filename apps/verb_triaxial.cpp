@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 namespace avatar::cli {
@@ -28,12 +29,12 @@ void writeCurves(const std::string& path, const std::vector<TriaxialPoint>& rows
     std::ofstream out(tmp);
     out << std::setprecision(8)
         << "axial_strain,volumetric_strain,sigma1_Pa,sigma3_Pa,stress_ratio,q_Pa,p_Pa,porosity,"
-           "coordination,"
-           "inertial_number\n";
+           "coordination,inertial_number,platen_tilt_rad,platen_lateral_m\n";
     for (const TriaxialPoint& r : rows)
       out << r.axialStrain << "," << r.volumetricStrain << "," << r.sigma1_Pa << "," << r.sigma3_Pa
           << "," << r.stressRatio << "," << r.q_Pa << "," << r.p_Pa << "," << r.porosity << ","
-          << r.coordination << "," << r.inertialNumber << "\n";
+          << r.coordination << "," << r.inertialNumber << "," << r.platenTilt_rad << ","
+          << r.platenLateral_m << "\n";
     out.close();
     if (!out) throwFileError(tmp, "write failed");
   });
@@ -51,7 +52,7 @@ int runTriaxial(int argc, char** argv) {
   const std::string dir = args.text("o");
   std::ostringstream used;
   writeTriaxialConfig(used, config);
-  std::cerr << "triaxial (rigid form) with:\n" << used.str();
+  std::cerr << "triaxial (" << config.form << " form) with:\n" << used.str();
   AvatarOptions ao;
   ao.material.voxelSize_m = config.d50_m / config.voxelsPerDiameter;
   ao.material.density_kg_m3 = config.density_kg_m3;
@@ -72,19 +73,34 @@ int runTriaxial(int argc, char** argv) {
                              std::to_string(maxIso) +
                              " steps; raise max_wall_speed_m_s or servo_gain");
   test.startLoading();
-  const double porosity0 = test.point().porosity;
-  std::cerr << "isotropic state reached after " << isoSteps << " steps, porosity " << porosity0
-            << "\n";
+  std::size_t membraneSteps = 0;
+  std::unique_ptr<MembraneTriaxial> membrane;
+  if (config.form == "membrane") {
+    // The rigid form prepared the specimen; now the membrane and the tilting platen take over.
+    std::cerr << "rigid isotropic state after " << isoSteps << " steps; fitting the membrane\n";
+    membrane = std::make_unique<MembraneTriaxial>(test, config.triaxial, config.membrane);
+    membraneSteps = membrane->compactIsotropically(0.01, 500, maxIso, reached, &std::cerr);
+    if (!reached)
+      throw std::runtime_error("isotropic compression in the membrane did not settle in " +
+                               std::to_string(maxIso) + " steps; raise servo_gain");
+    membrane->startLoading();
+  }
+  const Simulation& sim = membrane ? membrane->simulation() : test.simulation();
+  auto stepAxial = [&] { membrane ? membrane->stepAxial() : test.stepAxial(); };
+  auto point = [&] { return membrane ? membrane->point() : test.point(); };
+  const double porosity0 = point().porosity;
+  std::cerr << "isotropic state reached after " << isoSteps + membraneSteps
+            << " steps, porosity " << porosity0 << "\n";
 
-  std::vector<TriaxialPoint> rows{test.point()};
+  std::vector<TriaxialPoint> rows{point()};
   GrainVtkWriter vtk;
   double nextOutput = 0.0;
   bool warned = false;
   std::size_t steps = 0;
   while (rows.back().axialStrain < config.axialStrain) {
-    test.stepAxial();
+    stepAxial();
     if (++steps % 50 != 0) continue;
-    rows.push_back(test.point());
+    rows.push_back(point());
     const TriaxialPoint& r = rows.back();
     if (r.inertialNumber > 1e-3 && !warned) {
       std::cerr << "warning: inertial number " << r.inertialNumber
@@ -94,15 +110,20 @@ int runTriaxial(int argc, char** argv) {
     if (r.axialStrain >= nextOutput) {
       char name[64];
       std::snprintf(name, sizeof(name), "/grains_%04d.vtk", int(std::lround(r.axialStrain * 1000)));
-      vtk.write(dir + name, test.simulation());
-      // Stations for `avatar analyze`: grain poses and contacts at this axial strain.
-      const Station station = stationOf(test.simulation());
+      vtk.write(dir + name, sim);
       const std::string tag = std::string(name).substr(8, 4);
+      if (membrane) {
+        writeMembraneVtk(dir + "/membrane_" + tag + ".vtk", membrane->membrane(), sim);
+        writePlatensVtk(dir + "/platens_" + tag + ".vtk", sim,
+                        membrane->platen().options().radius_m);
+      }
+      // Stations for `avatar analyze`: grain poses and contacts at this axial strain.
+      const Station station = stationOf(sim);
       writeStation(dir + "/stations/station_" + tag + ".csv", station,
                    {{"axial_strain", r.axialStrain}});
       writeContacts(dir + "/stations/contacts_" + tag + ".csv", station.contacts);
       writeCurves(dir + "/curves.csv", rows);
-      writeTriaxialCurvePlots(dir, rows, "triaxial test, rigid form");
+      writeTriaxialCurvePlots(dir, rows, "triaxial test, " + config.form + " form");
       std::cerr << "axial strain " << r.axialStrain << "  stress ratio " << r.stressRatio
                 << "  volumetric strain " << r.volumetricStrain << "  sigma3 " << r.sigma3_Pa
                 << " Pa\n";
@@ -110,7 +131,7 @@ int runTriaxial(int argc, char** argv) {
     }
   }
   writeCurves(dir + "/curves.csv", rows);
-  writeTriaxialCurvePlots(dir, rows, "triaxial test, rigid form");
+  writeTriaxialCurvePlots(dir, rows, "triaxial test, " + config.form + " form");
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::size_t peak = 0;
@@ -119,24 +140,30 @@ int runTriaxial(int argc, char** argv) {
   writeFileAtomically(dir + "/run.json", [&](const std::string& tmp) {
     std::ofstream out(tmp);
     out << std::setprecision(9) << "{\n  \"software\": \"avatar " << version()
-        << "\",\n  \"form\": \"rigid\",\n";
+        << "\",\n";
     std::istringstream lines(used.str());
     std::string line;
     while (std::getline(lines, line)) {
       const std::size_t eq = line.find(" = ");
       const std::string key = line.substr(0, eq), value = line.substr(eq + 3);
-      out << "  \"" << key << "\": " << (key == "shape" ? "\"" + value + "\"" : value) << ",\n";
+      const bool text = key == "shape" || key == "form";
+      out << "  \"" << key << "\": " << (text ? "\"" + value + "\"" : value) << ",\n";
     }
-    out << "  \"time_step_s\": " << test.simulation().options().timeStep_s
-        << ",\n  \"isotropic_steps\": " << isoSteps << ",\n  \"loading_steps\": " << steps
+    out << "  \"time_step_s\": " << sim.options().timeStep_s
+        << ",\n  \"isotropic_steps\": " << isoSteps + membraneSteps
+        << ",\n  \"loading_steps\": " << steps
         << ",\n  \"porosity_after_isotropic\": " << porosity0
-        << ",\n  \"mass_scaling\": \"none\",\n  \"wall_time_s\": " << wall << "\n}\n";
+        << ",\n  \"mass_scaling\": \"none\",\n  \"membrane_spheres\": "
+        << (membrane ? membrane->membrane().spheres() : 0) << ",\n  \"wall_time_s\": " << wall
+        << "\n}\n";
   });
+  if (membrane && membrane->escapedGrains() > 0)
+    std::cerr << "warning: " << membrane->escapedGrains() << " grains escaped the membrane\n";
   std::printf(
-      "TRIAXIAL form=rigid grains=%zu porosity0=%.4f peak_stress_ratio=%.3f at_axial_strain=%.4f "
+      "TRIAXIAL form=%s grains=%zu porosity0=%.4f peak_stress_ratio=%.3f at_axial_strain=%.4f "
       "final_volumetric_strain=%.5f wall_s=%.1f\n",
-      test.simulation().bodies().size(), porosity0, rows[peak].stressRatio, rows[peak].axialStrain,
-      rows.back().volumetricStrain, wall);
+      config.form.c_str(), test.simulation().bodies().size(), porosity0, rows[peak].stressRatio,
+      rows[peak].axialStrain, rows.back().volumetricStrain, wall);
   return 0;
 }
 

@@ -8,6 +8,8 @@ add_library(avatar_dem
   contact_law_registry.cpp
   contact_laws.cpp
   contact_side.cpp
+  membrane.cpp
+  membrane_triaxial.cpp
   dem_output.cpp
   narrow_phase.cpp
   periodic_packing.cpp
@@ -18,6 +20,7 @@ add_library(avatar_dem
   state_io.cpp
   triaxial_config.cpp
   step_benchmark.cpp
+  tilting_platen.cpp
   wall.cpp)
 add_library(avatar::dem ALIAS avatar_dem)
 target_link_libraries(avatar_dem PUBLIC avatar_vdb TBB::tbb PRIVATE avatar_warnings)

@@ -21,6 +21,11 @@ struct Body {
   double mass_kg = 0.0;
   Eigen::Vector3d inertia_kgm2 = Eigen::Vector3d::Zero();  ///< principal moments
   bool fixed = false;  ///< not integrated: keeps its velocities (prescribed motion)
+  /// 0: a grain. k > 0: a boundary body (a membrane sphere): bodies of groups > 0 never touch
+  /// each other (a membrane holds together by its bonds) nor the walls, and touch grains with
+  /// SimulationOptions::boundaryContact[k - 1]; their contacts are boundary tractions, not
+  /// grain-grain contacts (stress, coordination).
+  uint8_t group = 0;
 
   Eigen::Vector3d angularVelocity_rad_s() const { return orientation * angularVelocityBody_rad_s; }
   void setAngularVelocity(const Eigen::Vector3d& world_rad_s) {

@@ -35,6 +35,7 @@ ContactSide wallSide(const Wall& wall) {
   s.wall = &wall;
   s.position_m = wall.point_m;
   s.velocity_m_s = wall.velocity_m_s;
+  s.angularVelocity_rad_s = wall.angularVelocity_rad_s;
   s.infiniteMass = true;
   return s;
 }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -57,7 +58,12 @@ void TimeSeries::write(const std::string& path) const {
 }
 
 void GrainVtkWriter::write(const std::string& path, const Simulation& sim) {
-  const std::vector<Body>& bodies = sim.bodies();
+  // Grains only: membrane spheres go to their own file (writeMembraneVtk). Grains come first,
+  // so the index here is the body index.
+  std::vector<Body> shown;
+  for (const Body& b : sim.bodies())
+    if (b.group == 0) shown.push_back(b);
+  const std::vector<Body>& bodies = shown;
   std::size_t points = 0, triangles = 0;
   for (const Body& b : bodies) {
     auto it = meshes_.find(b.avatar.get());
@@ -144,6 +150,54 @@ GrainState grainState(const Simulation& sim,
   for (const Body& b : sim.bodies())
     s.grains.push_back({idOf(b.avatar.get()), b.position_m, b.orientation});
   return s;
+}
+
+void writeMembraneVtk(const std::string& path, const Membrane& membrane, const Simulation& sim) {
+  const std::vector<Body>& bodies = sim.bodies();
+  const std::size_t n = membrane.spheres();
+  writeText(path, [&](std::ostream& out) {
+    out << "# vtk DataFile Version 3.0\navatar membrane at step " << sim.stepCount()
+        << "\nASCII\nDATASET POLYDATA\nPOINTS " << n << " double\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d& p = bodies[membrane.firstBody() + i].position_m;
+      out << p.x() << " " << p.y() << " " << p.z() << "\n";
+    }
+    const auto& triangles = membrane.triangles();
+    out << "POLYGONS " << triangles.size() << " " << 4 * triangles.size() << "\n";
+    for (const auto& t : triangles) out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+    out << "POINT_DATA " << n << "\nVECTORS displacement_m double\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d d =
+          bodies[membrane.firstBody() + i].position_m - membrane.referencePositions_m()[i];
+      out << d.x() << " " << d.y() << " " << d.z() << "\n";
+    }
+  });
+}
+
+void writePlatensVtk(const std::string& path, const Simulation& sim, double radius_m) {
+  // Every plane wall as a disk of `radius_m` about its point (the platens' faces).
+  std::vector<const Wall*> planes;
+  for (const Wall& w : sim.walls())
+    if (w.shape == Wall::Shape::Plane) planes.push_back(&w);
+  const int sides = 48;
+  writeText(path, [&](std::ostream& out) {
+    out << "# vtk DataFile Version 3.0\navatar platens at step " << sim.stepCount()
+        << "\nASCII\nDATASET POLYDATA\nPOINTS " << planes.size() * sides << " double\n";
+    for (const Wall* w : planes) {
+      const Eigen::Vector3d e1 = w->direction.unitOrthogonal(), e2 = w->direction.cross(e1);
+      for (int k = 0; k < sides; ++k) {
+        const double a = 2 * M_PI * k / sides;
+        const Eigen::Vector3d p = w->point_m + radius_m * (std::cos(a) * e1 + std::sin(a) * e2);
+        out << p.x() << " " << p.y() << " " << p.z() << "\n";
+      }
+    }
+    out << "POLYGONS " << planes.size() << " " << planes.size() * (sides + 1) << "\n";
+    for (std::size_t i = 0; i < planes.size(); ++i) {
+      out << sides;
+      for (int k = 0; k < sides; ++k) out << " " << i * sides + k;
+      out << "\n";
+    }
+  });
 }
 
 }  // namespace avatar

@@ -2,6 +2,7 @@
 // scene as one .vdb on request (scene.h). Every file is written whole (temporary file + rename).
 #pragma once
 
+#include "avatar/dem/membrane.h"
 #include "avatar/dem/simulation.h"
 #include "avatar/vdb/triangle_mesh.h"
 
@@ -35,6 +36,11 @@ class GrainVtkWriter {
  private:
   std::map<const Avatar*, TriangleMesh> meshes_;  ///< voxel units, avatar frame
 };
+
+/// The membrane's surface (triangles of sphere centres) with each sphere's displacement (m).
+void writeMembraneVtk(const std::string& path, const Membrane& membrane, const Simulation& sim);
+/// The plane walls (platen faces) as disks of `radius_m`.
+void writePlatensVtk(const std::string& path, const Simulation& sim, double radius_m);
 
 /// Contacts as lines from b's centroid to a's (to the contact point for walls), with cell data:
 /// force on a (N), normal force (N) and overlap (m).

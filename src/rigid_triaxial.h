@@ -46,6 +46,8 @@ struct TriaxialPoint {
   double porosity = 0.0;          ///< 1 - solid volume / enclosed volume
   double coordination = 0.0;      ///< 2 x touching grain pairs / grains
   double inertialNumber = 0.0;    ///< axial strain rate x d50 x sqrt(density / p)
+  double platenTilt_rad = 0.0;    ///< membrane form: tilt of the loading platen
+  double platenLateral_m = 0.0;   ///< membrane form: lateral displacement of the platen face
 };
 
 class RigidTriaxial {

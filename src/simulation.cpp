@@ -37,6 +37,13 @@ Simulation::Simulation(std::vector<Body> bodies, const SimulationOptions& option
     throw std::invalid_argument("time step must be positive (s), got " +
                                 format(options_.timeStep_s));
   broadPhase_.setSkin(options_.skin_m > 0.0 ? options_.skin_m : 0.2 * rMax);
+  for (const ContactParameters& c : options_.boundaryContact) boundaryModels_.emplace_back(c);
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    if (bodies_[i].group > boundaryModels_.size())
+      throw std::invalid_argument("body " + std::to_string(i) + " is in group " +
+                                  std::to_string(bodies_[i].group) + " but only " +
+                                  std::to_string(boundaryModels_.size()) +
+                                  " boundary contact laws are given");
   force_.assign(bodies_.size(), Eigen::Vector3d::Zero());
   torque_.assign(bodies_.size(), Eigen::Vector3d::Zero());
 }
@@ -53,6 +60,7 @@ std::size_t Simulation::addWall(const Wall& wall) {
   wallContacts_.emplace_back();
   wallForce_.push_back(Eigen::Vector3d::Zero());
   wallNormalForce_.push_back(0.0);
+  wallMoment_.push_back(Eigen::Vector3d::Zero());
   return walls_.size() - 1;
 }
 
@@ -68,13 +76,25 @@ double Simulation::criticalTimeStep_s() const {
   const bool perNode = options_.narrowPhase.mode == ContactMode::PerNode;
   const double springs = 12.0 * (perNode ? 2.0 : 1.0);
   double dt = std::numeric_limits<double>::infinity();
+  std::size_t grains = 0;
+  for (const Body& b : bodies_) grains += b.group == 0 ? 1 : 0;
+  const bool boundaryBodies = grains < bodies_.size();
   for (const Body& b : bodies_) {
     if (b.fixed) continue;
     const double d = b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
-    // Grain-grain springs only where there is another grain; wall springs always.
-    double k = bodies_.size() > 1 ? model_.nominalStiffness_N_m(0.01 * d, 0.5 * d) : 0.0;
-    for (const ContactModel& w : wallModels_)
-      k = std::max(k, w.nominalStiffness_N_m(0.01 * d, 0.5 * d));
+    // Only the springs a body can have: grain-grain where there is another grain, walls for
+    // grains, boundary laws between grains and boundary bodies.
+    double k = 0.0;
+    if (b.group == 0) {
+      if (grains > 1) k = model_.nominalStiffness_N_m(0.01 * d, 0.5 * d);
+      for (const ContactModel& w : wallModels_)
+        k = std::max(k, w.nominalStiffness_N_m(0.01 * d, 0.5 * d));
+      if (boundaryBodies)
+        for (const ContactModel& m : boundaryModels_)
+          k = std::max(k, m.nominalStiffness_N_m(0.01 * d, 0.5 * d));
+    } else if (grains > 0) {
+      k = boundaryModels_[b.group - 1].nominalStiffness_N_m(0.01 * d, 0.5 * d);
+    }
     if (!(k > 0.0)) continue;
     const double K = springs * k;
     const double r = b.avatar->boundingRadius_m();
@@ -111,6 +131,12 @@ void Simulation::rebuildPairs() {
   if (cell_.enabled)
     for (Body& b : bodies_) b.position_m = cell_.wrap(b.position_m);
   std::vector<CandidatePair> candidates = broadPhase_.build(bodies_, cell_);
+  // Boundary bodies (membrane spheres) never touch each other: their bonds hold them.
+  candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                  [&](const CandidatePair& p) {
+                                    return bodies_[p.a].group > 0 && bodies_[p.b].group > 0;
+                                  }),
+                   candidates.end());
   std::vector<PairState> next(candidates.size());
   auto old = pairs_.begin();
   for (std::size_t n = 0; n < candidates.size(); ++n) {
@@ -130,6 +156,7 @@ void Simulation::updateWallCandidates() {
     std::vector<WallContact> next;
     auto old = wallContacts_[w].begin();
     for (uint32_t i = 0; i < bodies_.size(); ++i) {
+      if (bodies_[i].group > 0) continue;  // membrane rows are fixed to the platens instead
       Eigen::Vector3d g;
       if (walls_[w].phi_m(bodies_[i].position_m, g) > bodies_[i].avatar->boundingRadius_m())
         continue;
@@ -181,7 +208,9 @@ void Simulation::step() {
               grainSide(b, shift,
                         cell_.enabled ? cell_.flowVelocity_m_s(b.position_m + shift)
                                       : Eigen::Vector3d::Zero());
-          collide(sa, sb, model_, options_.narrowPhase, dt, p.records, p.result);
+          const int group = std::max(a.group, b.group);
+          collide(sa, sb, group > 0 ? boundaryModels_[group - 1] : model_, options_.narrowPhase,
+                  dt, p.records, p.result);
           p.result.checked = true;
           p.clearance_m = p.result.clearance_m;
         }
@@ -230,13 +259,19 @@ void Simulation::step() {
     stats_.nodeChecks += r.nodeChecks;
     stats_.deepNodes += r.deepNodes;
     stats_.contacts += p.records.size();
-    stats_.touchingPairs += p.records.empty() ? 0 : 1;
+    const bool grainPair = bodies_[p.key.a].group == 0 && bodies_[p.key.b].group == 0;
+    stats_.touchingPairs += p.records.empty() || !grainPair ? 0 : 1;
     stats_.checkedPairs += p.result.checked ? 1 : 0;
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     wallForce_[w].setZero();
     wallNormalForce_[w] = 0.0;
+    wallMoment_[w].setZero();
     for (const WallContact& c : wallContacts_[w]) {
+      // The contact force's moment about the wall point: -(torque about the body's centroid
+      // + (centroid - point) x force on the body).
+      wallMoment_[w] -= c.result.torqueA_Nm +
+                        (bodies_[c.body].position_m - walls_[w].point_m).cross(c.result.forceA_N);
       force_[c.body] += c.result.forceA_N;
       torque_[c.body] += c.result.torqueA_Nm;
       stiffness[c.body] += c.result.stiffness_N_m;
@@ -247,6 +282,7 @@ void Simulation::step() {
       stats_.contacts += c.records.size();
     }
   }
+  if (external_) external_(*this, force_);
   for (std::size_t i = 0; i < bodies_.size(); ++i)
     if (stiffness[i] > 0.0)
       stats_.largestStiffnessRatio = std::max(
@@ -306,7 +342,7 @@ Eigen::Matrix3d Simulation::contactStress_Pa(double volume_m3) const {
     throw std::invalid_argument("contact stress needs a volume (m^3) outside a periodic cell");
   Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
   for (const PairState& p : pairs_) {
-    if (p.records.empty()) continue;
+    if (p.records.empty() || bodies_[p.key.a].group > 0 || bodies_[p.key.b].group > 0) continue;
     const Eigen::Vector3d branch =
         bodies_[p.key.a].position_m - bodies_[p.key.b].position_m - imageShift_m(p.key);
     s += p.result.forceA_N * branch.transpose();
@@ -317,10 +353,21 @@ Eigen::Matrix3d Simulation::contactStress_Pa(double volume_m3) const {
 std::vector<ContactOutput> Simulation::contacts() const {
   std::vector<ContactOutput> out;
   for (const PairState& p : pairs_) {
-    const Eigen::Vector3d branch =
-        bodies_[p.key.a].position_m - bodies_[p.key.b].position_m - imageShift_m(p.key);
-    for (const ContactRecord& r : p.records)
-      out.push_back({p.key.a, p.key.b, r.point_m, r.normal, r.force_N, branch, r.overlap_m});
+    const Body &a = bodies_[p.key.a], &b = bodies_[p.key.b];
+    const Eigen::Vector3d branch = a.position_m - b.position_m - imageShift_m(p.key);
+    for (const ContactRecord& r : p.records) {
+      if (a.group == 0 && b.group == 0) {
+        out.push_back({p.key.a, p.key.b, r.point_m, r.normal, r.force_N, branch, r.overlap_m});
+        continue;
+      }
+      // A boundary body: reported like a wall contact, on the grain, branch from the point.
+      const bool grainIsA = a.group == 0;
+      const double sign = grainIsA ? 1.0 : -1.0;
+      const Body& grain = grainIsA ? a : b;
+      out.push_back({grainIsA ? p.key.a : p.key.b, grainIsA ? p.key.b : p.key.a, r.point_m,
+                     sign * r.normal, sign * r.force_N, grain.position_m - r.point_m,
+                     r.overlap_m});
+    }
   }
   for (std::size_t w = 0; w < walls_.size(); ++w)
     for (const WallContact& c : wallContacts_[w])

@@ -26,6 +26,7 @@ struct SimulationOptions {
   double timeStep_s = 1e-6;
   Eigen::Vector3d gravity_m_s2 = Eigen::Vector3d::Zero();
   ContactParameters contact;  ///< grain-grain contacts (walls carry their own)
+  std::vector<ContactParameters> boundaryContact;  ///< grain - body of group k: entry k - 1
   NarrowPhaseOptions narrowPhase;
   Damping damping;
   double skin_m = 0.0;  ///< broad-phase skin; 0 = 0.2 x the largest bounding radius
@@ -36,7 +37,7 @@ struct SimulationOptions {
 /// One contact as the analysis sees it (SI, world frame).
 struct ContactOutput {
   int64_t a = 0;                             ///< body index
-  int64_t b = 0;                             ///< body index, or -1 - wall index for a wall
+  int64_t b = 0;  ///< body index (a boundary body for a grain-membrane contact), -1 - wall index
   Eigen::Vector3d point_m, normal, force_N;  ///< normal and force act on a
   /// From b's centroid (its periodic image) to a's; for a wall, from the contact point to a's
   /// centroid (so that sum F (x) branch over all contacts / V is the stress in the walled volume).
@@ -46,7 +47,7 @@ struct ContactOutput {
 
 struct StepStatistics {
   std::size_t pairs = 0;          ///< candidate pairs in the Verlet list
-  std::size_t touchingPairs = 0;  ///< pairs with at least one contact
+  std::size_t touchingPairs = 0;  ///< grain-grain pairs with at least one contact
   std::size_t checkedPairs = 0;   ///< pairs whose contacts were computed (the others were clear)
   std::size_t contacts = 0;       ///< contacts (nodes or pairs) including walls
   uint64_t nodeChecks = 0;        ///< level-set samples of nodes this step
@@ -60,6 +61,11 @@ class Simulation {
 
   std::size_t addWall(const Wall& wall);
   void setPeriodicCell(const PeriodicCell& cell);
+  /// Forces added to the bodies' contact forces every step before integration (N, world, at the
+  /// centroids), e.g. a membrane's bonds and pressure. Must depend only on the state, so that a
+  /// run stays deterministic.
+  using ExternalForces = std::function<void(const Simulation&, std::vector<Eigen::Vector3d>&)>;
+  void setExternalForces(ExternalForces f) { external_ = std::move(f); }
 
   /// Critical time step estimate (s): 2 sqrt(m / K) and its rotational analogue over all bodies,
   /// K the stiffness of the springs a grain carries in a dense packing (12 contacts per grain, 2
@@ -106,10 +112,13 @@ class Simulation {
   /// Sum of the normal force magnitudes on wall w (N): for a cylinder, whose force vector sums
   /// to about zero, this over its area is the radial stress.
   double wallNormalForce_N(std::size_t w) const { return wallNormalForce_[w]; }
+  /// Moment of the grains' forces on wall w about its point_m (N m).
+  const Eigen::Vector3d& wallMoment_Nm(std::size_t w) const { return wallMoment_[w]; }
   const Eigen::Vector3d& force_N(std::size_t body) const { return force_[body]; }
   const Eigen::Vector3d& torque_Nm(std::size_t body) const { return torque_[body]; }
   const StepStatistics& statistics() const { return stats_; }
-  /// Average stress from grain-grain contacts, sigma = (1/V) sum F (x) branch, compression > 0;
+  /// Average stress from grain-grain contacts (boundary bodies and walls left out),
+  /// sigma = (1/V) sum F (x) branch, compression > 0;
   /// V = the periodic cell's volume (or `volume_m3` when given).
   Eigen::Matrix3d contactStress_Pa(double volume_m3 = 0.0) const;
   std::vector<ContactOutput> contacts() const;
@@ -154,7 +163,9 @@ class Simulation {
   BroadPhase broadPhase_;
   std::vector<PairState> pairs_;
   std::vector<std::vector<WallContact>> wallContacts_;  ///< per wall, sorted by body
-  std::vector<Eigen::Vector3d> force_, torque_, wallForce_;
+  std::vector<ContactModel> boundaryModels_;
+  ExternalForces external_;
+  std::vector<Eigen::Vector3d> force_, torque_, wallForce_, wallMoment_;
   std::vector<double> wallNormalForce_;
   StepStatistics stats_;
   double time_s_ = 0.0;

@@ -47,6 +47,19 @@ std::map<std::string, Key> keys(TriaxialConfig& c) {
       {"max_wall_speed_m_s", real(t.maxWallSpeed_m_s, true)},
       {"servo_gain", real(t.servoGain, true)},
       {"damping", real(t.damping, false)},
+      // The realistic form (form = membrane): 0 for a length = scaled from the published one.
+      {"membrane_sphere_radius_m", real(c.membrane.sphereRadius_m, false)},
+      {"membrane_bond_normal_N_m", real(c.membrane.bondNormal_N_m, true)},
+      {"membrane_bond_shear_N_m", real(c.membrane.bondShear_N_m, false)},
+      {"membrane_density_kg_m3", real(c.membrane.membraneDensity_kg_m3, true)},
+      {"membrane_normal_stiffness_N_m", real(c.membrane.membraneContact.normalStiffness_N_m, true)},
+      {"platen_radius_m", real(c.membrane.platen.radius_m, false)},
+      {"platen_height_m", real(c.membrane.platen.height_m, false)},
+      {"platen_density_kg_m3", real(c.membrane.platen.density_kg_m3, true)},
+      {"platen_normal_stiffness_N_m", real(c.membrane.platenContact.normalStiffness_N_m, true)},
+      {"platen_shear_stiffness_N_m", real(c.membrane.platenContact.shearStiffness_N_m, false)},
+      {"platen_friction", real(c.membrane.platenContact.friction, false)},
+      {"platen_tilts", real(c.platenTilts, false)},
   };
 }
 
@@ -83,6 +96,13 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
     if (!(words >> key)) continue;
     if (!(words >> eq >> value) || eq != "=" || (words >> extra))
       throwFileError(where, "expected 'key = value', got '" + text + "'");
+    if (key == "form") {
+      if (value != "rigid" && value != "membrane")
+        throwFileError(where, "form must be rigid (rigid walls) or membrane (flexible membrane "
+                              "and tilting platen)");
+      c.form = value;
+      continue;
+    }
     if (key == "shape") {
       if (value != "irregular" && value != "sphere")
         throwFileError(where, "shape must be irregular or sphere");
@@ -91,7 +111,7 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
     }
     const auto it = known.find(key);
     if (it == known.end()) {
-      std::string list = "shape";
+      std::string list = "form, shape";
       for (const auto& kv : known) list += ", " + kv.first;
       throwFileError(where, "unknown key '" + key + "' (known: " + list + ")");
     }
@@ -112,12 +132,15 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
   if (c.triaxial.grains < 10) throwFileError(path, "grains: at least 10");
   if (c.triaxial.contact.friction > 10.0)
     throwFileError(path, "friction: a coefficient, not an angle");
+  if (c.platenTilts != 0.0 && c.platenTilts != 1.0)
+    throwFileError(path, "platen_tilts: 1 (the platen may tilt about the ram tip) or 0");
+  c.membrane.platenTilts = c.platenTilts != 0.0;
   return c;
 }
 
 void writeTriaxialConfig(std::ostream& out, const TriaxialConfig& config) {
   TriaxialConfig copy = config;
-  out << "shape = " << copy.shape << "\n" << std::setprecision(9);
+  out << "form = " << copy.form << "\nshape = " << copy.shape << "\n" << std::setprecision(9);
   for (const auto& kv : keys(copy)) out << kv.first << " = " << kv.second.get() << "\n";
 }
 

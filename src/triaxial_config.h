@@ -2,6 +2,7 @@
 // `#` comments; unknown keys, bad numbers and impossible values are refused naming the line.
 #pragma once
 
+#include "avatar/dem/membrane_triaxial.h"
 #include "avatar/dem/rigid_triaxial.h"
 
 #include <iosfwd>
@@ -10,6 +11,7 @@
 namespace avatar {
 
 struct TriaxialConfig {
+  std::string form = "rigid";       ///< rigid | membrane (flexible membrane, tilting platen)
   std::string shape = "irregular";  ///< irregular | sphere
   std::size_t shapes = 8;           ///< distinct avatars in the library
   double d50_m = 3.4e-4;            ///< equivalent diameter of the grains
@@ -18,6 +20,8 @@ struct TriaxialConfig {
   double axialStrain = 0.10;        ///< loading stops here
   double outputEveryStrain = 0.01;  ///< a VTK file and a progress line each time
   RigidTriaxialOptions triaxial;    ///< grains, pressure, rates, contact parameters
+  MembraneTriaxialOptions membrane = publishedMembraneOptions();  ///< form = membrane
+  double platenTilts = 1.0;         ///< membrane form: 1 the platen may tilt, 0 it may not
   TriaxialConfig();
 };
 

@@ -22,16 +22,20 @@ double Wall::phi_m(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const {
 }
 
 Eigen::Vector3d Wall::pointVelocity_m_s(const Eigen::Vector3d& p) const {
-  if (shape == Shape::Plane || radialVelocity_m_s == 0.0) return velocity_m_s;
+  const Eigen::Vector3d rigid = velocity_m_s + angularVelocity_rad_s.cross(p - point_m);
+  if (shape == Shape::Plane || radialVelocity_m_s == 0.0) return rigid;
   Eigen::Vector3d g;
   phi_m(p, g);
   // The cylinder surface moves outwards at the radial rate.
   const Eigen::Vector3d outward = grainsInside ? Eigen::Vector3d(-g) : g;
-  return velocity_m_s + radialVelocity_m_s * outward;
+  return rigid + radialVelocity_m_s * outward;
 }
 
 void Wall::advance(double dt_s) {
   point_m += velocity_m_s * dt_s;
+  const double angle = angularVelocity_rad_s.norm() * dt_s;
+  if (angle > 0.0)
+    direction = (Eigen::AngleAxisd(angle, angularVelocity_rad_s.normalized()) * direction).normalized();
   if (shape == Shape::Cylinder) radius_m += radialVelocity_m_s * dt_s;
 }
 

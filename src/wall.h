@@ -23,6 +23,8 @@ struct Wall {
   bool grainsInside = true;      ///< cylinder: grains inside (a cell wall)
   Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  ///< prescribed translation
   double radialVelocity_m_s = 0.0;  ///< cylinder: rate of change of the radius
+  /// Rotation about point_m (rad/s, world): a tilting platen's face (tilting_platen.h).
+  Eigen::Vector3d angularVelocity_rad_s = Eigen::Vector3d::Zero();
   ContactParameters contact;
 
   /// Signed distance from the wall surface (m), positive on the grains' side, and its unit

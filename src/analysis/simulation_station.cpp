@@ -6,10 +6,16 @@ Station stationOf(const Simulation& sim) {
   Station s;
   s.grains.reserve(sim.bodies().size());
   for (std::size_t i = 0; i < sim.bodies().size(); ++i)
-    s.grains.push_back(
-        {static_cast<int64_t>(i), sim.bodies()[i].position_m, sim.bodies()[i].orientation});
-  for (const ContactOutput& c : sim.contacts())
-    s.contacts.push_back({c.a, c.b, c.point_m, c.normal, c.force_N, c.branch_m});
+    if (sim.bodies()[i].group == 0)
+      s.grains.push_back(
+          {static_cast<int64_t>(i), sim.bodies()[i].position_m, sim.bodies()[i].orientation});
+  // Membrane spheres are boundary, like walls: numbered below the walls' negative ids.
+  const int64_t walls = static_cast<int64_t>(sim.walls().size());
+  for (const ContactOutput& c : sim.contacts()) {
+    const bool boundary = c.b >= 0 && sim.bodies()[c.b].group > 0;
+    s.contacts.push_back(
+        {c.a, boundary ? -1 - walls - c.b : c.b, c.point_m, c.normal, c.force_N, c.branch_m});
+  }
   return s;
 }
 

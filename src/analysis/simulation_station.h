@@ -1,5 +1,6 @@
-// A running simulation as a load station: body index as the grain id, and its contacts (walls
-// included, with b = -1 - wall index).
+// A running simulation as a load station: body index as the grain id (membrane spheres left
+// out), and its contacts (walls included with b = -1 - wall index, membrane spheres with
+// b = -1 - walls - body index).
 #pragma once
 
 #include "avatar/dem/analysis/station.h"

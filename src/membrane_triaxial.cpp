@@ -1,0 +1,220 @@
+#include "avatar/dem/membrane_triaxial.h"
+
+#include "avatar/vdb/avatar_builders.h"
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <stdexcept>
+
+namespace avatar {
+namespace {
+
+constexpr std::size_t kBottom = 0, kPlaten = 1;
+constexpr double kPi = 3.14159265358979323846;
+
+}  // namespace
+
+MembraneTriaxialOptions publishedMembraneOptions() {
+  MembraneTriaxialOptions o;
+  o.membraneContact.normalStiffness_N_m = 3e4;
+  o.membraneContact.shearStiffness_N_m = 0.0;
+  o.membraneContact.friction = 0.0;
+  o.membraneContact.tangentialLaw = "none";
+  o.platenContact.normalStiffness_N_m = 3e4;
+  o.platenContact.shearStiffness_N_m = 2.7e4;
+  o.platenContact.friction = 0.5;
+  o.platen.radius_m = 0.0;
+  o.platen.height_m = 0.0;
+  return o;
+}
+
+MembraneTriaxial::MembraneTriaxial(const RigidTriaxial& prepared, const RigidTriaxialOptions& rigid,
+                                   const MembraneTriaxialOptions& options)
+    : rigid_(rigid), options_(options) {
+  const Simulation& before = prepared.simulation();
+  const TriaxialState s = prepared.state();
+  std::vector<Body> bodies = before.bodies();
+  grains_ = bodies.size();
+  for (const Body& b : bodies) {
+    solid_m3_ += b.avatar->volume_m3();
+    meanDiameter_m_ += b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
+    meanDensity_kg_m3_ += b.mass_kg / b.avatar->volume_m3();
+  }
+  meanDiameter_m_ /= double(grains_);
+  meanDensity_kg_m3_ /= double(grains_);
+
+  // The membrane fitted around the specimen: sphere surfaces on the rigid wall's radius.
+  MembraneOptions m;
+  m.sphereRadius_m =
+      options_.sphereRadius_m > 0 ? options_.sphereRadius_m : meanDiameter_m_ * 0.22 / 0.34;
+  m.radius_m = s.radius_m + m.sphereRadius_m;
+  m.bottom_m = before.walls()[kBottom].point_m.z();
+  m.top_m = before.walls()[kPlaten].point_m.z();
+  m.bondNormal_N_m = options_.bondNormal_N_m;
+  m.bondShear_N_m = options_.bondShear_N_m;
+  m.density_kg_m3 = options_.membraneDensity_kg_m3;
+  membrane_ = std::make_unique<Membrane>(m);
+  AvatarOptions sphereOptions;
+  sphereOptions.material.voxelSize_m = bodies[0].avatar->voxelSize_m();
+  sphereOptions.material.density_kg_m3 = m.density_kg_m3;
+  const AvatarPtr sphere =
+      makeSphereAvatar(2 * m.sphereRadius_m / sphereOptions.material.voxelSize_m, sphereOptions);
+  // The avatar's level-set diameter differs from the nominal one by a fraction of a voxel: use it.
+  m.sphereRadius_m = 0.5 * sphere->equivalentDiameter_vox() * sphere->voxelSize_m();
+  m.radius_m = s.radius_m + m.sphereRadius_m;
+  membrane_ = std::make_unique<Membrane>(m);
+  std::vector<Body> spheres = membrane_->makeBodies(sphere, bodies.size());
+  bodies.insert(bodies.end(), spheres.begin(), spheres.end());
+  for (int k = 0; k < membrane_->perRing(); ++k)
+    topRow_.push_back(membrane_->body(membrane_->rings() - 1, k));
+
+  TiltingPlatenOptions p = options_.platen;
+  if (!(p.radius_m > 0)) p.radius_m = s.radius_m * 7.5 / 5.0;
+  if (!(p.height_m > 0)) p.height_m = s.radius_m * 11.4 / 5.0;
+  platen_ = std::make_unique<TiltingPlaten>(p, before.walls()[kPlaten].point_m,
+                                            -Eigen::Vector3d::UnitZ());
+
+  SimulationOptions so = before.options();
+  so.contact = rigid_.contact;
+  so.boundaryContact = {options_.membraneContact};
+  so.timeStep_s = 1.0;
+  sim_ = std::make_unique<Simulation>(bodies, so);
+  sim_->addWall(planeWall(before.walls()[kBottom].point_m, Eigen::Vector3d::UnitZ(),
+                          options_.platenContact, "bottom"));
+  sim_->addWall(platen_->faceWall(options_.platenContact));
+  sim_->setTimeStep(std::min(before.options().timeStep_s, sim_->criticalTimeStep_s()));
+  sim_->setExternalForces([this](const Simulation& sim, std::vector<Eigen::Vector3d>& force) {
+    membrane_->addForces(sim.bodies(), rigid_.cellPressure_Pa, force);
+  });
+}
+
+TriaxialState MembraneTriaxial::state() const {
+  TriaxialState s;
+  s.height_m = (platen_->faceCentre_m() - sim_->walls()[kBottom].point_m).dot(Eigen::Vector3d::UnitZ());
+  s.volume_m3 = membrane_->enclosedVolume_m3(sim_->bodies());
+  const double area = s.volume_m3 / s.height_m;
+  s.radius_m = std::sqrt(area / kPi);
+  s.sigma1_Pa = sim_->wallNormalForce_N(kPlaten) / area;
+  s.sigma3_Pa = rigid_.cellPressure_Pa;  // the membrane's pressure: what the cell applies
+  return s;
+}
+
+double MembraneTriaxial::servoSpeed(double sigma) const {
+  const double e = (rigid_.cellPressure_Pa - sigma) / rigid_.cellPressure_Pa;
+  return std::clamp(rigid_.servoGain * e, -1.0, 1.0) * rigid_.maxWallSpeed_m_s;
+}
+
+void MembraneTriaxial::step(const Eigen::Vector3d& ramVelocity) {
+  const double dt = sim_->options().timeStep_s;
+  platen_->setRamVelocity(ramVelocity);
+  platen_->updateWall(sim_->walls()[kPlaten]);
+  std::vector<Body>& bodies = sim_->bodies();
+  for (std::size_t i : topRow_) bodies[i].velocity_m_s = platen_->velocityOf(bodies[i].position_m);
+  sim_->step();
+  // The platen turns under the grains on its face and the membrane row fixed to it.
+  Eigen::Vector3d force = sim_->wallForce_N(kPlaten);
+  Eigen::Vector3d moment = sim_->wallMoment_Nm(kPlaten);
+  const Eigen::Vector3d face = sim_->walls()[kPlaten].point_m;
+  for (std::size_t i : topRow_) {
+    force += sim_->force_N(i);
+    moment += (bodies[i].position_m - face).cross(sim_->force_N(i));
+  }
+  if (options_.platenTilts)
+    platen_->advance(force, moment, dt);
+  else
+    platen_->advance(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), dt);
+  platen_->updateWall(sim_->walls()[kPlaten]);
+  const std::vector<Eigen::Vector3d>& reference = membrane_->referencePositions_m();
+  for (std::size_t i : topRow_) {
+    bodies[i].position_m = platen_->carried_m(reference[i - membrane_->firstBody()]);
+    bodies[i].velocity_m_s = platen_->velocityOf(bodies[i].position_m);
+  }
+}
+
+void MembraneTriaxial::stepIsotropic() {
+  step(Eigen::Vector3d(0, 0, -servoSpeed(state().sigma1_Pa)));
+}
+
+std::size_t MembraneTriaxial::compactIsotropically(double tolerance, std::size_t calmSteps,
+                                                   std::size_t maxSteps, bool& reached,
+                                                   std::ostream* progress) {
+  std::size_t calm = 0, steps = 0;
+  while (calm < calmSteps && steps < maxSteps) {
+    stepIsotropic();
+    ++steps;
+    const TriaxialState s = state();
+    calm = std::abs(s.sigma1_Pa / rigid_.cellPressure_Pa - 1) < tolerance ? calm + 1 : 0;
+    if (progress && steps % 5000 == 0)
+      *progress << "isotropic (membrane): step " << steps << "  sigma1 " << s.sigma1_Pa
+                << " Pa  radius " << s.radius_m << " m\n";
+  }
+  reached = calm >= calmSteps;
+  return steps;
+}
+
+void MembraneTriaxial::stepAxial() {
+  step(Eigen::Vector3d(0, 0, -rigid_.axialStrainRate_1_s * state().height_m));
+}
+
+void MembraneTriaxial::startLoading() {
+  const TriaxialState s = state();
+  h0_m_ = s.height_m;
+  v0_m3_ = s.volume_m3;
+}
+
+TriaxialPoint MembraneTriaxial::point() const {
+  if (!(h0_m_ > 0.0)) throw std::logic_error("triaxial: call startLoading() before point()");
+  const TriaxialState s = state();
+  TriaxialPoint p;
+  p.axialStrain = 1.0 - s.height_m / h0_m_;
+  p.volumetricStrain = (s.volume_m3 - v0_m3_) / v0_m3_;
+  p.sigma1_Pa = s.sigma1_Pa;
+  p.sigma3_Pa = s.sigma3_Pa;
+  p.stressRatio = s.sigma1_Pa / s.sigma3_Pa;
+  p.q_Pa = s.sigma1_Pa - s.sigma3_Pa;
+  p.p_Pa = (s.sigma1_Pa + 2.0 * s.sigma3_Pa) / 3.0;
+  p.porosity = 1.0 - solid_m3_ / s.volume_m3;
+  p.coordination = 2.0 * double(sim_->statistics().touchingPairs) / double(grains_);
+  p.inertialNumber = p.p_Pa > 0.0 ? rigid_.axialStrainRate_1_s * meanDiameter_m_ *
+                                        std::sqrt(meanDensity_kg_m3_ / p.p_Pa)
+                                  : 0.0;
+  p.platenTilt_rad = platen_->tilt_rad();
+  p.platenLateral_m = platen_->lateralDisplacement_m().norm();
+  return p;
+}
+
+std::size_t MembraneTriaxial::escapedGrains() const {
+  const std::vector<Body>& bodies = sim_->bodies();
+  const Eigen::Vector3d axis = membrane_->options().axisPoint_m;
+  const double bottom = sim_->walls()[kBottom].point_m.z();
+  const Eigen::Vector3d face = platen_->faceCentre_m(), normal = platen_->faceNormal();
+  const int rings = membrane_->rings(), n = membrane_->perRing();
+  std::size_t escaped = 0;
+  for (std::size_t g = 0; g < grains_; ++g) {
+    const Eigen::Vector3d& x = bodies[g].position_m;
+    if (x.z() < bottom || (x - face).dot(normal) < 0) {
+      ++escaped;
+      continue;
+    }
+    const Eigen::Vector2d r(x.x() - axis.x(), x.y() - axis.y());
+    double angle = std::atan2(r.y(), r.x());
+    if (angle < 0) angle += 2 * kPi;
+    // The membrane spheres nearest in angle on the rings around the grain's height: the grain is
+    // out if it is farther from the axis than all of them.
+    double outer = 0.0;
+    for (int ring = 0; ring < rings; ++ring) {
+      const double z = bodies[membrane_->body(ring, 0)].position_m.z();
+      if (std::abs(z - x.z()) > 2 * membrane_->options().sphereRadius_m + meanDiameter_m_) continue;
+      const int k = static_cast<int>(std::lround(angle / (2 * kPi) * n - 0.5 * (ring % 2))) % n;
+      for (int dk = -1; dk <= 1; ++dk) {
+        const Eigen::Vector3d s = bodies[membrane_->body(ring, (k + dk + n) % n)].position_m - axis;
+        outer = std::max(outer, std::hypot(s.x(), s.y()));
+      }
+    }
+    if (r.norm() > outer) ++escaped;
+  }
+  return escaped;
+}
+
+}  // namespace avatar

@@ -1,0 +1,75 @@
+// The realistic form of the triaxial test (the 2018 study): the specimen prepared in the rigid
+// form is fitted with a flexible membrane (membrane.h) at the cell pressure and loaded through a
+// platen that tilts about the ram tip (tilting_platen.h); the bottom platen stays fixed. Volume
+// is measured from the closed surface of the membrane and platens, the axial stress from the
+// platen's force over the specimen's mean cross-section V / H.
+#pragma once
+
+#include "avatar/dem/membrane.h"
+#include "avatar/dem/rigid_triaxial.h"
+#include "avatar/dem/tilting_platen.h"
+
+#include <iosfwd>
+#include <memory>
+
+namespace avatar {
+
+struct MembraneTriaxialOptions {
+  /// Published values scaled with the specimen: sphere radius 0.22 / 0.34 of D50; platen radius
+  /// 7.5 / 5 and height 11.4 / 5 of the specimen radius. Zero: those scaled defaults.
+  double sphereRadius_m = 0.0;
+  double bondNormal_N_m = 100.0, bondShear_N_m = 100.0;
+  double membraneDensity_kg_m3 = 960.0;
+  ContactParameters membraneContact;  ///< k_n only (k_s = 0, frictionless): the 2018 values
+  TiltingPlatenOptions platen;        ///< radius and height 0: scaled from the specimen
+  ContactParameters platenContact;    ///< both platens
+  bool platenTilts = true;            ///< false: the ram's motion only (for comparison)
+};
+
+/// Published contact laws of the 2018 study: membrane k_n = 3e4 N/m, k_s = 0; platens k_n =
+/// 3e4 N/m, k_s = 2.7e4 N/m, mu = 0.5.
+MembraneTriaxialOptions publishedMembraneOptions();
+
+class MembraneTriaxial {
+ public:
+  /// Takes over `prepared`'s grains (positions, velocities) at its isotropic state.
+  MembraneTriaxial(const RigidTriaxial& prepared, const RigidTriaxialOptions& rigid,
+                   const MembraneTriaxialOptions& options);
+  MembraneTriaxial(const MembraneTriaxial&) = delete;
+  MembraneTriaxial& operator=(const MembraneTriaxial&) = delete;
+
+  /// Ram servo to the cell pressure (the membrane carries it laterally).
+  void stepIsotropic();
+  std::size_t compactIsotropically(double tolerance, std::size_t calmSteps, std::size_t maxSteps,
+                                   bool& reached, std::ostream* progress = nullptr);
+  /// The ram at the axial strain rate.
+  void stepAxial();
+  void startLoading();
+  TriaxialState state() const;
+  TriaxialPoint point() const;
+
+  /// Grains whose centroid is outside the membrane (radially beyond the nearest membrane sphere)
+  /// or beyond a platen face.
+  std::size_t escapedGrains() const;
+  std::size_t grains() const { return grains_; }
+  Simulation& simulation() { return *sim_; }
+  const Simulation& simulation() const { return *sim_; }
+  const Membrane& membrane() const { return *membrane_; }
+  const TiltingPlaten& platen() const { return *platen_; }
+  double solidVolume_m3() const { return solid_m3_; }
+
+ private:
+  void step(const Eigen::Vector3d& ramVelocity_m_s);
+  double servoSpeed(double sigma_Pa) const;
+  RigidTriaxialOptions rigid_;
+  MembraneTriaxialOptions options_;
+  std::size_t grains_ = 0;
+  std::unique_ptr<Membrane> membrane_;
+  std::unique_ptr<TiltingPlaten> platen_;
+  std::unique_ptr<Simulation> sim_;
+  std::vector<std::size_t> topRow_;
+  double solid_m3_ = 0.0, meanDiameter_m_ = 0.0, meanDensity_kg_m3_ = 0.0;
+  double h0_m_ = 0.0, v0_m3_ = 0.0;
+};
+
+}  // namespace avatar
