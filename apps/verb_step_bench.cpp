@@ -99,6 +99,22 @@ int runStepBench(int argc, char** argv) {
   so.timeStep_s = args.number("dt", "s", true, 4.14e-5);
   so.narrowPhase.mode = args.has("per-node") ? ContactMode::PerNode : ContactMode::PerPair;
   so.allowUnstableTimeStep = args.has("force-time-step");
+  if (args.has("membrane-specimen")) {
+    // The 2018 study's size: grains cut from the packing, inside a membrane, between platens.
+    const std::size_t grains = std::size_t(args.number("membrane-specimen", "grains", true));
+    const std::size_t spheres = std::size_t(args.number("membrane-spheres", "spheres", true, 5760));
+    MembraneSpecimen specimen = membraneSpecimen(state, avatars, grains, spheres, so,
+                                                 args.number("pressure", "Pa", true, 1e4));
+    const StepBenchResult r =
+        timeSteps(*specimen.simulation, std::size_t(args.number("steps", "steps", true, 20.0)));
+    std::printf(
+        "BENCH triaxial_step grains=%zu membrane_spheres=%zu threads=%d s_per_step=%.4f "
+        "rss_mb=%.0f contacts=%zu coordination=%.2f nodes_per_grain=%.0f\n",
+        grains, specimen.membrane->spheres(), threads, r.secondsPerStep,
+        double(residentBytes()) / 1048576.0, r.touchingPairs,
+        2.0 * double(r.touchingPairs) / double(grains), r.nodesPerGrain);
+    return 0;
+  }
   Simulation sim(bodiesFromState(state, avatars, args.has("distinct-avatars")), so);
   if (state.periodicCell_m) {
     PeriodicCell cell;

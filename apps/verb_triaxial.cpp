@@ -8,8 +8,12 @@
 #include "avatar/dem/analysis/triaxial_figures.h"
 #include "avatar/dem/box_deposition.h"
 #include "avatar/dem/dem_output.h"
+#include "avatar/dem/scene.h"
+#include "avatar/dem/step_benchmark.h"
 #include "avatar/dem/triaxial_config.h"
 #include "avatar/vdb/atomic_file.h"
+#include "avatar/vdb/avatar_io.h"
+#include "avatar/vdb/morphology_io.h"
 #include "avatar/version.h"
 
 #include <chrono>
@@ -18,6 +22,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -40,6 +45,30 @@ void writeCurves(const std::string& path, const std::vector<TriaxialPoint>& rows
   });
 }
 
+// The grains of a given specimen: its state file's placements with the folder's avatars.
+std::vector<Body> givenGrains(const TriaxialConfig& config) {
+  std::map<std::string, AvatarPtr> avatars;
+  AvatarMaterial material;
+  material.density_kg_m3 = config.density_kg_m3;
+  for (const auto& entry : std::filesystem::directory_iterator(config.avatarsDir)) {
+    const std::string id = entry.path().stem().string(), ext = entry.path().extension().string();
+    if (ext == ".vdb") {
+      avatars[id] = readAvatarVdb(entry.path().string());  // its own voxel size and density
+    } else if (ext == ".txt") {
+      if (!(config.avatarsVoxel_m > 0))
+        throw std::runtime_error(entry.path().string() +
+                                 ": a morphology file needs avatars_voxel_m (m) in the config");
+      AvatarOptions o;
+      o.material = material;
+      o.material.voxelSize_m = config.avatarsVoxel_m;
+      avatars[id] = readMorphology(entry.path().string(), o);
+    }
+  }
+  if (avatars.empty())
+    throw std::runtime_error(config.avatarsDir + ": no avatars (ID.vdb or ID.txt) in the folder");
+  return bodiesFromState(readGrainState(config.stateFile), avatars);
+}
+
 }  // namespace
 
 int runTriaxial(int argc, char** argv) {
@@ -56,12 +85,18 @@ int runTriaxial(int argc, char** argv) {
   AvatarOptions ao;
   ao.material.voxelSize_m = config.d50_m / config.voxelsPerDiameter;
   ao.material.density_kg_m3 = config.density_kg_m3;
-  std::vector<AvatarPtr> library;
-  for (std::size_t k = 1; k <= config.shapes; ++k)
-    library.push_back(config.shape == "sphere"
-                          ? makeSphereAvatar(config.voxelsPerDiameter, ao)
-                          : makeIrregularGrain(config.voxelsPerDiameter, uint32_t(k), ao));
-  RigidTriaxial test(library, config.triaxial);
+  std::unique_ptr<RigidTriaxial> specimen;
+  if (!config.stateFile.empty()) {
+    specimen = std::make_unique<RigidTriaxial>(givenGrains(config), config.triaxial);
+  } else {
+    std::vector<AvatarPtr> library;
+    for (std::size_t k = 1; k <= config.shapes; ++k)
+      library.push_back(config.shape == "sphere"
+                            ? makeSphereAvatar(config.voxelsPerDiameter, ao)
+                            : makeIrregularGrain(config.voxelsPerDiameter, uint32_t(k), ao));
+    specimen = std::make_unique<RigidTriaxial>(library, config.triaxial);
+  }
+  RigidTriaxial& test = *specimen;
   std::filesystem::create_directories(dir + "/stations");
 
   // Isotropic compression: until both stresses stay within 1 % of the cell pressure.
@@ -89,12 +124,14 @@ int runTriaxial(int argc, char** argv) {
   auto stepAxial = [&] { membrane ? membrane->stepAxial() : test.stepAxial(); };
   auto point = [&] { return membrane ? membrane->point() : test.point(); };
   const double porosity0 = point().porosity;
-  std::cerr << "isotropic state reached after " << isoSteps + membraneSteps
-            << " steps, porosity " << porosity0 << "\n";
+  std::cerr << "isotropic state reached after " << isoSteps + membraneSteps << " steps, porosity "
+            << porosity0 << "\n";
 
   std::vector<TriaxialPoint> rows{point()};
   GrainVtkWriter vtk;
   double nextOutput = 0.0;
+  double nextScene = config.sceneVdbEveryStrain > 0 ? 0.0 : 1e300;
+  const double sceneVoxel = config.sceneVoxel_m > 0 ? config.sceneVoxel_m : config.d50_m / 8;
   bool warned = false;
   std::size_t steps = 0;
   while (rows.back().axialStrain < config.axialStrain) {
@@ -106,6 +143,13 @@ int runTriaxial(int argc, char** argv) {
       std::cerr << "warning: inertial number " << r.inertialNumber
                 << " > 1e-3: not quasi-static; lower axial_strain_rate_1_s\n";
       warned = true;
+    }
+    if (r.axialStrain >= nextScene) {
+      // The grains as one level set other VDB tools open, named by strain in permille.
+      char name[64];
+      std::snprintf(name, sizeof(name), "/scene_%04d.vdb", int(std::lround(r.axialStrain * 1000)));
+      writeSceneVdb(dir + name, placedGrains(sim), sceneVoxel);
+      nextScene += config.sceneVdbEveryStrain;
     }
     if (r.axialStrain >= nextOutput) {
       char name[64];
@@ -139,8 +183,7 @@ int runTriaxial(int argc, char** argv) {
     if (rows[n].stressRatio > rows[peak].stressRatio) peak = n;
   writeFileAtomically(dir + "/run.json", [&](const std::string& tmp) {
     std::ofstream out(tmp);
-    out << std::setprecision(9) << "{\n  \"software\": \"avatar " << version()
-        << "\",\n";
+    out << std::setprecision(9) << "{\n  \"software\": \"avatar " << version() << "\",\n";
     std::istringstream lines(used.str());
     std::string line;
     while (std::getline(lines, line)) {
@@ -151,8 +194,7 @@ int runTriaxial(int argc, char** argv) {
     }
     out << "  \"time_step_s\": " << sim.options().timeStep_s
         << ",\n  \"isotropic_steps\": " << isoSteps + membraneSteps
-        << ",\n  \"loading_steps\": " << steps
-        << ",\n  \"porosity_after_isotropic\": " << porosity0
+        << ",\n  \"loading_steps\": " << steps << ",\n  \"porosity_after_isotropic\": " << porosity0
         << ",\n  \"mass_scaling\": \"none\",\n  \"membrane_spheres\": "
         << (membrane ? membrane->membrane().spheres() : 0) << ",\n  \"wall_time_s\": " << wall
         << "\n}\n";

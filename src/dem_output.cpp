@@ -139,7 +139,8 @@ namespace avatar {
 
 std::vector<PlacedGrain> placedGrains(const Simulation& sim) {
   std::vector<PlacedGrain> out;
-  for (const Body& b : sim.bodies()) out.push_back({b.avatar, b.position_m, b.orientation});
+  for (const Body& b : sim.bodies())
+    if (b.group == 0) out.push_back({b.avatar, b.position_m, b.orientation});
   return out;
 }
 

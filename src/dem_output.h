@@ -53,7 +53,7 @@ void writeContactsVtk(const std::string& path, const Simulation& sim);
 
 namespace avatar {
 
-/// The bodies as placed grains (for scene .vdb export, scene.h).
+/// The grains (membrane spheres left out) as placed grains (for scene .vdb export, scene.h).
 std::vector<PlacedGrain> placedGrains(const Simulation& sim);
 /// The bodies as a state file's grains, avatar ids from `idOf` (periodic cell included).
 GrainState grainState(const Simulation& sim, const std::function<std::string(const Avatar*)>& idOf);

@@ -13,21 +13,28 @@ Membrane::Membrane(const MembraneOptions& o) : options_(o) {
   if (!(o.radius_m > 0) || !(o.sphereRadius_m > 0) || !(o.top_m > o.bottom_m))
     throw std::invalid_argument(
         "membrane: radius and sphere radius must be positive and top above bottom (m)");
-  perRing_ = std::max(6, static_cast<int>(std::lround(2 * kPi * o.radius_m / (2 * o.sphereRadius_m))));
+  perRing_ =
+      std::max(6, static_cast<int>(std::lround(2 * kPi * o.radius_m / (2 * o.sphereRadius_m))));
   const double spacing = 2 * kPi * o.radius_m / perRing_;
-  rings_ = std::max(2, static_cast<int>(std::lround((o.top_m - o.bottom_m) / (0.5 * std::sqrt(3.0) * spacing))) + 1);
+  rings_ = std::max(
+      2,
+      static_cast<int>(std::lround((o.top_m - o.bottom_m) / (0.5 * std::sqrt(3.0) * spacing))) + 1);
   const double dz = (o.top_m - o.bottom_m) / (rings_ - 1);
   for (int r = 0; r < rings_; ++r)
     for (int k = 0; k < perRing_; ++k) {
       const double angle = 2 * kPi * (k + 0.5 * (r % 2)) / perRing_;
-      reference_.push_back(o.axisPoint_m + Eigen::Vector3d(o.radius_m * std::cos(angle),
-                                                           o.radius_m * std::sin(angle),
-                                                           o.bottom_m + r * dz - o.axisPoint_m.z()));
+      reference_.push_back(o.axisPoint_m +
+                           Eigen::Vector3d(o.radius_m * std::cos(angle),
+                                           o.radius_m * std::sin(angle),
+                                           o.bottom_m + r * dz - o.axisPoint_m.z()));
     }
   auto at = [&](int r, int k) {
-    return static_cast<std::size_t>(r) * perRing_ + static_cast<std::size_t>((k + perRing_) % perRing_);
+    return static_cast<std::size_t>(r) * perRing_ +
+           static_cast<std::size_t>((k + perRing_) % perRing_);
   };
-  auto bond = [&](std::size_t i, std::size_t j) { bonds_.push_back({i, j, reference_[j] - reference_[i]}); };
+  auto bond = [&](std::size_t i, std::size_t j) {
+    bonds_.push_back({i, j, reference_[j] - reference_[i]});
+  };
   for (int r = 0; r < rings_; ++r)
     for (int k = 0; k < perRing_; ++k) {
       bond(at(r, k), at(r, k + 1));
@@ -50,9 +57,11 @@ std::vector<Body> Membrane::makeBodies(const AvatarPtr& sphere, std::size_t firs
   std::vector<Body> bodies;
   const double d = sphere->equivalentDiameter_vox() * sphere->voxelSize_m();
   if (std::abs(d - 2 * options_.sphereRadius_m) > 0.05 * d)
-    throw std::invalid_argument("membrane: the sphere avatar's diameter does not match the sphere radius");
+    throw std::invalid_argument(
+        "membrane: the sphere avatar's diameter does not match the sphere radius");
   for (std::size_t i = 0; i < reference_.size(); ++i) {
-    Body b = makeBody(sphere, reference_[i], Eigen::Quaterniond::Identity(), options_.density_kg_m3);
+    Body b =
+        makeBody(sphere, reference_[i], Eigen::Quaterniond::Identity(), options_.density_kg_m3);
     b.group = 1;
     const int ring = static_cast<int>(i / perRing_);
     b.fixed = ring == 0 || ring == rings_ - 1;

@@ -18,13 +18,13 @@ namespace avatar {
 
 struct MembraneOptions {
   Eigen::Vector3d axisPoint_m = Eigen::Vector3d::Zero();  ///< on the axis (vertical, z)
-  double radius_m = 5e-3;        ///< of the sphere centres (specimen radius + sphere radius)
-  double bottom_m = 0.0;         ///< height of the bottom row's centres
-  double top_m = 0.02;           ///< height of the top row's centres
+  double radius_m = 5e-3;  ///< of the sphere centres (specimen radius + sphere radius)
+  double bottom_m = 0.0;   ///< height of the bottom row's centres
+  double top_m = 0.02;     ///< height of the top row's centres
   double sphereRadius_m = 0.22e-3;
   double bondNormal_N_m = 100.0;  ///< the 2018 study's bond stiffnesses
   double bondShear_N_m = 100.0;
-  double density_kg_m3 = 960.0;   ///< latex
+  double density_kg_m3 = 960.0;  ///< latex
 };
 
 class Membrane {

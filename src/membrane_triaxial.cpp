@@ -91,7 +91,8 @@ MembraneTriaxial::MembraneTriaxial(const RigidTriaxial& prepared, const RigidTri
 
 TriaxialState MembraneTriaxial::state() const {
   TriaxialState s;
-  s.height_m = (platen_->faceCentre_m() - sim_->walls()[kBottom].point_m).dot(Eigen::Vector3d::UnitZ());
+  s.height_m =
+      (platen_->faceCentre_m() - sim_->walls()[kBottom].point_m).dot(Eigen::Vector3d::UnitZ());
   s.volume_m3 = membrane_->enclosedVolume_m3(sim_->bodies());
   const double area = s.volume_m3 / s.height_m;
   s.radius_m = std::sqrt(area / kPi);

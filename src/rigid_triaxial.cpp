@@ -37,6 +37,14 @@ Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxi
       }
   double top = 0.0;
   for (const Body& b : bodies) top = std::max(top, b.position_m.z() + 0.5 * spacing);
+  return specimenInside(std::move(bodies), o, 0.0, top, radius);
+}
+
+}  // namespace
+
+Simulation specimenInside(std::vector<Body> bodies, const RigidTriaxialOptions& o, double bottom_m,
+                          double top_m, double radius_m) {
+  const double top = top_m, radius = radius_m;
   SimulationOptions so;
   so.contact = o.contact;
   so.narrowPhase.mode = o.mode;
@@ -45,7 +53,7 @@ Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxi
   Simulation sim(bodies, so);
   ContactParameters wall = o.contact;
   wall.friction = 0.0;  // frictionless platens and wall (the rigid form)
-  sim.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wall, "bottom"));
+  sim.addWall(planeWall(Eigen::Vector3d(0, 0, bottom_m), Eigen::Vector3d::UnitZ(), wall, "bottom"));
   sim.addWall(planeWall(Eigen::Vector3d(0, 0, top), -Eigen::Vector3d::UnitZ(), wall, "top"));
   sim.addWall(
       cylinderWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), radius, wall, "cylinder"));
@@ -53,11 +61,37 @@ Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxi
   return sim;
 }
 
+namespace {
+
+// Given grains: the walls just clear of them, on the axis through their mean x, y... the axis is
+// the z axis here, so the grains are first centred on it.
+Simulation givenSpecimen(std::vector<Body> bodies, const RigidTriaxialOptions& o) {
+  if (bodies.empty()) throw std::invalid_argument("triaxial: no grains given");
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Body& b : bodies) mean += b.position_m;
+  mean /= double(bodies.size());
+  double bottom = 1e300, top = -1e300, radius = 0.0;
+  for (Body& b : bodies) {
+    b.position_m -= Eigen::Vector3d(mean.x(), mean.y(), 0.0);
+    const double extent = (b.avatar->nodeExtent_vox() + 0.5) * b.avatar->voxelSize_m();
+    bottom = std::min(bottom, b.position_m.z() - extent);
+    top = std::max(top, b.position_m.z() + extent);
+    radius = std::max(radius, std::hypot(b.position_m.x(), b.position_m.y()) + extent);
+  }
+  return specimenInside(std::move(bodies), o, bottom, top, radius);
+}
+
 }  // namespace
 
 RigidTriaxial::RigidTriaxial(const std::vector<AvatarPtr>& library,
                              const RigidTriaxialOptions& options)
-    : options_(options), sim_(makeSpecimen(library, options)) {
+    : RigidTriaxial(makeSpecimen(library, options), options) {}
+
+RigidTriaxial::RigidTriaxial(std::vector<Body> grains, const RigidTriaxialOptions& options)
+    : RigidTriaxial(givenSpecimen(std::move(grains), options), options) {}
+
+RigidTriaxial::RigidTriaxial(Simulation specimen, const RigidTriaxialOptions& options)
+    : options_(options), sim_(std::move(specimen)) {
   if (options_.compactionFriction >= 0.0) {
     ContactParameters compaction = options_.contact;
     compaction.friction = options_.compactionFriction;

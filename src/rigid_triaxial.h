@@ -50,11 +50,19 @@ struct TriaxialPoint {
   double platenLateral_m = 0.0;   ///< membrane form: lateral displacement of the platen face
 };
 
+/// Grains in a rigid cylinder of `radius_m` about the z axis between frictionless plane walls at
+/// `bottom_m` and `top_m` (walls 0 = bottom, 1 = top, 2 = cylinder), time step the critical one.
+Simulation specimenInside(std::vector<Body> bodies, const RigidTriaxialOptions& options,
+                          double bottom_m, double top_m, double radius_m);
+
 class RigidTriaxial {
  public:
   /// Grains from `library` on a lattice inside the cylinder (no gravity: at 100 kPa it is
   /// negligible), walls 0 = bottom, 1 = top, 2 = cylinder.
   RigidTriaxial(const std::vector<AvatarPtr>& library, const RigidTriaxialOptions& options);
+  /// Grains placed as given (from imaging or another run; `options.grains` is ignored): centred
+  /// on the z axis, the platens and cylinder just clear of their nodes.
+  RigidTriaxial(std::vector<Body> grains, const RigidTriaxialOptions& options);
 
   /// One step of isotropic compression (both servos).
   void stepIsotropic();
@@ -76,6 +84,7 @@ class RigidTriaxial {
   const Simulation& simulation() const { return sim_; }
 
  private:
+  RigidTriaxial(Simulation specimen, const RigidTriaxialOptions& options);
   double servoSpeed(double sigma_Pa) const;
   RigidTriaxialOptions options_;
   Simulation sim_;

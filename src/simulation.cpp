@@ -209,8 +209,8 @@ void Simulation::step() {
                         cell_.enabled ? cell_.flowVelocity_m_s(b.position_m + shift)
                                       : Eigen::Vector3d::Zero());
           const int group = std::max(a.group, b.group);
-          collide(sa, sb, group > 0 ? boundaryModels_[group - 1] : model_, options_.narrowPhase,
-                  dt, p.records, p.result);
+          collide(sa, sb, group > 0 ? boundaryModels_[group - 1] : model_, options_.narrowPhase, dt,
+                  p.records, p.result);
           p.result.checked = true;
           p.clearance_m = p.result.clearance_m;
         }
@@ -365,8 +365,7 @@ std::vector<ContactOutput> Simulation::contacts() const {
       const double sign = grainIsA ? 1.0 : -1.0;
       const Body& grain = grainIsA ? a : b;
       out.push_back({grainIsA ? p.key.a : p.key.b, grainIsA ? p.key.b : p.key.a, r.point_m,
-                     sign * r.normal, sign * r.force_N, grain.position_m - r.point_m,
-                     r.overlap_m});
+                     sign * r.normal, sign * r.force_N, grain.position_m - r.point_m, r.overlap_m});
     }
   }
   for (std::size_t w = 0; w < walls_.size(); ++w)

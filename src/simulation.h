@@ -25,7 +25,7 @@ namespace avatar {
 struct SimulationOptions {
   double timeStep_s = 1e-6;
   Eigen::Vector3d gravity_m_s2 = Eigen::Vector3d::Zero();
-  ContactParameters contact;  ///< grain-grain contacts (walls carry their own)
+  ContactParameters contact;                       ///< grain-grain contacts (walls carry their own)
   std::vector<ContactParameters> boundaryContact;  ///< grain - body of group k: entry k - 1
   NarrowPhaseOptions narrowPhase;
   Damping damping;
@@ -36,7 +36,7 @@ struct SimulationOptions {
 
 /// One contact as the analysis sees it (SI, world frame).
 struct ContactOutput {
-  int64_t a = 0;                             ///< body index
+  int64_t a = 0;  ///< body index
   int64_t b = 0;  ///< body index (a boundary body for a grain-membrane contact), -1 - wall index
   Eigen::Vector3d point_m, normal, force_N;  ///< normal and force act on a
   /// From b's centroid (its periodic image) to a's; for a wall, from the contact point to a's

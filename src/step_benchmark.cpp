@@ -1,8 +1,11 @@
 #include "avatar/dem/step_benchmark.h"
 
 #include "avatar/dem/box_deposition.h"
+#include "avatar/dem/periodic_packing.h"
 #include "avatar/vdb/avatar_builders.h"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -108,6 +111,90 @@ StepBenchResult timeSteps(Simulation& sim, std::size_t steps) {
   for (const Body& b : sim.bodies()) nodes += double(b.avatar->nodeCount());
   r.nodesPerGrain = nodes / double(r.grains);
   return r;
+}
+
+MembraneSpecimen membraneSpecimen(const GrainState& periodic,
+                                  const std::map<std::string, AvatarPtr>& avatars,
+                                  std::size_t grains, std::size_t membraneSpheres,
+                                  const SimulationOptions& options, double pressure_Pa) {
+  if (!periodic.periodicCell_m)
+    throw std::invalid_argument("membrane specimen: the packing must be periodic (a cell line)");
+  const Eigen::Vector3d cell = *periodic.periodicCell_m;
+  // Tiles enough for a cylinder of `grains` with H = 4 R at the packing's density.
+  const double perGrain = cell.prod() / double(periodic.grains.size());
+  const double radius = std::cbrt(double(grains) * perGrain / (4 * M_PI));
+  std::array<int, 3> tiles;
+  for (int a = 0; a < 3; ++a) tiles[a] = int(std::ceil((a == 2 ? 4.4 : 2.2) * radius / cell(a)));
+  const GrainState tiled = tilePeriodic(periodic, tiles);
+  const Eigen::Vector3d box = cell.cwiseProduct(Eigen::Vector3d(tiles[0], tiles[1], tiles[2]));
+  const Eigen::Vector3d centre = 0.5 * box;
+  // Nearest first in the cylinder's own metric: max(r / R, |z - zc| / 2R).
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t i = 0; i < tiled.grains.size(); ++i) {
+    const Eigen::Vector3d d = tiled.grains[i].position_m - centre;
+    order.emplace_back(std::max(std::hypot(d.x(), d.y()), 0.5 * std::abs(d.z())), i);
+  }
+  if (order.size() < grains) throw std::invalid_argument("membrane specimen: packing too small");
+  std::nth_element(order.begin(), order.begin() + grains, order.end());
+  order.resize(grains);
+  std::sort(order.begin(), order.end(),
+            [](const auto& a, const auto& b) { return a.second < b.second; });
+  GrainState kept;
+  for (const auto& o : order) kept.grains.push_back(tiled.grains[o.second]);
+  std::vector<Body> bodies = bodiesFromState(kept, avatars);
+  double rMax = 0.0, zMin = 1e300, zMax = -1e300, diameter = 0.0;
+  for (const Body& b : bodies) {
+    const Eigen::Vector3d d = b.position_m - centre;
+    rMax = std::max(rMax, std::hypot(d.x(), d.y()));
+    zMin = std::min(zMin, b.position_m.z());
+    zMax = std::max(zMax, b.position_m.z());
+    diameter += b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
+  }
+  diameter /= double(bodies.size());
+  MembraneOptions m;
+  m.axisPoint_m = Eigen::Vector3d(centre.x(), centre.y(), 0.0);
+  m.bottom_m = zMin - 0.5 * diameter;
+  m.top_m = zMax + 0.5 * diameter;
+  // Sphere radius for about `membraneSpheres` spheres: N = pi R H / (sqrt 3 r^2).
+  const double around = rMax + 0.5 * diameter;
+  m.sphereRadius_m = std::sqrt(M_PI * around * (m.top_m - m.bottom_m) /
+                               (std::sqrt(3.0) * double(membraneSpheres)));
+  const double voxel = bodies[0].avatar->voxelSize_m();
+  AvatarOptions ao;
+  ao.material.voxelSize_m = voxel;
+  const AvatarPtr sphere = makeSphereAvatar(2 * m.sphereRadius_m / voxel, ao);
+  m.sphereRadius_m = 0.5 * sphere->equivalentDiameter_vox() * voxel;
+  m.radius_m = around + m.sphereRadius_m;
+  MembraneSpecimen out;
+  out.pressure_Pa = pressure_Pa;
+  out.membrane = std::make_unique<Membrane>(m);
+  // The lattice rounds rows and rings: one correction of the radius towards the count asked.
+  const double ratio = double(out.membrane->spheres()) / double(membraneSpheres);
+  if (std::abs(ratio - 1) > 0.01) {
+    const AvatarPtr resized = makeSphereAvatar(2 * m.sphereRadius_m * std::sqrt(ratio) / voxel, ao);
+    m.sphereRadius_m = 0.5 * resized->equivalentDiameter_vox() * voxel;
+    m.radius_m = around + m.sphereRadius_m;
+    out.membrane = std::make_unique<Membrane>(m);
+    const std::vector<Body> spheres = out.membrane->makeBodies(resized, bodies.size());
+    bodies.insert(bodies.end(), spheres.begin(), spheres.end());
+  } else {
+    const std::vector<Body> spheres = out.membrane->makeBodies(sphere, bodies.size());
+    bodies.insert(bodies.end(), spheres.begin(), spheres.end());
+  }
+  SimulationOptions so = options;
+  so.boundaryContact = {options.contact};
+  so.boundaryContact[0].tangentialLaw = "none";
+  out.simulation = std::make_unique<Simulation>(bodies, so);
+  out.simulation->addWall(planeWall(Eigen::Vector3d(0, 0, m.bottom_m), Eigen::Vector3d::UnitZ(),
+                                    options.contact, "bottom"));
+  out.simulation->addWall(planeWall(Eigen::Vector3d(0, 0, m.top_m), -Eigen::Vector3d::UnitZ(),
+                                    options.contact, "platen"));
+  const Membrane* membrane = out.membrane.get();
+  out.simulation->setExternalForces(
+      [membrane, pressure_Pa](const Simulation& sim, std::vector<Eigen::Vector3d>& f) {
+        membrane->addForces(sim.bodies(), pressure_Pa, f);
+      });
+  return out;
 }
 
 }  // namespace avatar

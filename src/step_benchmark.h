@@ -3,10 +3,12 @@
 // 1 cm), and timing of N steps of an assembly at rest.
 #pragma once
 
+#include "avatar/dem/membrane.h"
 #include "avatar/dem/simulation.h"
 #include "avatar/dem/state_io.h"
 
 #include <map>
+#include <memory>
 #include <string>
 
 namespace avatar {
@@ -37,6 +39,21 @@ struct StepBenchResult {
   double coordination = 0.0;
   double checkedPairs = 0.0;  ///< per step: pairs not skipped by their clearance
 };
+
+/// A triaxial specimen the size of the 2018 study cut from a dense periodic packing: the packing
+/// tiled, the `grains` grains nearest the axis of a cylinder twice as tall as wide kept, a
+/// membrane of about `membraneSpheres` spheres around them under `pressure_Pa` (its forces as the
+/// simulation's external forces), plane platens on the ends. For per-step cost at a realistic
+/// contact density.
+struct MembraneSpecimen {
+  std::unique_ptr<Membrane> membrane;
+  std::unique_ptr<Simulation> simulation;
+  double pressure_Pa = 0.0;
+};
+MembraneSpecimen membraneSpecimen(const GrainState& periodic,
+                                  const std::map<std::string, AvatarPtr>& avatars,
+                                  std::size_t grains, std::size_t membraneSpheres,
+                                  const SimulationOptions& options, double pressure_Pa);
 
 /// Runs one warm-up step (broad phase, first contacts), then times `steps` steps.
 StepBenchResult timeSteps(Simulation& sim, std::size_t steps);

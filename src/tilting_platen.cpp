@@ -41,8 +41,8 @@ void TiltingPlaten::updateWall(Wall& wall) const {
   wall.angularVelocity_rad_s = omega_rad_s_;
 }
 
-void TiltingPlaten::advance(const Eigen::Vector3d& force_N, const Eigen::Vector3d& momentAboutFace_Nm,
-                            double dt_s) {
+void TiltingPlaten::advance(const Eigen::Vector3d& force_N,
+                            const Eigen::Vector3d& momentAboutFace_Nm, double dt_s) {
   // Moment about the tip; the tip's reaction (the ram) passes through it and does no work.
   const Eigen::Vector3d moment = momentAboutFace_Nm + (faceCentre_m() - tip_m_).cross(force_N);
   const Eigen::Matrix3d frame = rotation_.toRotationMatrix() * frame0_;
@@ -52,13 +52,15 @@ void TiltingPlaten::advance(const Eigen::Vector3d& force_N, const Eigen::Vector3
   Eigen::Vector3d local = frame.transpose() * net;
   const Eigen::Vector3d spin = frame.transpose() * omega_rad_s_;
   for (int k = 0; k < 3; ++k)
-    if (spin(k) != 0.0) local(k) -= options_.damping * std::abs(local(k)) * (spin(k) > 0 ? 1.0 : -1.0);
+    if (spin(k) != 0.0)
+      local(k) -= options_.damping * std::abs(local(k)) * (spin(k) > 0 ? 1.0 : -1.0);
   net = frame * local;
   omega_rad_s_ += dt_s * inertia.ldlt().solve(net);
   const double angle = omega_rad_s_.norm() * dt_s;
   if (angle > 0)
-    rotation_ = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega_rad_s_.normalized())) * rotation_)
-                    .normalized();
+    rotation_ =
+        (Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega_rad_s_.normalized())) * rotation_)
+            .normalized();
   tip_m_ += ramVelocity_m_s_ * dt_s;
 }
 

@@ -40,6 +40,9 @@ std::map<std::string, Key> keys(TriaxialConfig& c) {
       {"axial_strain", real(c.axialStrain, true)},
       {"axial_strain_rate_1_s", real(t.axialStrainRate_1_s, true)},
       {"output_every_strain", real(c.outputEveryStrain, true)},
+      {"scene_vdb_every_strain", real(c.sceneVdbEveryStrain, false)},
+      {"scene_voxel_m", real(c.sceneVoxel_m, false)},
+      {"avatars_voxel_m", real(c.avatarsVoxel_m, false)},
       {"normal_stiffness_N_m", real(t.contact.normalStiffness_N_m, true)},
       {"shear_stiffness_N_m", real(t.contact.shearStiffness_N_m, false)},
       {"friction", real(t.contact.friction, false)},
@@ -96,10 +99,20 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
     if (!(words >> key)) continue;
     if (!(words >> eq >> value) || eq != "=" || (words >> extra))
       throwFileError(where, "expected 'key = value', got '" + text + "'");
+    if (key == "state_file" || key == "avatars_dir") {
+      // Relative to the config's folder, so a config and its specimen travel together.
+      std::string resolved = value;
+      const std::size_t slash = path.find_last_of('/');
+      if (value[0] != '/' && slash != std::string::npos)
+        resolved = path.substr(0, slash + 1) + value;
+      (key == "state_file" ? c.stateFile : c.avatarsDir) = resolved;
+      continue;
+    }
     if (key == "form") {
       if (value != "rigid" && value != "membrane")
-        throwFileError(where, "form must be rigid (rigid walls) or membrane (flexible membrane "
-                              "and tilting platen)");
+        throwFileError(where,
+                       "form must be rigid (rigid walls) or membrane (flexible membrane "
+                       "and tilting platen)");
       c.form = value;
       continue;
     }
@@ -111,7 +124,7 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
     }
     const auto it = known.find(key);
     if (it == known.end()) {
-      std::string list = "form, shape";
+      std::string list = "form, shape, state_file, avatars_dir";
       for (const auto& kv : known) list += ", " + kv.first;
       throwFileError(where, "unknown key '" + key + "' (known: " + list + ")");
     }
@@ -135,12 +148,16 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
   if (c.platenTilts != 0.0 && c.platenTilts != 1.0)
     throwFileError(path, "platen_tilts: 1 (the platen may tilt about the ram tip) or 0");
   c.membrane.platenTilts = c.platenTilts != 0.0;
+  if (c.stateFile.empty() != c.avatarsDir.empty())
+    throwFileError(path, "state_file and avatars_dir go together (a given specimen needs both)");
   return c;
 }
 
 void writeTriaxialConfig(std::ostream& out, const TriaxialConfig& config) {
   TriaxialConfig copy = config;
   out << "form = " << copy.form << "\nshape = " << copy.shape << "\n" << std::setprecision(9);
+  if (!copy.stateFile.empty())
+    out << "state_file = " << copy.stateFile << "\navatars_dir = " << copy.avatarsDir << "\n";
   for (const auto& kv : keys(copy)) out << kv.first << " = " << kv.second.get() << "\n";
 }
 

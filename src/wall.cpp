@@ -35,7 +35,8 @@ void Wall::advance(double dt_s) {
   point_m += velocity_m_s * dt_s;
   const double angle = angularVelocity_rad_s.norm() * dt_s;
   if (angle > 0.0)
-    direction = (Eigen::AngleAxisd(angle, angularVelocity_rad_s.normalized()) * direction).normalized();
+    direction =
+        (Eigen::AngleAxisd(angle, angularVelocity_rad_s.normalized()) * direction).normalized();
   if (shape == Shape::Cylinder) radius_m += radialVelocity_m_s * dt_s;
 }
 

@@ -50,7 +50,22 @@ printf 'axial_strain = 15\n' > "$dir/t3.cfg"
 expect_error "axial_strain must be below 0.5" triaxial "$dir/t3.cfg" -o "$dir/tx"
 printf 'd50_m = 0.34mm\n' > "$dir/t4.cfg"
 expect_error "is not a number" triaxial "$dir/t4.cfg" -o "$dir/tx"
+printf 'form = flexible\n' > "$dir/t5.cfg"
+expect_error "form must be rigid" triaxial "$dir/t5.cfg" -o "$dir/tx"
+printf 'form = membrane\nplaten_tilts = 2\n' > "$dir/t6.cfg"
+expect_error "platen_tilts" triaxial "$dir/t6.cfg" -o "$dir/tx"
+printf 'state_file = given.txt\n' > "$dir/t7.cfg"
+expect_error "state_file and avatars_dir go together" triaxial "$dir/t7.cfg" -o "$dir/tx"
 if [[ -e "$dir/tx" ]]; then echo "FAIL: a refused triaxial config left an output folder"; fail=1; fi
+# A given specimen: grains placed from a state file, avatars from a folder (paths relative to
+# the config); every grain is in the run.
+mkdir -p "$dir/given/av"
+"$app" build --sphere 12 --voxel-size 2.8e-5 -o "$dir/given/av/ball.vdb" > /dev/null
+for k in 0 1 2; do for i in -1 0 1; do for j in -1 0 1; do
+  echo "ball $(awk "BEGIN {print $i * 3.6e-4}") $(awk "BEGIN {print $j * 3.6e-4}") $(awk "BEGIN {print $k * 3.6e-4}") 1 0 0 0"
+done; done; done > "$dir/given/state.txt"
+printf 'state_file = state.txt\navatars_dir = av\naxial_strain = 0.005\n' > "$dir/given/g.cfg"
+"$app" triaxial "$dir/given/g.cfg" -o "$dir/given/out" 2>/dev/null | grep -q "TRIAXIAL form=rigid grains=27 " || { echo "FAIL: triaxial of a given specimen"; fail=1; }
 # Analysis: two stations at least, files named, one label per station; a DEM state file is a
 # station (the same one twice: nothing moved, so no band, but every table is written).
 expect_error "at least two station files" analyze "$dir/whole/final_state.txt" -o "$dir/an"

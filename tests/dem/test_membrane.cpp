@@ -105,7 +105,8 @@ TEST_CASE("tilting platen: rotation about the ram tip with the inertia about the
   const Eigen::Vector3d corner0(R, 0, 0.02);  // a point on the face's rim
   const double lever = (corner0 - p.tip_m()).norm();
   const int steps = 1000;
-  for (int n = 0; n < steps; ++n) p.advance(Eigen::Vector3d::Zero(), Eigen::Vector3d(moment, 0, 0), dt);
+  for (int n = 0; n < steps; ++n)
+    p.advance(Eigen::Vector3d::Zero(), Eigen::Vector3d(moment, 0, 0), dt);
   const double t = steps * dt;
   CHECK(p.tip_m().x() == 0.0);
   CHECK(p.tip_m().y() == 0.0);

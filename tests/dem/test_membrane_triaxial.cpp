@@ -12,8 +12,9 @@
 
 using namespace avatar;
 
-TEST_CASE("membrane triaxial: pressure held by the membrane, no grain escapes, platen about the tip",
-          "[dem][membrane][triaxial]") {
+TEST_CASE(
+    "membrane triaxial: pressure held by the membrane, no grain escapes, platen about the tip",
+    "[dem][membrane][triaxial]") {
   AvatarOptions ao;
   ao.material.voxelSize_m = 2.8e-5;  // D50 = 0.34 mm spheres
   RigidTriaxialOptions o;
@@ -76,8 +77,7 @@ TEST_CASE("membrane triaxial: pressure held by the membrane, no grain escapes, p
   // The tip moved only along the ram; the face's lateral motion is the tilt about the tip.
   CHECK(test.platen().tip_m().x() == tip0.x());
   CHECK(test.platen().tip_m().y() == tip0.y());
-  CHECK(p.platenLateral_m ==
-        Approx(test.platen().lateralDisplacement_m().norm()));
+  CHECK(p.platenLateral_m == Approx(test.platen().lateralDisplacement_m().norm()));
   CHECK(p.platenLateral_m ==
         Approx(test.platen().options().height_m * std::sin(p.platenTilt_rad)).epsilon(0.01));
 }
