@@ -86,6 +86,7 @@ int runTriaxial(int argc, char** argv) {
   ao.material.voxelSize_m = config.d50_m / config.voxelsPerDiameter;
   ao.material.density_kg_m3 = config.density_kg_m3;
   std::unique_ptr<RigidTriaxial> specimen;
+  double compactionFriction = config.triaxial.compactionFriction;
   if (!config.stateFile.empty()) {
     specimen = std::make_unique<RigidTriaxial>(givenGrains(config), config.triaxial);
   } else {
@@ -94,7 +95,11 @@ int runTriaxial(int argc, char** argv) {
       library.push_back(config.shape == "sphere"
                             ? makeSphereAvatar(config.voxelsPerDiameter, ao)
                             : makeIrregularGrain(config.voxelsPerDiameter, uint32_t(k), ao));
-    specimen = std::make_unique<RigidTriaxial>(library, config.triaxial);
+    if (config.targetPorosity > 0)
+      specimen = compactToPorosity(library, config.triaxial, config.targetPorosity, 0.005, 6,
+                                   compactionFriction, &std::cerr);
+    else
+      specimen = std::make_unique<RigidTriaxial>(library, config.triaxial);
   }
   RigidTriaxial& test = *specimen;
   std::filesystem::create_directories(dir + "/stations");
@@ -195,6 +200,7 @@ int runTriaxial(int argc, char** argv) {
     out << "  \"time_step_s\": " << sim.options().timeStep_s
         << ",\n  \"isotropic_steps\": " << isoSteps + membraneSteps
         << ",\n  \"loading_steps\": " << steps << ",\n  \"porosity_after_isotropic\": " << porosity0
+        << ",\n  \"compaction_friction_used\": " << compactionFriction
         << ",\n  \"mass_scaling\": \"none\",\n  \"membrane_spheres\": "
         << (membrane ? membrane->membrane().spheres() : 0) << ",\n  \"wall_time_s\": " << wall
         << "\n}\n";

@@ -140,17 +140,18 @@ void MembraneTriaxial::stepIsotropic() {
 std::size_t MembraneTriaxial::compactIsotropically(double tolerance, std::size_t calmSteps,
                                                    std::size_t maxSteps, bool& reached,
                                                    std::ostream* progress) {
-  std::size_t calm = 0, steps = 0;
-  while (calm < calmSteps && steps < maxSteps) {
+  StressWindow window(calmSteps, tolerance);
+  std::size_t steps = 0;
+  reached = false;
+  while (!reached && steps < maxSteps) {
     stepIsotropic();
     ++steps;
     const TriaxialState s = state();
-    calm = std::abs(s.sigma1_Pa / rigid_.cellPressure_Pa - 1) < tolerance ? calm + 1 : 0;
+    reached = window.add(s.sigma1_Pa / rigid_.cellPressure_Pa - 1, 0.0);
     if (progress && steps % 5000 == 0)
       *progress << "isotropic (membrane): step " << steps << "  sigma1 " << s.sigma1_Pa
                 << " Pa  radius " << s.radius_m << " m\n";
   }
-  reached = calm >= calmSteps;
   return steps;
 }
 

@@ -11,6 +11,22 @@ namespace {
 
 constexpr std::size_t kBottom = 0, kTop = 1, kCylinder = 2;
 
+}  // namespace
+
+bool StressWindow::add(double error1, double error3) {
+  sum1_ += error1;
+  sum3_ += error3;
+  worst_ = std::max({worst_, std::abs(error1), std::abs(error3)});
+  if (++n_ < steps_) return false;
+  const bool settled = std::abs(sum1_ / double(n_)) < tolerance_ &&
+                       std::abs(sum3_ / double(n_)) < tolerance_ && worst_ < 3 * tolerance_;
+  sum1_ = sum3_ = worst_ = 0.0;
+  n_ = 0;
+  return settled;
+}
+
+namespace {
+
 Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxialOptions& o) {
   if (library.empty()) throw std::invalid_argument("triaxial: empty avatar library");
   if (!(o.cellPressure_Pa > 0.0))
@@ -134,19 +150,18 @@ std::size_t RigidTriaxial::compactIsotropically(double tolerance, std::size_t ca
                                                 std::size_t maxSteps, bool& reached,
                                                 std::ostream* progress) {
   const double p0 = options_.cellPressure_Pa;
-  std::size_t calm = 0, steps = 0;
-  while (calm < calmSteps && steps < maxSteps) {
+  StressWindow window(calmSteps, tolerance);
+  std::size_t steps = 0;
+  reached = false;
+  while (!reached && steps < maxSteps) {
     stepIsotropic();
     ++steps;
     const TriaxialState s = state();
-    const bool near =
-        std::abs(s.sigma1_Pa / p0 - 1) < tolerance && std::abs(s.sigma3_Pa / p0 - 1) < tolerance;
-    calm = near ? calm + 1 : 0;
+    reached = window.add(s.sigma1_Pa / p0 - 1, s.sigma3_Pa / p0 - 1);
     if (progress && steps % 5000 == 0)
       *progress << "isotropic: step " << steps << "  sigma1 " << s.sigma1_Pa << " Pa  sigma3 "
                 << s.sigma3_Pa << " Pa\n";
   }
-  reached = calm >= calmSteps;
   return steps;
 }
 
@@ -182,6 +197,63 @@ TriaxialPoint RigidTriaxial::point() const {
                                         std::sqrt(meanDensity_kg_m3_ / p.p_Pa)
                                   : 0.0;
   return p;
+}
+
+std::unique_ptr<RigidTriaxial> compactToPorosity(const std::vector<AvatarPtr>& library,
+                                                 RigidTriaxialOptions options, double porosity,
+                                                 double tolerance, int maxTrials,
+                                                 double& frictionUsed, std::ostream* progress) {
+  auto trial = [&](double friction, double& reached) {
+    options.compactionFriction = friction;
+    auto specimen = std::make_unique<RigidTriaxial>(library, options);
+    bool settled = false;
+    specimen->compactIsotropically(0.01, 500, 400000, settled);
+    if (!settled)
+      throw std::runtime_error("target porosity: compaction with friction " +
+                               std::to_string(friction) + " did not settle at the cell pressure");
+    reached = specimen->porosity();
+    if (progress)
+      *progress << "target porosity " << porosity << ": compaction friction " << friction
+                << " gives " << reached << "\n";
+    return specimen;
+  };
+  double lo = 0.0, hi = 1.0, nLo = 0.0, nHi = 0.0;
+  std::unique_ptr<RigidTriaxial> best = trial(lo, nLo);
+  frictionUsed = lo;
+  double bestError = std::abs(nLo - porosity);
+  if (porosity < nLo - tolerance)
+    throw std::runtime_error("target porosity " + std::to_string(porosity) +
+                             " is impossible for this specimen: frictionless compaction packs it "
+                             "to " +
+                             std::to_string(nLo) + " at the densest");
+  if (bestError <= tolerance) return best;
+  std::unique_ptr<RigidTriaxial> loose = trial(hi, nHi);
+  if (porosity > nHi + tolerance)
+    throw std::runtime_error("target porosity " + std::to_string(porosity) +
+                             " is impossible for this specimen: compaction with friction 1 packs "
+                             "it to " +
+                             std::to_string(nHi) + " at the loosest");
+  if (std::abs(nHi - porosity) < bestError) {
+    best = std::move(loose);
+    frictionUsed = hi;
+    bestError = std::abs(nHi - porosity);
+  }
+  for (int t = 2; t < maxTrials && bestError > tolerance; ++t) {
+    // Interpolate in friction between the bracketing trials (porosity grows with friction),
+    // kept away from the ends so a flat stretch still halves the bracket.
+    const double f = std::clamp((porosity - nLo) / (nHi - nLo), 0.2, 0.8);
+    const double mid = lo + f * (hi - lo);
+    double n = 0.0;
+    std::unique_ptr<RigidTriaxial> s = trial(mid, n);
+    if (std::abs(n - porosity) < bestError) {
+      best = std::move(s);
+      frictionUsed = mid;
+      bestError = std::abs(n - porosity);
+    }
+    (n < porosity ? lo : hi) = mid;
+    (n < porosity ? nLo : nHi) = n;
+  }
+  return best;
 }
 
 }  // namespace avatar

@@ -8,6 +8,7 @@
 #include "avatar/dem/simulation.h"
 
 #include <iosfwd>
+#include <memory>
 #include <vector>
 
 namespace avatar {
@@ -55,6 +56,22 @@ struct TriaxialPoint {
 Simulation specimenInside(std::vector<Body> bodies, const RigidTriaxialOptions& options,
                           double bottom_m, double top_m, double radius_m);
 
+/// The isotropic state is reached when, over a window of `steps` steps, both stresses' mean
+/// relative errors are within `tolerance` and neither strays beyond 3 x tolerance: a packing
+/// without friction keeps rearranging, so its stress fluctuates by a few percent about the target
+/// and an every-step criterion would never be met.
+class StressWindow {
+ public:
+  StressWindow(std::size_t steps, double tolerance)
+      : steps_(std::max<std::size_t>(1, steps)), tolerance_(tolerance) {}
+  /// Adds one step's relative errors; true at the end of a window that settled.
+  bool add(double error1, double error3);
+
+ private:
+  std::size_t steps_, n_ = 0;
+  double tolerance_, sum1_ = 0.0, sum3_ = 0.0, worst_ = 0.0;
+};
+
 class RigidTriaxial {
  public:
   /// Grains from `library` on a lattice inside the cylinder (no gravity: at 100 kPa it is
@@ -66,8 +83,8 @@ class RigidTriaxial {
 
   /// One step of isotropic compression (both servos).
   void stepIsotropic();
-  /// Isotropic steps until sigma1 and sigma3 both stay within `tolerance` (relative) of the cell
-  /// pressure for `calmSteps` steps running, at most `maxSteps`. Returns the steps taken;
+  /// Isotropic steps until sigma1 and sigma3 settle at the cell pressure (StressWindow over
+  /// `calmSteps` steps, relative `tolerance`), at most `maxSteps`. Returns the steps taken;
   /// `reached` says whether it settled. `progress`: a line every 5,000 steps.
   std::size_t compactIsotropically(double tolerance, std::size_t calmSteps, std::size_t maxSteps,
                                    bool& reached, std::ostream* progress = nullptr);
@@ -78,6 +95,8 @@ class RigidTriaxial {
   void startLoading();
   /// The current point of the curves (after startLoading()).
   TriaxialPoint point() const;
+  /// 1 - solid volume / enclosed volume, now.
+  double porosity() const { return 1.0 - solid_m3_ / state().volume_m3; }
   /// Solid volume of all grains, m^3.
   double solidVolume_m3() const { return solid_m3_; }
   Simulation& simulation() { return sim_; }
@@ -91,5 +110,17 @@ class RigidTriaxial {
   double h0_m_ = 0.0, v0_m3_ = 0.0;
   double solid_m3_ = 0.0, meanDiameter_m_ = 0.0, meanDensity_kg_m3_ = 0.0;
 };
+
+/// A generated specimen brought to the cell pressure at a target porosity by friction control:
+/// the grains' friction during compaction is bisected in [0, 1] (frictionless packs densest,
+/// high friction loosest), one fresh specimen per trial, until the porosity is within
+/// `tolerance` or `maxTrials` are spent (the closest is kept). Throws std::runtime_error naming
+/// the reachable range when the target lies outside it. `frictionUsed`: the compaction friction
+/// of the specimen returned.
+std::unique_ptr<RigidTriaxial> compactToPorosity(const std::vector<AvatarPtr>& library,
+                                                 RigidTriaxialOptions options, double porosity,
+                                                 double tolerance, int maxTrials,
+                                                 double& frictionUsed,
+                                                 std::ostream* progress = nullptr);
 
 }  // namespace avatar

@@ -38,6 +38,7 @@ std::map<std::string, Key> keys(TriaxialConfig& c) {
       {"density_kg_m3", real(c.density_kg_m3, true)},
       {"cell_pressure_Pa", real(t.cellPressure_Pa, true)},
       {"axial_strain", real(c.axialStrain, true)},
+      {"target_porosity", real(c.targetPorosity, false)},
       {"axial_strain_rate_1_s", real(t.axialStrainRate_1_s, true)},
       {"output_every_strain", real(c.outputEveryStrain, true)},
       {"scene_vdb_every_strain", real(c.sceneVdbEveryStrain, false)},
@@ -148,6 +149,12 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
   if (c.platenTilts != 0.0 && c.platenTilts != 1.0)
     throwFileError(path, "platen_tilts: 1 (the platen may tilt about the ram tip) or 0");
   c.membrane.platenTilts = c.platenTilts != 0.0;
+  if (c.targetPorosity != 0.0 && (c.targetPorosity < 0.25 || c.targetPorosity > 0.65))
+    throwFileError(path,
+                   "target_porosity must lie between 0.25 and 0.65 (a fraction of the "
+                   "volume; granular packings are not denser or looser than that)");
+  if (c.targetPorosity != 0.0 && !c.stateFile.empty())
+    throwFileError(path, "target_porosity applies to generated specimens, not to a state_file");
   if (c.stateFile.empty() != c.avatarsDir.empty())
     throwFileError(path, "state_file and avatars_dir go together (a given specimen needs both)");
   return c;

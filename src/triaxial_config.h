@@ -23,6 +23,7 @@ struct TriaxialConfig {
   double voxelsPerDiameter = 12.0;
   double density_kg_m3 = 2650.0;
   double axialStrain = 0.10;         ///< loading stops here
+  double targetPorosity = 0.0;       ///< > 0: compaction friction bisected to reach it
   double outputEveryStrain = 0.01;   ///< a VTK file and a progress line each time
   double sceneVdbEveryStrain = 0.0;  ///< a scene .vdb each time (0: none; they are large)
   double sceneVoxel_m = 0.0;         ///< scene voxel size; 0: D50 / 8

@@ -54,6 +54,8 @@ printf 'form = flexible\n' > "$dir/t5.cfg"
 expect_error "form must be rigid" triaxial "$dir/t5.cfg" -o "$dir/tx"
 printf 'form = membrane\nplaten_tilts = 2\n' > "$dir/t6.cfg"
 expect_error "platen_tilts" triaxial "$dir/t6.cfg" -o "$dir/tx"
+printf 'target_porosity = 0.1\n' > "$dir/t8.cfg"
+expect_error "target_porosity must lie between 0.25 and 0.65" triaxial "$dir/t8.cfg" -o "$dir/tx"
 printf 'state_file = given.txt\n' > "$dir/t7.cfg"
 expect_error "state_file and avatars_dir go together" triaxial "$dir/t7.cfg" -o "$dir/tx"
 if [[ -e "$dir/tx" ]]; then echo "FAIL: a refused triaxial config left an output folder"; fail=1; fi

@@ -50,3 +50,96 @@ TEST_CASE(
   CHECK(p.porosity < 0.6);
   CHECK(p.inertialNumber < 1e-3);
 }
+
+namespace {
+
+struct Curve {
+  std::vector<TriaxialPoint> points;
+  double porosity0 = 0.0;
+  /// Mean stress ratio over axial strains in [from, to).
+  double meanRatio(double from, double to) const {
+    double sum = 0.0;
+    int n = 0;
+    for (const TriaxialPoint& p : points)
+      if (p.axialStrain >= from && p.axialStrain < to) {
+        sum += p.stressRatio;
+        ++n;
+      }
+    return n ? sum / n : 0.0;
+  }
+};
+
+// The README's default test on 200 spheres: compacted without friction (dense) or with the
+// loading friction (loose), then loaded to 8 % axial strain.
+Curve sphereTriaxial(double compactionFriction) {
+  AvatarOptions ao;
+  ao.material.voxelSize_m = 3.4e-4 / 12;
+  RigidTriaxialOptions o;
+  o.grains = 200;
+  o.grainsAcross = 6;
+  o.contact.normalStiffness_N_m = 1e4;
+  o.contact.shearStiffness_N_m = 1e4;
+  o.contact.friction = 0.5;
+  o.compactionFriction = compactionFriction;
+  o.maxWallSpeed_m_s = 0.1;
+  o.servoGain = 2.0;
+  o.axialStrainRate_1_s = 5.0;
+  RigidTriaxial test({makeSphereAvatar(12, ao)}, o);
+  bool reached = false;
+  test.compactIsotropically(0.01, 500, 100000, reached);
+  REQUIRE(reached);
+  test.startLoading();
+  Curve c;
+  c.porosity0 = test.point().porosity;
+  for (std::size_t n = 1; c.points.empty() || c.points.back().axialStrain < 0.08; ++n) {
+    test.stepAxial();
+    if (n % 50 == 0) c.points.push_back(test.point());
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("dense specimen: peak, softening and dilation; loose: hardening and contraction",
+          "[dem][triaxial][slow]") {
+  const Curve dense = sphereTriaxial(0.0), loose = sphereTriaxial(0.5);
+  INFO("porosity dense " << dense.porosity0 << " loose " << loose.porosity0);
+  CHECK(dense.porosity0 < loose.porosity0 - 0.03);
+  // Dense: the stress ratio peaks before 5 % and falls by more than 10 % after; it dilates.
+  const double densePeak = dense.meanRatio(0.025, 0.045), denseEnd = dense.meanRatio(0.06, 0.08);
+  INFO("dense ratio at the peak " << densePeak << ", at the end " << denseEnd
+                                  << "; volumetric strain "
+                                  << dense.points.back().volumetricStrain);
+  CHECK(denseEnd < 0.9 * densePeak);
+  CHECK(dense.points.back().volumetricStrain > 0.005);
+  // Loose: the ratio keeps rising (the end above the early part) and it contracts.
+  const double looseEarly = loose.meanRatio(0.025, 0.045), looseEnd = loose.meanRatio(0.06, 0.08);
+  INFO("loose ratio early " << looseEarly << ", at the end " << looseEnd << "; volumetric strain "
+                            << loose.points.back().volumetricStrain);
+  CHECK(looseEnd > 1.05 * looseEarly);
+  CHECK(loose.points.back().volumetricStrain < -0.02);
+}
+
+TEST_CASE("target porosity by friction control: reached within 0.01, impossible targets refused",
+          "[dem][triaxial][slow]") {
+  AvatarOptions ao;
+  ao.material.voxelSize_m = 3.4e-4 / 12;
+  RigidTriaxialOptions o;
+  o.grains = 120;
+  o.grainsAcross = 5;
+  o.contact.normalStiffness_N_m = 1e4;
+  o.contact.shearStiffness_N_m = 1e4;
+  o.contact.friction = 0.5;
+  o.maxWallSpeed_m_s = 0.3;  // a quicker compaction: this test runs several
+  o.servoGain = 2.0;
+  const std::vector<AvatarPtr> library = {makeSphereAvatar(12, ao)};
+  double friction = -1.0;
+  // Between the frictionless (densest) and the frictional packing of this specimen.
+  const std::unique_ptr<RigidTriaxial> s = compactToPorosity(library, o, 0.48, 0.01, 5, friction);
+  INFO("friction " << friction << " porosity " << s->porosity());
+  CHECK(std::abs(s->porosity() - 0.48) <= 0.01);
+  CHECK(friction > 0.0);
+  CHECK(friction < 1.0);
+  CHECK_THROWS_WITH(compactToPorosity(library, o, 0.30, 0.005, 6, friction),
+                    Catch::Contains("impossible") && Catch::Contains("densest"));
+}
