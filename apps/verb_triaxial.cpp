@@ -4,12 +4,14 @@
 #include "cli_args.h"
 #include "verbs.h"
 
+#include "avatar/dem/analysis/csv_table.h"
 #include "avatar/dem/analysis/simulation_station.h"
 #include "avatar/dem/analysis/triaxial_figures.h"
 #include "avatar/dem/box_deposition.h"
 #include "avatar/dem/dem_output.h"
 #include "avatar/dem/scene.h"
 #include "avatar/dem/step_benchmark.h"
+#include "avatar/dem/triaxial_checkpoint.h"
 #include "avatar/dem/triaxial_config.h"
 #include "avatar/vdb/atomic_file.h"
 #include "avatar/vdb/avatar_io.h"
@@ -69,10 +71,39 @@ std::vector<Body> givenGrains(const TriaxialConfig& config) {
   return bodiesFromState(readGrainState(config.stateFile), avatars);
 }
 
+// curves.csv read back for a resumed run.
+std::vector<TriaxialPoint> readCurves(const std::string& path) {
+  const CsvTable t = CsvTable::read(path);
+  std::vector<TriaxialPoint> rows(t.rows());
+  const char* names[] = {"axial_strain",
+                         "volumetric_strain",
+                         "sigma1_Pa",
+                         "sigma3_Pa",
+                         "stress_ratio",
+                         "q_Pa",
+                         "p_Pa",
+                         "porosity",
+                         "coordination",
+                         "inertial_number",
+                         "platen_tilt_rad",
+                         "platen_lateral_m"};
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    TriaxialPoint& p = rows[r];
+    double* fields[] = {&p.axialStrain,    &p.volumetricStrain, &p.sigma1_Pa,
+                        &p.sigma3_Pa,      &p.stressRatio,      &p.q_Pa,
+                        &p.p_Pa,           &p.porosity,         &p.coordination,
+                        &p.inertialNumber, &p.platenTilt_rad,   &p.platenLateral_m};
+    for (std::size_t k = 0; k < 12; ++k) *fields[k] = t.at(r, t.column(names[k]));
+  }
+  if (rows.empty()) throwFileError(path, "no rows to resume from");
+  return rows;
+}
+
 }  // namespace
 
 int runTriaxial(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"default"});
+  const Args args(argc, argv, 2, {"default", "resume"});
+  const bool resume = args.has("resume");
   const auto start = std::chrono::steady_clock::now();
   if (!args.has("default") && args.positional().size() != 1)
     throw UsageError("give a CONFIG file or --default");
@@ -95,7 +126,7 @@ int runTriaxial(int argc, char** argv) {
       library.push_back(config.shape == "sphere"
                             ? makeSphereAvatar(config.voxelsPerDiameter, ao)
                             : makeIrregularGrain(config.voxelsPerDiameter, uint32_t(k), ao));
-    if (config.targetPorosity > 0)
+    if (config.targetPorosity > 0 && !resume)  // a resume overwrites the grains' state
       specimen = compactToPorosity(library, config.triaxial, config.targetPorosity, 0.005, 6,
                                    compactionFriction, &std::cerr);
     else
@@ -104,41 +135,81 @@ int runTriaxial(int argc, char** argv) {
   RigidTriaxial& test = *specimen;
   std::filesystem::create_directories(dir + "/stations");
 
-  // Isotropic compression: until both stresses stay within 1 % of the cell pressure.
   const std::size_t maxIso = 400000;
-  bool reached = false;
-  const std::size_t isoSteps = test.compactIsotropically(0.01, 500, maxIso, reached, &std::cerr);
-  if (!reached)
-    throw std::runtime_error("isotropic compression did not reach the cell pressure in " +
-                             std::to_string(maxIso) +
-                             " steps; raise max_wall_speed_m_s or servo_gain");
-  test.startLoading();
-  std::size_t membraneSteps = 0;
+  std::size_t isoSteps = 0, steps = 0;
+  double porosity0 = 0.0, nextOutput = 0.0;
+  double nextScene = config.sceneVdbEveryStrain > 0 ? 0.0 : 1e300;
   std::unique_ptr<MembraneTriaxial> membrane;
-  if (config.form == "membrane") {
-    // The rigid form prepared the specimen; now the membrane and the tilting platen take over.
-    std::cerr << "rigid isotropic state after " << isoSteps << " steps; fitting the membrane\n";
-    membrane = std::make_unique<MembraneTriaxial>(test, config.triaxial, config.membrane);
-    membraneSteps = membrane->compactIsotropically(0.01, 500, maxIso, reached, &std::cerr);
+  std::vector<TriaxialPoint> rows;
+  if (resume) {
+    // The same specimen rebuilt from the config, then the checkpoint's state put on it.
+    const TriaxialProgress progress = readTriaxialProgress(dir + "/checkpoint.txt");
+    if (progress.form != config.form)
+      throw std::runtime_error(dir + "/checkpoint.txt: the run was form = " + progress.form +
+                               ", the config says " + config.form);
+    if (progress.membrane)
+      membrane = std::make_unique<MembraneTriaxial>(test, config.triaxial, config.membrane,
+                                                    &*progress.membrane);
+    else
+      test.resumeLoading(progress.h0_m, progress.v0_m3);
+    (membrane ? membrane->simulation() : test.simulation()).loadCheckpoint(dir + "/checkpoint.bin");
+    isoSteps = progress.isotropicSteps;
+    steps = progress.loadingSteps;
+    porosity0 = progress.porosity0;
+    nextOutput = progress.nextOutput;
+    nextScene = progress.nextScene;
+    compactionFriction = progress.compactionFriction;
+    rows = readCurves(dir + "/curves.csv");
+    std::cerr << "resumed at loading step " << steps << ", axial strain " << rows.back().axialStrain
+              << "\n";
+  } else {
+    // Isotropic compression: until both stresses settle at the cell pressure.
+    bool reached = false;
+    isoSteps = test.compactIsotropically(0.01, 500, maxIso, reached, &std::cerr);
     if (!reached)
-      throw std::runtime_error("isotropic compression in the membrane did not settle in " +
-                               std::to_string(maxIso) + " steps; raise servo_gain");
-    membrane->startLoading();
+      throw std::runtime_error("isotropic compression did not reach the cell pressure in " +
+                               std::to_string(maxIso) +
+                               " steps; raise max_wall_speed_m_s or servo_gain");
+    test.startLoading();
+    if (config.form == "membrane") {
+      // The rigid form prepared the specimen; now the membrane and the tilting platen take over.
+      std::cerr << "rigid isotropic state after " << isoSteps << " steps; fitting the membrane\n";
+      membrane = std::make_unique<MembraneTriaxial>(test, config.triaxial, config.membrane);
+      isoSteps += membrane->compactIsotropically(0.01, 500, maxIso, reached, &std::cerr);
+      if (!reached)
+        throw std::runtime_error("isotropic compression in the membrane did not settle in " +
+                                 std::to_string(maxIso) + " steps; raise servo_gain");
+      membrane->startLoading();
+    }
   }
   const Simulation& sim = membrane ? membrane->simulation() : test.simulation();
   auto stepAxial = [&] { membrane ? membrane->stepAxial() : test.stepAxial(); };
   auto point = [&] { return membrane ? membrane->point() : test.point(); };
-  const double porosity0 = point().porosity;
-  std::cerr << "isotropic state reached after " << isoSteps + membraneSteps << " steps, porosity "
-            << porosity0 << "\n";
-
-  std::vector<TriaxialPoint> rows{point()};
+  if (!resume) {
+    porosity0 = point().porosity;
+    rows.push_back(point());
+    std::cerr << "isotropic state reached after " << isoSteps << " steps, porosity " << porosity0
+              << "\n";
+  }
+  // Checkpoint: the simulation's state and where the run stands, written whole each time.
+  auto checkpoint = [&] {
+    TriaxialProgress p;
+    p.form = config.form;
+    p.loadingSteps = steps;
+    p.isotropicSteps = isoSteps;
+    p.porosity0 = porosity0;
+    p.nextOutput = nextOutput;
+    p.nextScene = nextScene;
+    p.compactionFriction = compactionFriction;
+    p.h0_m = test.startHeight_m();
+    p.v0_m3 = test.startVolume_m3();
+    if (membrane) p.membrane = membrane->resumeState();
+    sim.saveCheckpoint(dir + "/checkpoint.bin");
+    writeTriaxialProgress(dir + "/checkpoint.txt", p);
+  };
   GrainVtkWriter vtk;
-  double nextOutput = 0.0;
-  double nextScene = config.sceneVdbEveryStrain > 0 ? 0.0 : 1e300;
   const double sceneVoxel = config.sceneVoxel_m > 0 ? config.sceneVoxel_m : config.d50_m / 8;
   bool warned = false;
-  std::size_t steps = 0;
   while (rows.back().axialStrain < config.axialStrain) {
     stepAxial();
     if (++steps % 50 != 0) continue;
@@ -161,6 +232,7 @@ int runTriaxial(int argc, char** argv) {
       std::snprintf(name, sizeof(name), "/grains_%04d.vtk", int(std::lround(r.axialStrain * 1000)));
       vtk.write(dir + name, sim);
       const std::string tag = std::string(name).substr(8, 4);
+      writeContactsVtk(dir + "/contacts_" + tag + ".vtk", sim);
       if (membrane) {
         writeMembraneVtk(dir + "/membrane_" + tag + ".vtk", membrane->membrane(), sim);
         writePlatensVtk(dir + "/platens_" + tag + ".vtk", sim,
@@ -173,14 +245,16 @@ int runTriaxial(int argc, char** argv) {
       writeContacts(dir + "/stations/contacts_" + tag + ".csv", station.contacts);
       writeCurves(dir + "/curves.csv", rows);
       writeTriaxialCurvePlots(dir, rows, "triaxial test, " + config.form + " form");
+      nextOutput += config.outputEveryStrain;
+      checkpoint();
       std::cerr << "axial strain " << r.axialStrain << "  stress ratio " << r.stressRatio
                 << "  volumetric strain " << r.volumetricStrain << "  sigma3 " << r.sigma3_Pa
                 << " Pa\n";
-      nextOutput += config.outputEveryStrain;
     }
   }
   writeCurves(dir + "/curves.csv", rows);
   writeTriaxialCurvePlots(dir, rows, "triaxial test, " + config.form + " form");
+  checkpoint();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::size_t peak = 0;
@@ -198,8 +272,8 @@ int runTriaxial(int argc, char** argv) {
       out << "  \"" << key << "\": " << (text ? "\"" + value + "\"" : value) << ",\n";
     }
     out << "  \"time_step_s\": " << sim.options().timeStep_s
-        << ",\n  \"isotropic_steps\": " << isoSteps + membraneSteps
-        << ",\n  \"loading_steps\": " << steps << ",\n  \"porosity_after_isotropic\": " << porosity0
+        << ",\n  \"isotropic_steps\": " << isoSteps << ",\n  \"loading_steps\": " << steps
+        << ",\n  \"porosity_after_isotropic\": " << porosity0
         << ",\n  \"compaction_friction_used\": " << compactionFriction
         << ",\n  \"mass_scaling\": \"none\",\n  \"membrane_spheres\": "
         << (membrane ? membrane->membrane().spheres() : 0) << ",\n  \"wall_time_s\": " << wall

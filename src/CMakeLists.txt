@@ -18,6 +18,7 @@ add_library(avatar_dem
   scene.cpp
   simulation.cpp
   state_io.cpp
+  triaxial_checkpoint.cpp
   triaxial_config.cpp
   step_benchmark.cpp
   tilting_platen.cpp

@@ -30,7 +30,8 @@ MembraneTriaxialOptions publishedMembraneOptions() {
 }
 
 MembraneTriaxial::MembraneTriaxial(const RigidTriaxial& prepared, const RigidTriaxialOptions& rigid,
-                                   const MembraneTriaxialOptions& options)
+                                   const MembraneTriaxialOptions& options,
+                                   const MembraneResume* resume)
     : rigid_(rigid), options_(options) {
   const Simulation& before = prepared.simulation();
   const TriaxialState s = prepared.state();
@@ -63,6 +64,7 @@ MembraneTriaxial::MembraneTriaxial(const RigidTriaxial& prepared, const RigidTri
   // The avatar's level-set diameter differs from the nominal one by a fraction of a voxel: use it.
   m.sphereRadius_m = 0.5 * sphere->equivalentDiameter_vox() * sphere->voxelSize_m();
   m.radius_m = s.radius_m + m.sphereRadius_m;
+  if (resume) m = resume->membrane;
   membrane_ = std::make_unique<Membrane>(m);
   std::vector<Body> spheres = membrane_->makeBodies(sphere, bodies.size());
   bodies.insert(bodies.end(), spheres.begin(), spheres.end());
@@ -72,21 +74,39 @@ MembraneTriaxial::MembraneTriaxial(const RigidTriaxial& prepared, const RigidTri
   TiltingPlatenOptions p = options_.platen;
   if (!(p.radius_m > 0)) p.radius_m = s.radius_m * 7.5 / 5.0;
   if (!(p.height_m > 0)) p.height_m = s.radius_m * 11.4 / 5.0;
-  platen_ = std::make_unique<TiltingPlaten>(p, before.walls()[kPlaten].point_m,
-                                            -Eigen::Vector3d::UnitZ());
+  if (resume) p = resume->platen;
+  platen_ = std::make_unique<TiltingPlaten>(
+      p, resume ? resume->platenStartFace_m : before.walls()[kPlaten].point_m,
+      -Eigen::Vector3d::UnitZ());
+  if (resume) {
+    platen_->restore(resume->platenState);
+    h0_m_ = resume->h0_m;
+    v0_m3_ = resume->v0_m3;
+  }
 
   SimulationOptions so = before.options();
   so.contact = rigid_.contact;
   so.boundaryContact = {options_.membraneContact};
   so.timeStep_s = 1.0;
   sim_ = std::make_unique<Simulation>(bodies, so);
-  sim_->addWall(planeWall(before.walls()[kBottom].point_m, Eigen::Vector3d::UnitZ(),
+  sim_->addWall(planeWall(Eigen::Vector3d(0, 0, m.bottom_m), Eigen::Vector3d::UnitZ(),
                           options_.platenContact, "bottom"));
   sim_->addWall(platen_->faceWall(options_.platenContact));
   sim_->setTimeStep(std::min(before.options().timeStep_s, sim_->criticalTimeStep_s()));
   sim_->setExternalForces([this](const Simulation& sim, std::vector<Eigen::Vector3d>& force) {
     membrane_->addForces(sim.bodies(), rigid_.cellPressure_Pa, force);
   });
+}
+
+MembraneResume MembraneTriaxial::resumeState() const {
+  MembraneResume r;
+  r.membrane = membrane_->options();
+  r.platen = platen_->options();
+  r.platenStartFace_m = platen_->startFace_m();
+  r.platenState = platen_->state();
+  r.h0_m = h0_m_;
+  r.v0_m3 = v0_m3_;
+  return r;
 }
 
 TriaxialState MembraneTriaxial::state() const {

@@ -30,11 +30,25 @@ struct MembraneTriaxialOptions {
 /// 3e4 N/m, k_s = 2.7e4 N/m, mu = 0.5.
 MembraneTriaxialOptions publishedMembraneOptions();
 
+/// What a resumed membrane run needs beyond the simulation's checkpoint: the membrane's and the
+/// platen's geometry when they were fitted, the platen's motion, and the loading reference.
+struct MembraneResume {
+  MembraneOptions membrane;
+  TiltingPlatenOptions platen;
+  Eigen::Vector3d platenStartFace_m = Eigen::Vector3d::Zero();
+  TiltingPlaten::State platenState;
+  double h0_m = 0.0, v0_m3 = 0.0;
+};
+
 class MembraneTriaxial {
  public:
-  /// Takes over `prepared`'s grains (positions, velocities) at its isotropic state.
+  /// Takes over `prepared`'s grains (positions, velocities) at its isotropic state; with
+  /// `resume`, the membrane and platen are rebuilt as they were (load the simulation's
+  /// checkpoint next) and loading continues from `resume`'s reference.
   MembraneTriaxial(const RigidTriaxial& prepared, const RigidTriaxialOptions& rigid,
-                   const MembraneTriaxialOptions& options);
+                   const MembraneTriaxialOptions& options, const MembraneResume* resume = nullptr);
+  /// Everything but the simulation's checkpoint, for a resume.
+  MembraneResume resumeState() const;
   MembraneTriaxial(const MembraneTriaxial&) = delete;
   MembraneTriaxial& operator=(const MembraneTriaxial&) = delete;
 

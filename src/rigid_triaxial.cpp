@@ -180,6 +180,12 @@ void RigidTriaxial::startLoading() {
   v0_m3_ = s.volume_m3;
 }
 
+void RigidTriaxial::resumeLoading(double h0_m, double v0_m3) {
+  if (options_.compactionFriction >= 0.0) sim_.setContactParameters(options_.contact);
+  h0_m_ = h0_m;
+  v0_m3_ = v0_m3;
+}
+
 TriaxialPoint RigidTriaxial::point() const {
   if (!(h0_m_ > 0.0)) throw std::logic_error("triaxial: call startLoading() before point()");
   const TriaxialState s = state();

@@ -93,6 +93,10 @@ class RigidTriaxial {
   TriaxialState state() const;
   /// Marks the start of axial loading: strains are measured from here.
   void startLoading();
+  /// Axial loading resumed from a checkpoint: the reference height and volume of its start.
+  void resumeLoading(double h0_m, double v0_m3);
+  double startHeight_m() const { return h0_m_; }
+  double startVolume_m3() const { return v0_m3_; }
   /// The current point of the curves (after startLoading()).
   TriaxialPoint point() const;
   /// 1 - solid volume / enclosed volume, now.

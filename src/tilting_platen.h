@@ -31,6 +31,21 @@ class TiltingPlaten {
   /// Puts `wall` at the current face pose and motion (after advance()).
   void updateWall(Wall& wall) const;
 
+  /// What moves (for checkpoints): the tip, the rotation since the start, the spin, the ram.
+  struct State {
+    Eigen::Vector3d tip_m, omega_rad_s, ramVelocity_m_s;
+    Eigen::Quaterniond rotation;
+  };
+  State state() const { return {tip_m_, omega_rad_s_, ramVelocity_m_s_, rotation_}; }
+  void restore(const State& s) {
+    tip_m_ = s.tip_m;
+    omega_rad_s_ = s.omega_rad_s;
+    ramVelocity_m_s_ = s.ramVelocity_m_s;
+    rotation_ = s.rotation;
+  }
+  /// The face centre when the platen was placed.
+  const Eigen::Vector3d& startFace_m() const { return face0_m_; }
+
   /// The ram's velocity (m/s, world): the tip moves with it.
   void setRamVelocity(const Eigen::Vector3d& v_m_s) { ramVelocity_m_s_ = v_m_s; }
   /// One step: `force_N` acting at points whose total moment about the face centre is

@@ -75,5 +75,16 @@ expect_error "absent.csv" analyze "$dir/whole/final_state.txt" "$dir/absent.csv"
 expect_error "2 labels given for 3 stations" analyze "$dir/whole/final_state.txt" "$dir/whole/final_state.txt" "$dir/whole/final_state.txt" --labels 0,1 -o "$dir/an"
 "$app" analyze "$dir/whole/final_state.txt" "$dir/whole/final_state.txt" -o "$dir/an2" > /dev/null 2>&1 || { echo "FAIL: analyze of two state files"; fail=1; }
 [[ -s "$dir/an2/bands.csv" && -s "$dir/an2/pair_000_001/grains.csv" ]] || { echo "FAIL: analyze outputs missing"; fail=1; }
+# A triaxial run resumed from its checkpoint ends exactly where an uninterrupted one does.
+for form in rigid membrane; do
+  for strain in 0.006 0.003; do
+    printf "form = $form\ngrains = 80\ngrains_across = 4\nshape = sphere\naxial_strain = $strain\noutput_every_strain = 0.003\n" > "$dir/r$strain.cfg"
+  done
+  "$app" triaxial "$dir/r0.006.cfg" -o "$dir/whole_$form" > /dev/null 2>&1
+  "$app" triaxial "$dir/r0.003.cfg" -o "$dir/part_$form" > /dev/null 2>&1
+  "$app" triaxial "$dir/r0.006.cfg" -o "$dir/part_$form" --resume > /dev/null 2>&1 || { echo "FAIL: triaxial --resume ($form)"; fail=1; }
+  if ! cmp -s <(tail -1 "$dir/whole_$form/curves.csv") <(tail -1 "$dir/part_$form/curves.csv"); then echo "FAIL: resumed triaxial differs ($form)"; fail=1; fi
+done
+expect_error "checkpoint.txt" triaxial "$dir/r0.006.cfg" -o "$dir/nothing_here" --resume
 [[ $fail -eq 0 ]] && echo "cli_errors: all checks passed"
 exit $fail
