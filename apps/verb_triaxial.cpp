@@ -4,6 +4,7 @@
 #include "cli_args.h"
 #include "verbs.h"
 
+#include "avatar/dem/analysis/contact_stress.h"
 #include "avatar/dem/analysis/csv_table.h"
 #include "avatar/dem/analysis/simulation_station.h"
 #include "avatar/dem/analysis/triaxial_figures.h"
@@ -36,12 +37,13 @@ void writeCurves(const std::string& path, const std::vector<TriaxialPoint>& rows
     std::ofstream out(tmp);
     out << std::setprecision(8)
         << "axial_strain,volumetric_strain,sigma1_Pa,sigma3_Pa,stress_ratio,q_Pa,p_Pa,porosity,"
-           "coordination,inertial_number,platen_tilt_rad,platen_lateral_m\n";
+           "coordination,inertial_number,platen_tilt_rad,platen_lateral_m,contact_axial_Pa,"
+           "contact_radial_Pa\n";
     for (const TriaxialPoint& r : rows)
       out << r.axialStrain << "," << r.volumetricStrain << "," << r.sigma1_Pa << "," << r.sigma3_Pa
           << "," << r.stressRatio << "," << r.q_Pa << "," << r.p_Pa << "," << r.porosity << ","
           << r.coordination << "," << r.inertialNumber << "," << r.platenTilt_rad << ","
-          << r.platenLateral_m << "\n";
+          << r.platenLateral_m << "," << r.contactAxial_Pa << "," << r.contactRadial_Pa << "\n";
     out.close();
     if (!out) throwFileError(tmp, "write failed");
   });
@@ -86,14 +88,26 @@ std::vector<TriaxialPoint> readCurves(const std::string& path) {
                          "coordination",
                          "inertial_number",
                          "platen_tilt_rad",
-                         "platen_lateral_m"};
+                         "platen_lateral_m",
+                         "contact_axial_Pa",
+                         "contact_radial_Pa"};
   for (std::size_t r = 0; r < t.rows(); ++r) {
     TriaxialPoint& p = rows[r];
-    double* fields[] = {&p.axialStrain,    &p.volumetricStrain, &p.sigma1_Pa,
-                        &p.sigma3_Pa,      &p.stressRatio,      &p.q_Pa,
-                        &p.p_Pa,           &p.porosity,         &p.coordination,
-                        &p.inertialNumber, &p.platenTilt_rad,   &p.platenLateral_m};
-    for (std::size_t k = 0; k < 12; ++k) *fields[k] = t.at(r, t.column(names[k]));
+    double* fields[] = {&p.axialStrain,
+                        &p.volumetricStrain,
+                        &p.sigma1_Pa,
+                        &p.sigma3_Pa,
+                        &p.stressRatio,
+                        &p.q_Pa,
+                        &p.p_Pa,
+                        &p.porosity,
+                        &p.coordination,
+                        &p.inertialNumber,
+                        &p.platenTilt_rad,
+                        &p.platenLateral_m,
+                        &p.contactAxial_Pa,
+                        &p.contactRadial_Pa};
+    for (std::size_t k = 0; k < 14; ++k) *fields[k] = t.at(r, t.column(names[k]));
   }
   if (rows.empty()) throwFileError(path, "no rows to resume from");
   return rows;
@@ -175,6 +189,10 @@ int runTriaxial(int argc, char** argv) {
       // The rigid form prepared the specimen; now the membrane and the tilting platen take over.
       std::cerr << "rigid isotropic state after " << isoSteps << " steps; fitting the membrane\n";
       membrane = std::make_unique<MembraneTriaxial>(test, config.triaxial, config.membrane);
+      std::cerr << "rigid: radius " << test.state().radius_m << " m, porosity " << test.porosity()
+                << "; membrane: " << membrane->membrane().spheres() << " spheres, radius "
+                << membrane->state().radius_m << " m, porosity "
+                << 1 - membrane->solidVolume_m3() / membrane->state().volume_m3 << "\n";
       isoSteps += membrane->compactIsotropically(0.01, 500, maxIso, reached, &std::cerr);
       if (!reached)
         throw std::runtime_error("isotropic compression in the membrane did not settle in " +
@@ -184,7 +202,15 @@ int runTriaxial(int argc, char** argv) {
   }
   const Simulation& sim = membrane ? membrane->simulation() : test.simulation();
   auto stepAxial = [&] { membrane ? membrane->stepAxial() : test.stepAxial(); };
-  auto point = [&] { return membrane ? membrane->point() : test.point(); };
+  auto point = [&] {
+    TriaxialPoint p = membrane ? membrane->point() : test.point();
+    // The contact-force stress beside the boundary stresses (they agree at equilibrium).
+    const double volume = membrane ? membrane->state().volume_m3 : test.state().volume_m3;
+    const Eigen::Matrix3d s = christoffersenStress_Pa(stationOf(sim).contacts, volume);
+    p.contactAxial_Pa = s(2, 2);
+    p.contactRadial_Pa = 0.5 * (s(0, 0) + s(1, 1));
+    return p;
+  };
   if (!resume) {
     porosity0 = point().porosity;
     rows.push_back(point());

@@ -66,6 +66,15 @@ MembraneTriaxial::MembraneTriaxial(const RigidTriaxial& prepared, const RigidTri
   m.radius_m = s.radius_m + m.sphereRadius_m;
   if (resume) m = resume->membrane;
   membrane_ = std::make_unique<Membrane>(m);
+  // Fewer spheres around and the polygon of centres is no cylinder (9 around: the enclosed volume
+  // is 12 % short) and grains slip between them.
+  if (membrane_->perRing() < 12)
+    throw std::invalid_argument("membrane: only " + std::to_string(membrane_->perRing()) +
+                                " spheres around a specimen of "
+                                "radius " +
+                                std::to_string(s.radius_m) +
+                                " m; at least 12 are needed: a wider specimen "
+                                "(grains_across) or a smaller membrane_sphere_radius_m");
   std::vector<Body> spheres = membrane_->makeBodies(sphere, bodies.size());
   bodies.insert(bodies.end(), spheres.begin(), spheres.end());
   for (int k = 0; k < membrane_->perRing(); ++k)

@@ -49,6 +49,9 @@ struct TriaxialPoint {
   double inertialNumber = 0.0;    ///< axial strain rate x d50 x sqrt(density / p)
   double platenTilt_rad = 0.0;    ///< membrane form: tilt of the loading platen
   double platenLateral_m = 0.0;   ///< membrane form: lateral displacement of the platen face
+  /// The average stress from all contact forces (walls and membrane included) over the enclosed
+  /// volume, sigma = sum F (x) d / V: its axial and mean radial components (filled by the run).
+  double contactAxial_Pa = 0.0, contactRadial_Pa = 0.0;
 };
 
 /// Grains in a rigid cylinder of `radius_m` about the z axis between frictionless plane walls at

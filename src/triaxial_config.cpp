@@ -155,6 +155,10 @@ TriaxialConfig readTriaxialConfig(const std::string& path) {
                    "volume; granular packings are not denser or looser than that)");
   if (c.targetPorosity != 0.0 && !c.stateFile.empty())
     throwFileError(path, "target_porosity applies to generated specimens, not to a state_file");
+  if (c.form == "membrane" && c.stateFile.empty() && c.triaxial.grainsAcross < 5)
+    throwFileError(path,
+                   "grains_across must be at least 5 for form = membrane (a narrower "
+                   "specimen has too few membrane spheres around it)");
   if (c.stateFile.empty() != c.avatarsDir.empty())
     throwFileError(path, "state_file and avatars_dir go together (a given specimen needs both)");
   return c;

@@ -78,7 +78,7 @@ expect_error "2 labels given for 3 stations" analyze "$dir/whole/final_state.txt
 # A triaxial run resumed from its checkpoint ends exactly where an uninterrupted one does.
 for form in rigid membrane; do
   for strain in 0.006 0.003; do
-    printf "form = $form\ngrains = 80\ngrains_across = 4\nshape = sphere\naxial_strain = $strain\noutput_every_strain = 0.003\n" > "$dir/r$strain.cfg"
+    printf "form = $form\ngrains = 120\ngrains_across = 5\nshape = sphere\naxial_strain = $strain\noutput_every_strain = 0.003\n" > "$dir/r$strain.cfg"
   done
   "$app" triaxial "$dir/r0.006.cfg" -o "$dir/whole_$form" > /dev/null 2>&1
   "$app" triaxial "$dir/r0.003.cfg" -o "$dir/part_$form" > /dev/null 2>&1
@@ -86,5 +86,7 @@ for form in rigid membrane; do
   if ! cmp -s <(tail -1 "$dir/whole_$form/curves.csv") <(tail -1 "$dir/part_$form/curves.csv"); then echo "FAIL: resumed triaxial differs ($form)"; fail=1; fi
 done
 expect_error "checkpoint.txt" triaxial "$dir/r0.006.cfg" -o "$dir/nothing_here" --resume
+printf 'form = membrane\ngrains = 60\ngrains_across = 3\nshape = sphere\n' > "$dir/thin.cfg"
+expect_error "grains_across must be at least 5" triaxial "$dir/thin.cfg" -o "$dir/thin"
 [[ $fail -eq 0 ]] && echo "cli_errors: all checks passed"
 exit $fail
