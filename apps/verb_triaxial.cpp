@@ -33,10 +33,8 @@ namespace avatar::cli {
 namespace {
 
 void writeCurves(const std::string& path, const std::vector<TriaxialPoint>& rows) {
-  writeFileAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    out << std::setprecision(8)
-        << "axial_strain,volumetric_strain,sigma1_Pa,sigma3_Pa,stress_ratio,q_Pa,p_Pa,porosity,"
+  writeTextAtomically(path, 8, [&](std::ostream& out) {
+    out << "axial_strain,volumetric_strain,sigma1_Pa,sigma3_Pa,stress_ratio,q_Pa,p_Pa,porosity,"
            "coordination,inertial_number,platen_tilt_rad,platen_lateral_m,contact_axial_Pa,"
            "contact_radial_Pa\n";
     for (const TriaxialPoint& r : rows)
@@ -44,8 +42,6 @@ void writeCurves(const std::string& path, const std::vector<TriaxialPoint>& rows
           << "," << r.stressRatio << "," << r.q_Pa << "," << r.p_Pa << "," << r.porosity << ","
           << r.coordination << "," << r.inertialNumber << "," << r.platenTilt_rad << ","
           << r.platenLateral_m << "," << r.contactAxial_Pa << "," << r.contactRadial_Pa << "\n";
-    out.close();
-    if (!out) throwFileError(tmp, "write failed");
   });
 }
 
@@ -286,9 +282,8 @@ int runTriaxial(int argc, char** argv) {
   std::size_t peak = 0;
   for (std::size_t n = 0; n < rows.size(); ++n)
     if (rows[n].stressRatio > rows[peak].stressRatio) peak = n;
-  writeFileAtomically(dir + "/run.json", [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    out << std::setprecision(9) << "{\n  \"software\": \"avatar " << version() << "\",\n";
+  writeTextAtomically(dir + "/run.json", 9, [&](std::ostream& out) {
+    out << "{\n  \"software\": \"avatar " << version() << "\",\n";
     std::istringstream lines(used.str());
     std::string line;
     while (std::getline(lines, line)) {

@@ -14,14 +14,7 @@ namespace avatar {
 namespace {
 
 void writeText(const std::string& path, const std::function<void(std::ostream&)>& body) {
-  writeFileAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    if (!out) throwFileError(tmp, "cannot open for writing");
-    out << std::setprecision(9);
-    body(out);
-    out.close();
-    if (!out) throwFileError(tmp, "write failed (disk full?)");
-  });
+  writeTextAtomically(path, 9, body);
 }
 
 Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q) {

@@ -20,9 +20,8 @@ void put(std::ostream& out, const std::string& key, std::initializer_list<double
 }  // namespace
 
 void writeTriaxialProgress(const std::string& path, const TriaxialProgress& p) {
-  writeFileAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    out << std::setprecision(17) << "# avatar triaxial progress (resume with --resume)\n"
+  writeTextAtomically(path, 17, [&](std::ostream& out) {
+    out << "# avatar triaxial progress (resume with --resume)\n"
         << "form " << p.form << '\n';
     put(out, "loading_steps", {double(p.loadingSteps)});
     put(out, "isotropic_steps", {double(p.isotropicSteps)});
@@ -48,7 +47,6 @@ void writeTriaxialProgress(const std::string& path, const TriaxialProgress& p) {
       put(out, "platen_rotation", {s.rotation.w(), s.rotation.x(), s.rotation.y(), s.rotation.z()});
       put(out, "membrane_reference", {m.h0_m, m.v0_m3});
     }
-    if (!out) throwFileError(path, "write failed (disk full?)");
   });
 }
 

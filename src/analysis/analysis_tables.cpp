@@ -3,22 +3,10 @@
 #include "avatar/vdb/atomic_file.h"
 
 #include <cmath>
-#include <fstream>
 #include <functional>
-#include <iomanip>
 
 namespace avatar {
 namespace {
-
-template <typename Write>
-void writeText(const std::string& path, Write write) {
-  writeFileAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    out << std::setprecision(10);
-    write(out);
-    if (!out) throwFileError(path, "write failed (disk full?)");
-  });
-}
 
 void writeSymmetric(std::ostream& out, const Eigen::Matrix3d& m) {
   out << ',' << m(0, 0) << ',' << m(1, 1) << ',' << m(2, 2) << ',' << m(1, 2) << ',' << m(0, 2)
@@ -29,7 +17,7 @@ void writeSymmetric(std::ostream& out, const Eigen::Matrix3d& m) {
 
 void writeGrainTable(const std::string& path, const PairAnalysis& a,
                      const std::vector<double>& cumulativeRotation_rad) {
-  writeText(path, [&](std::ostream& out) {
+  writeTextAtomically(path, 10, [&](std::ostream& out) {
     out << "id,x_m,y_m,z_m,ux_m,uy_m,uz_m,rotx_rad,roty_rad,rotz_rad,rotation_rad,"
            "cumulative_rotation_rad,exx,eyy,ezz,eyz,exz,exy,eps_v,eps_s,strain_valid,on_hull,"
            "strain_outlier,rotation_outlier,distance_from_band_m\n";
@@ -50,7 +38,7 @@ void writeGrainTable(const std::string& path, const PairAnalysis& a,
 void writeGrainVtk(const std::string& path, const PairAnalysis& a,
                    const std::vector<double>& cumulativeRotation_rad) {
   const std::vector<GrainIncrement>& g = a.increments.grains;
-  writeText(path, [&](std::ostream& out) {
+  writeTextAtomically(path, 10, [&](std::ostream& out) {
     out << "# vtk DataFile Version 3.0\navatar analysis: grain increments\nASCII\n"
            "DATASET POLYDATA\nPOINTS "
         << g.size() << " double\n";
@@ -87,7 +75,7 @@ void writeGrainVtk(const std::string& path, const PairAnalysis& a,
 }
 
 void writeProfileTable(const std::string& path, const PairAnalysis& a) {
-  writeText(path, [&](std::ostream& out) {
+  writeTextAtomically(path, 10, [&](std::ostream& out) {
     out << "distance_m,distance_d50,grains,mean_eps_s,mean_rotation_rad\n";
     for (std::size_t b = 0; b < a.profile.distance_m.size(); ++b)
       out << a.profile.distance_m[b] << ',' << a.profile.distance_m[b] / a.grainDiameter_m << ','
@@ -97,7 +85,7 @@ void writeProfileTable(const std::string& path, const PairAnalysis& a) {
 }
 
 void writeStressTable(const std::string& path, const PairAnalysis& a) {
-  writeText(path, [&](std::ostream& out) {
+  writeTextAtomically(path, 10, [&](std::ostream& out) {
     out << "region,volume_m3,contacts,sxx_Pa,syy_Pa,szz_Pa,syz_Pa,sxz_Pa,sxy_Pa,sigma1_Pa,"
            "sigma2_Pa,sigma3_Pa,sigma1_x,sigma1_y,sigma1_z,sigma1_inclination_deg,mobilised_"
            "friction_deg,fxx,fyy,fzz,fyz,fxz,"
@@ -120,7 +108,7 @@ void writeStressTable(const std::string& path, const PairAnalysis& a) {
 
 void writeRoseTable(const std::string& path, const PairAnalysis& a,
                     const EqualAreaHemisphere& bins) {
-  writeText(path, [&](std::ostream& out) {
+  writeTextAtomically(path, 10, [&](std::ostream& out) {
     out << "bin,cx,cy,cz,area_sr";
     for (const char* region : {"specimen", "band", "outside"})
       out << ',' << region << "_contacts," << region << "_contacts_per_m3," << region

@@ -24,9 +24,8 @@ std::string pairFolder(std::size_t from, std::size_t to) {
 
 void writeBandTable(const std::string& path, const std::vector<PairSummary>& pairs,
                     const std::string& labelName) {
-  writeFileAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    out << std::setprecision(10) << "from,to," << labelName << "_from," << labelName
+  writeTextAtomically(path, 10, [&](std::ostream& out) {
+    out << "from,to," << labelName << "_from," << labelName
         << "_to,grains,theta_strain_deg,phi_strain_deg,band_grains_strain,theta_rotation_deg,"
            "phi_rotation_deg,band_grains_rotation,thickness_m,thickness_d50,d50_m,"
            "band_dilatancy_deg,roscoe_deg,band_friction_deg,mohr_coulomb_deg\n";
@@ -42,7 +41,6 @@ void writeBandTable(const std::string& path, const std::vector<PairSummary>& pai
           << (p.hasContacts ? p.bandFriction_deg : nan) << ','
           << (p.hasContacts ? p.mohrCoulomb_deg : nan) << '\n';
     }
-    if (!out) throwFileError(path, "write failed (disk full?)");
   });
 }
 
@@ -119,14 +117,11 @@ std::vector<PairSummary> analyzeSequence(const std::vector<Station>& stations,
   }
   writeBandTable(outputDir + "/bands.csv", summaries, o.labelName);
   const PeakPrediction peak = peakPrediction(summaries);
-  writeFileAtomically(outputDir + "/peak.csv", [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    out << std::setprecision(10)
-        << "friction_max_deg,dilatancy_max_deg,theta_mohr_coulomb_deg,theta_roscoe_deg,"
+  writeTextAtomically(outputDir + "/peak.csv", 10, [&](std::ostream& out) {
+    out << "friction_max_deg,dilatancy_max_deg,theta_mohr_coulomb_deg,theta_roscoe_deg,"
            "theta_last_band_deg\n"
         << peak.frictionMax_deg << ',' << peak.dilatancyMax_deg << ',' << peak.mohrCoulomb_deg
         << ',' << peak.roscoe_deg << ',' << peak.lastInclination_deg << '\n';
-    if (!out) throwFileError(outputDir + "/peak.csv", "write failed (disk full?)");
   });
   if (o.figures && summaries.size() > 0)
     writeBandInclinationFigure(outputDir + "/band_inclination.png", summaries, o.labelName);

@@ -41,11 +41,9 @@ Eigen::Vector3d vectorAt(const CsvTable& t, std::size_t row, const std::size_t c
 
 template <typename Write>
 void writeCsv(const std::string& path, const std::string& header, Write rows) {
-  writeFileAtomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    out << std::setprecision(17) << header << '\n';
+  writeTextAtomically(path, 17, [&](std::ostream& out) {
+    out << header << '\n';
     rows(out);
-    if (!out) throwFileError(path, "write failed (disk full?)");
   });
 }
 
@@ -166,7 +164,7 @@ void writeStation(const std::string& path, const Station& station,
     line << std::setprecision(17) << "# " << key << "=" << value << "\n";
     header += line.str();
   }
-  writeCsv(path, header + "id,x_m,y_m,z_m,qw,qx,qy,qz", [&](std::ofstream& out) {
+  writeCsv(path, header + "id,x_m,y_m,z_m,qw,qx,qy,qz", [&](std::ostream& out) {
     for (const GrainPose& g : station.grains)
       out << g.id << ',' << g.centroid_m.x() << ',' << g.centroid_m.y() << ',' << g.centroid_m.z()
           << ',' << g.orientation.w() << ',' << g.orientation.x() << ',' << g.orientation.y() << ','
@@ -175,7 +173,7 @@ void writeStation(const std::string& path, const Station& station,
 }
 
 void writeContacts(const std::string& path, const std::vector<StationContact>& contacts) {
-  writeCsv(path, "a,b,x_m,y_m,z_m,nx,ny,nz,fx_N,fy_N,fz_N,dx_m,dy_m,dz_m", [&](std::ofstream& out) {
+  writeCsv(path, "a,b,x_m,y_m,z_m,nx,ny,nz,fx_N,fy_N,fz_N,dx_m,dy_m,dz_m", [&](std::ostream& out) {
     for (const StationContact& c : contacts) {
       out << c.a << ',' << c.b;
       for (const Eigen::Vector3d* v : {&c.point_m, &c.normal, &c.force_N, &c.branch_m})
@@ -188,7 +186,7 @@ void writeContacts(const std::string& path, const std::vector<StationContact>& c
 void writeTracking(const std::string& path, const Station& reference, const Station& current) {
   std::unordered_map<int64_t, const GrainPose*> ref;
   for (const GrainPose& g : reference.grains) ref[g.id] = &g;
-  writeCsv(path, "id,tx_m,ty_m,tz_m,rotx_rad,roty_rad,rotz_rad,converged", [&](std::ofstream& out) {
+  writeCsv(path, "id,tx_m,ty_m,tz_m,rotx_rad,roty_rad,rotz_rad,converged", [&](std::ostream& out) {
     for (const GrainPose& g : current.grains) {
       const auto it = ref.find(g.id);
       if (it == ref.end()) continue;
