@@ -32,23 +32,16 @@ MembraneTriaxialOptions publishedMembraneOptions() {
 MembraneTriaxial::MembraneTriaxial(const RigidTriaxial& prepared, const RigidTriaxialOptions& rigid,
                                    const MembraneTriaxialOptions& options,
                                    const MembraneResume* resume)
-    : rigid_(rigid), options_(options) {
+    : rigid_(rigid), options_(options), constants_(prepared.constants()) {
   const Simulation& before = prepared.simulation();
   const TriaxialState s = prepared.state();
   std::vector<Body> bodies = before.bodies();
-  grains_ = bodies.size();
-  for (const Body& b : bodies) {
-    solid_m3_ += b.avatar->volume_m3();
-    meanDiameter_m_ += b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
-    meanDensity_kg_m3_ += b.mass_kg / b.avatar->volume_m3();
-  }
-  meanDiameter_m_ /= double(grains_);
-  meanDensity_kg_m3_ /= double(grains_);
+  const SpecimenConstants& specimen = constants_;
 
   // The membrane fitted around the specimen: sphere surfaces on the rigid wall's radius.
   MembraneOptions m;
   m.sphereRadius_m =
-      options_.sphereRadius_m > 0 ? options_.sphereRadius_m : meanDiameter_m_ * 0.22 / 0.34;
+      options_.sphereRadius_m > 0 ? options_.sphereRadius_m : specimen.meanDiameter_m * 0.22 / 0.34;
   m.radius_m = s.radius_m + m.sphereRadius_m;
   m.bottom_m = before.walls()[kBottom].point_m.z();
   m.top_m = before.walls()[kPlaten].point_m.z();
@@ -130,11 +123,6 @@ TriaxialState MembraneTriaxial::state() const {
   return s;
 }
 
-double MembraneTriaxial::servoSpeed(double sigma) const {
-  const double e = (rigid_.cellPressure_Pa - sigma) / rigid_.cellPressure_Pa;
-  return std::clamp(rigid_.servoGain * e, -1.0, 1.0) * rigid_.maxWallSpeed_m_s;
-}
-
 void MembraneTriaxial::step(const Eigen::Vector3d& ramVelocity) {
   const double dt = sim_->options().timeStep_s;
   platen_->setRamVelocity(ramVelocity);
@@ -163,7 +151,7 @@ void MembraneTriaxial::step(const Eigen::Vector3d& ramVelocity) {
 }
 
 void MembraneTriaxial::stepIsotropic() {
-  step(Eigen::Vector3d(0, 0, -servoSpeed(state().sigma1_Pa)));
+  step(Eigen::Vector3d(0, 0, -servoSpeed_m_s(rigid_, state().sigma1_Pa)));
 }
 
 std::size_t MembraneTriaxial::compactIsotropically(double tolerance, std::size_t calmSteps,
@@ -196,20 +184,8 @@ void MembraneTriaxial::startLoading() {
 
 TriaxialPoint MembraneTriaxial::point() const {
   if (!(h0_m_ > 0.0)) throw std::logic_error("triaxial: call startLoading() before point()");
-  const TriaxialState s = state();
-  TriaxialPoint p;
-  p.axialStrain = 1.0 - s.height_m / h0_m_;
-  p.volumetricStrain = (s.volume_m3 - v0_m3_) / v0_m3_;
-  p.sigma1_Pa = s.sigma1_Pa;
-  p.sigma3_Pa = s.sigma3_Pa;
-  p.stressRatio = s.sigma1_Pa / s.sigma3_Pa;
-  p.q_Pa = s.sigma1_Pa - s.sigma3_Pa;
-  p.p_Pa = (s.sigma1_Pa + 2.0 * s.sigma3_Pa) / 3.0;
-  p.porosity = 1.0 - solid_m3_ / s.volume_m3;
-  p.coordination = 2.0 * double(sim_->statistics().touchingPairs) / double(grains_);
-  p.inertialNumber = p.p_Pa > 0.0 ? rigid_.axialStrainRate_1_s * meanDiameter_m_ *
-                                        std::sqrt(meanDensity_kg_m3_ / p.p_Pa)
-                                  : 0.0;
+  TriaxialPoint p = curvePoint(state(), h0_m_, v0_m3_, constants_, sim_->statistics().touchingPairs,
+                               rigid_.axialStrainRate_1_s);
   p.platenTilt_rad = platen_->tilt_rad();
   p.platenLateral_m = platen_->lateralDisplacement_m().norm();
   return p;
@@ -222,7 +198,7 @@ std::size_t MembraneTriaxial::escapedGrains() const {
   const Eigen::Vector3d face = platen_->faceCentre_m(), normal = platen_->faceNormal();
   const int rings = membrane_->rings(), n = membrane_->perRing();
   std::size_t escaped = 0;
-  for (std::size_t g = 0; g < grains_; ++g) {
+  for (std::size_t g = 0; g < constants_.grains; ++g) {
     const Eigen::Vector3d& x = bodies[g].position_m;
     if (x.z() < bottom || (x - face).dot(normal) < 0) {
       ++escaped;
@@ -236,7 +212,8 @@ std::size_t MembraneTriaxial::escapedGrains() const {
     double outer = 0.0;
     for (int ring = 0; ring < rings; ++ring) {
       const double z = bodies[membrane_->body(ring, 0)].position_m.z();
-      if (std::abs(z - x.z()) > 2 * membrane_->options().sphereRadius_m + meanDiameter_m_) continue;
+      if (std::abs(z - x.z()) > 2 * membrane_->options().sphereRadius_m + constants_.meanDiameter_m)
+        continue;
       const int k = static_cast<int>(std::lround(angle / (2 * kPi) * n - 0.5 * (ring % 2))) % n;
       for (int dk = -1; dk <= 1; ++dk) {
         const Eigen::Vector3d s = bodies[membrane_->body(ring, (k + dk + n) % n)].position_m - axis;

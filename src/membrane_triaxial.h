@@ -65,24 +65,22 @@ class MembraneTriaxial {
   /// Grains whose centroid is outside the membrane (radially beyond the nearest membrane sphere)
   /// or beyond a platen face.
   std::size_t escapedGrains() const;
-  std::size_t grains() const { return grains_; }
+  std::size_t grains() const { return constants_.grains; }
   Simulation& simulation() { return *sim_; }
   const Simulation& simulation() const { return *sim_; }
   const Membrane& membrane() const { return *membrane_; }
   const TiltingPlaten& platen() const { return *platen_; }
-  double solidVolume_m3() const { return solid_m3_; }
+  double solidVolume_m3() const { return constants_.solid_m3; }
 
  private:
   void step(const Eigen::Vector3d& ramVelocity_m_s);
-  double servoSpeed(double sigma_Pa) const;
   RigidTriaxialOptions rigid_;
   MembraneTriaxialOptions options_;
-  std::size_t grains_ = 0;
   std::unique_ptr<Membrane> membrane_;
   std::unique_ptr<TiltingPlaten> platen_;
   std::unique_ptr<Simulation> sim_;
   std::vector<std::size_t> topRow_;
-  double solid_m3_ = 0.0, meanDiameter_m_ = 0.0, meanDensity_kg_m3_ = 0.0;
+  SpecimenConstants constants_;  ///< of the grains taken over (the prepared specimen's)
   double h0_m_ = 0.0, v0_m3_ = 0.0;
 };
 

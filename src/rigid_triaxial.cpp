@@ -113,14 +113,45 @@ RigidTriaxial::RigidTriaxial(Simulation specimen, const RigidTriaxialOptions& op
     compaction.friction = options_.compactionFriction;
     sim_.setContactParameters(compaction);
   }
-  // Constants of the specimen, for porosity and the inertial number.
-  for (const Body& b : sim_.bodies()) {
-    solid_m3_ += b.avatar->volume_m3();
-    meanDiameter_m_ += b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
-    meanDensity_kg_m3_ += b.mass_kg / b.avatar->volume_m3();
+  constants_ = specimenConstants(sim_.bodies());
+}
+
+SpecimenConstants specimenConstants(const std::vector<Body>& bodies) {
+  SpecimenConstants c;
+  for (const Body& b : bodies) {
+    if (b.group != 0) continue;
+    ++c.grains;
+    c.solid_m3 += b.avatar->volume_m3();
+    c.meanDiameter_m += b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m();
+    c.meanDensity_kg_m3 += b.mass_kg / b.avatar->volume_m3();
   }
-  meanDiameter_m_ /= double(sim_.bodies().size());
-  meanDensity_kg_m3_ /= double(sim_.bodies().size());
+  c.meanDiameter_m /= double(c.grains);
+  c.meanDensity_kg_m3 /= double(c.grains);
+  return c;
+}
+
+TriaxialPoint curvePoint(const TriaxialState& s, double h0_m, double v0_m3,
+                         const SpecimenConstants& specimen, std::size_t touchingPairs,
+                         double axialStrainRate_1_s) {
+  TriaxialPoint p;
+  p.axialStrain = 1.0 - s.height_m / h0_m;
+  p.volumetricStrain = (s.volume_m3 - v0_m3) / v0_m3;
+  p.sigma1_Pa = s.sigma1_Pa;
+  p.sigma3_Pa = s.sigma3_Pa;
+  p.stressRatio = s.sigma3_Pa > 0.0 ? s.sigma1_Pa / s.sigma3_Pa : 0.0;
+  p.q_Pa = s.sigma1_Pa - s.sigma3_Pa;
+  p.p_Pa = (s.sigma1_Pa + 2.0 * s.sigma3_Pa) / 3.0;
+  p.porosity = 1.0 - specimen.solid_m3 / s.volume_m3;
+  p.coordination = 2.0 * double(touchingPairs) / double(specimen.grains);
+  p.inertialNumber = p.p_Pa > 0.0 ? axialStrainRate_1_s * specimen.meanDiameter_m *
+                                        std::sqrt(specimen.meanDensity_kg_m3 / p.p_Pa)
+                                  : 0.0;
+  return p;
+}
+
+double servoSpeed_m_s(const RigidTriaxialOptions& o, double sigma) {
+  const double e = (o.cellPressure_Pa - sigma) / o.cellPressure_Pa;
+  return std::clamp(o.servoGain * e, -1.0, 1.0) * o.maxWallSpeed_m_s;
 }
 
 TriaxialState RigidTriaxial::state() const {
@@ -133,17 +164,11 @@ TriaxialState RigidTriaxial::state() const {
   return s;
 }
 
-double RigidTriaxial::servoSpeed(double sigma) const {
-  // Positive: the wall moves into the specimen (stress below target).
-  const double e = (options_.cellPressure_Pa - sigma) / options_.cellPressure_Pa;
-  return std::clamp(options_.servoGain * e, -1.0, 1.0) * options_.maxWallSpeed_m_s;
-}
-
 void RigidTriaxial::stepIsotropic() {
   sim_.step();
   const TriaxialState s = state();
-  sim_.walls()[kTop].velocity_m_s = Eigen::Vector3d(0, 0, -servoSpeed(s.sigma1_Pa));
-  sim_.walls()[kCylinder].radialVelocity_m_s = -servoSpeed(s.sigma3_Pa);
+  sim_.walls()[kTop].velocity_m_s = Eigen::Vector3d(0, 0, -servoSpeed_m_s(options_, s.sigma1_Pa));
+  sim_.walls()[kCylinder].radialVelocity_m_s = -servoSpeed_m_s(options_, s.sigma3_Pa);
 }
 
 std::size_t RigidTriaxial::compactIsotropically(double tolerance, std::size_t calmSteps,
@@ -170,7 +195,7 @@ void RigidTriaxial::stepAxial() {
   const TriaxialState s = state();
   sim_.walls()[kTop].velocity_m_s =
       Eigen::Vector3d(0, 0, -options_.axialStrainRate_1_s * s.height_m);
-  sim_.walls()[kCylinder].radialVelocity_m_s = -servoSpeed(s.sigma3_Pa);
+  sim_.walls()[kCylinder].radialVelocity_m_s = -servoSpeed_m_s(options_, s.sigma3_Pa);
 }
 
 void RigidTriaxial::startLoading() {
@@ -188,21 +213,8 @@ void RigidTriaxial::resumeLoading(double h0_m, double v0_m3) {
 
 TriaxialPoint RigidTriaxial::point() const {
   if (!(h0_m_ > 0.0)) throw std::logic_error("triaxial: call startLoading() before point()");
-  const TriaxialState s = state();
-  TriaxialPoint p;
-  p.axialStrain = 1.0 - s.height_m / h0_m_;
-  p.volumetricStrain = (s.volume_m3 - v0_m3_) / v0_m3_;
-  p.sigma1_Pa = s.sigma1_Pa;
-  p.sigma3_Pa = s.sigma3_Pa;
-  p.stressRatio = s.sigma3_Pa > 0.0 ? s.sigma1_Pa / s.sigma3_Pa : 0.0;
-  p.q_Pa = s.sigma1_Pa - s.sigma3_Pa;
-  p.p_Pa = (s.sigma1_Pa + 2.0 * s.sigma3_Pa) / 3.0;
-  p.porosity = 1.0 - solid_m3_ / s.volume_m3;
-  p.coordination = 2.0 * double(sim_.statistics().touchingPairs) / double(sim_.bodies().size());
-  p.inertialNumber = p.p_Pa > 0.0 ? options_.axialStrainRate_1_s * meanDiameter_m_ *
-                                        std::sqrt(meanDensity_kg_m3_ / p.p_Pa)
-                                  : 0.0;
-  return p;
+  return curvePoint(state(), h0_m_, v0_m3_, constants_, sim_.statistics().touchingPairs,
+                    options_.axialStrainRate_1_s);
 }
 
 std::unique_ptr<RigidTriaxial> compactToPorosity(const std::vector<AvatarPtr>& library,

@@ -59,6 +59,25 @@ struct TriaxialPoint {
 Simulation specimenInside(std::vector<Body> bodies, const RigidTriaxialOptions& options,
                           double bottom_m, double top_m, double radius_m);
 
+/// What the curves need of a specimen's grains, computed once (both forms use it).
+struct SpecimenConstants {
+  std::size_t grains = 0;
+  double solid_m3 = 0.0;           ///< solid volume of all grains
+  double meanDiameter_m = 0.0;     ///< mean equivalent diameter
+  double meanDensity_kg_m3 = 0.0;  ///< mean grain density
+};
+SpecimenConstants specimenConstants(const std::vector<Body>& grains);
+
+/// A row of the curves from the boundary state now and the height and volume at the start of
+/// loading; coordination from the touching grain pairs, inertial number at the strain rate.
+TriaxialPoint curvePoint(const TriaxialState& now, double h0_m, double v0_m3,
+                         const SpecimenConstants& specimen, std::size_t touchingPairs,
+                         double axialStrainRate_1_s);
+
+/// Servo speed (m/s) of a boundary held at the cell pressure: positive moves it into the
+/// specimen (stress below target), gain x relative error, capped at the maximum wall speed.
+double servoSpeed_m_s(const RigidTriaxialOptions& options, double sigma_Pa);
+
 /// The isotropic state is reached when, over a window of `steps` steps, both stresses' mean
 /// relative errors are within `tolerance` and neither strays beyond 3 x tolerance: a packing
 /// without friction keeps rearranging, so its stress fluctuates by a few percent about the target
@@ -103,19 +122,19 @@ class RigidTriaxial {
   /// The current point of the curves (after startLoading()).
   TriaxialPoint point() const;
   /// 1 - solid volume / enclosed volume, now.
-  double porosity() const { return 1.0 - solid_m3_ / state().volume_m3; }
+  double porosity() const { return 1.0 - constants_.solid_m3 / state().volume_m3; }
   /// Solid volume of all grains, m^3.
-  double solidVolume_m3() const { return solid_m3_; }
+  double solidVolume_m3() const { return constants_.solid_m3; }
+  const SpecimenConstants& constants() const { return constants_; }
   Simulation& simulation() { return sim_; }
   const Simulation& simulation() const { return sim_; }
 
  private:
   RigidTriaxial(Simulation specimen, const RigidTriaxialOptions& options);
-  double servoSpeed(double sigma_Pa) const;
   RigidTriaxialOptions options_;
   Simulation sim_;
   double h0_m_ = 0.0, v0_m3_ = 0.0;
-  double solid_m3_ = 0.0, meanDiameter_m_ = 0.0, meanDensity_kg_m3_ = 0.0;
+  SpecimenConstants constants_;
 };
 
 /// A generated specimen brought to the cell pressure at a target porosity by friction control:
