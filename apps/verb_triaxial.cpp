@@ -202,7 +202,7 @@ int runTriaxial(int argc, char** argv) {
     TriaxialPoint p = membrane ? membrane->point() : test.point();
     // The contact-force stress beside the boundary stresses (they agree at equilibrium).
     const double volume = membrane ? membrane->state().volume_m3 : test.state().volume_m3;
-    const Eigen::Matrix3d s = christoffersenStress_Pa(stationOf(sim).contacts, volume);
+    const Eigen::Matrix3d s = christoffersenStress_Pa(stationContacts(sim), volume);
     p.contactAxial_Pa = s(2, 2);
     p.contactRadial_Pa = 0.5 * (s(0, 0) + s(1, 1));
     return p;

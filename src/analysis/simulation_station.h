@@ -9,5 +9,7 @@
 namespace avatar {
 
 Station stationOf(const Simulation& sim);
+/// Only the contacts (what the contact-force stress needs, without copying the grains).
+std::vector<StationContact> stationContacts(const Simulation& sim);
 
 }  // namespace avatar

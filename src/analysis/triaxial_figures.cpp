@@ -7,25 +7,24 @@ namespace avatar {
 
 void writeTriaxialCurvePlots(const std::string& dir, const std::vector<TriaxialPoint>& rows,
                              const std::string& title) {
-  plot::Series ratio, volume;
-  for (const TriaxialPoint& r : rows) {
-    ratio.x.push_back(100 * r.axialStrain);
-    ratio.y.push_back(r.stressRatio);
-    volume.x.push_back(100 * r.axialStrain);
-    volume.y.push_back(100 * r.volumetricStrain);
-  }
-  plot::LineChart a;
-  a.title = title;
-  a.xLabel = "axial strain (%)";
-  a.yLabel = "stress ratio sigma1 / sigma3";
-  a.series = {ratio};
-  plot::writePng(dir + "/stress_ratio.png", plot::renderLineChart(a));
-  plot::LineChart b;
-  b.title = title;
-  b.xLabel = "axial strain (%)";
-  b.yLabel = "volumetric strain (%, + dilation)";
-  b.series = {volume};
-  plot::writePng(dir + "/volumetric_strain.png", plot::renderLineChart(b));
+  auto chartAgainstStrain = [&](const std::string& file, const std::string& yLabel,
+                                double (*value)(const TriaxialPoint&)) {
+    plot::Series series;
+    for (const TriaxialPoint& r : rows) {
+      series.x.push_back(100 * r.axialStrain);
+      series.y.push_back(value(r));
+    }
+    plot::LineChart chart;
+    chart.title = title;
+    chart.xLabel = "axial strain (%)";
+    chart.yLabel = yLabel;
+    chart.series = {series};
+    plot::writePng(dir + "/" + file, plot::renderLineChart(chart));
+  };
+  chartAgainstStrain("stress_ratio.png", "stress ratio sigma1 / sigma3",
+                     [](const TriaxialPoint& r) { return r.stressRatio; });
+  chartAgainstStrain("volumetric_strain.png", "volumetric strain (%, + dilation)",
+                     [](const TriaxialPoint& r) { return 100 * r.volumetricStrain; });
 }
 
 }  // namespace avatar
