@@ -2,6 +2,7 @@
 // at equilibrium inside rigid walls, whose contact stress (wall contacts included, eq. 4.5) must
 // equal the stresses the walls measure within 2 %. Also the principal stresses, the mobilised
 // friction and dilatancy angles and the two band-inclination predictions in closed form.
+#include "../dem/dem_fixtures.h"
 #include "avatar/dem/analysis/contact_stress.h"
 #include "avatar/dem/analysis/simulation_station.h"
 #include "avatar/dem/rigid_triaxial.h"
@@ -59,13 +60,7 @@ TEST_CASE("contact stress of a specimen in equilibrium equals the boundary stres
           "[analysis][dem]") {
   AvatarOptions ao;
   ao.material.voxelSize_m = 2.8e-5;  // D50 = 0.34 mm spheres
-  RigidTriaxialOptions o;
-  o.grains = 120;
-  o.contact.normalStiffness_N_m = 1e4;
-  o.contact.shearStiffness_N_m = 1e4;
-  o.contact.friction = 0.3;
-  o.maxWallSpeed_m_s = 0.1;
-  o.servoGain = 2.0;
+  RigidTriaxialOptions o = test::servoTriaxialOptions(120, 0.3);
   o.cellPressure_Pa = 1e5;
   RigidTriaxial test({makeSphereAvatar(12, ao)}, o);
   bool reached = false;

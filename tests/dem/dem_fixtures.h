@@ -1,7 +1,9 @@
-// Shared set-ups for the LS-DEM tests: sphere avatars in SI units and single-contact evaluation.
+// Shared set-ups for the LS-DEM tests: sphere avatars in SI units, single-contact evaluation and
+// the triaxial tests' servo specimen.
 #pragma once
 
 #include "avatar/dem/narrow_phase.h"
+#include "avatar/dem/rigid_triaxial.h"
 #include "avatar/dem/simulation.h"
 #include "avatar/vdb/avatar_builders.h"
 
@@ -27,6 +29,20 @@ inline PairResult contactOf(const Body& a, const Body& b, const ContactParameter
   collide(grainSide(a), grainSide(b), model, o, 1e-9, records, r);
   if (recordsOut) *recordsOut = records;
   return r;
+}
+
+/// The triaxial tests' servo specimen: `grains` grains, k_n = k_s = 1e4 N/m (overlaps about
+/// 0.4 % of a D50 = 0.34 mm diameter at 100 kPa), grain friction `friction`, walls at most
+/// 0.1 m/s at servo gain 2.
+inline RigidTriaxialOptions servoTriaxialOptions(std::size_t grains, double friction) {
+  RigidTriaxialOptions o;
+  o.grains = grains;
+  o.contact.normalStiffness_N_m = 1e4;
+  o.contact.shearStiffness_N_m = 1e4;
+  o.contact.friction = friction;
+  o.maxWallSpeed_m_s = 0.1;
+  o.servoGain = 2.0;
+  return o;
 }
 
 }  // namespace avatar::test

@@ -7,6 +7,7 @@
 #include "avatar/dem/analysis/simulation_station.h"
 #include "avatar/dem/membrane_triaxial.h"
 #include "avatar/vdb/avatar_builders.h"
+#include "dem_fixtures.h"
 
 #include <catch2/catch.hpp>
 
@@ -17,13 +18,7 @@ TEST_CASE(
     "[dem][membrane][triaxial]") {
   AvatarOptions ao;
   ao.material.voxelSize_m = 2.8e-5;  // D50 = 0.34 mm spheres
-  RigidTriaxialOptions o;
-  o.grains = 150;
-  o.contact.normalStiffness_N_m = 1e4;
-  o.contact.shearStiffness_N_m = 1e4;
-  o.contact.friction = 0.5;
-  o.maxWallSpeed_m_s = 0.1;
-  o.servoGain = 2.0;
+  RigidTriaxialOptions o = test::servoTriaxialOptions(150, 0.5);
   o.axialStrainRate_1_s = 5.0;
   RigidTriaxial rigid({makeSphereAvatar(12, ao)}, o);
   bool reached = false;

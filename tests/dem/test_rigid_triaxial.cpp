@@ -2,6 +2,7 @@
 // holds sigma3 within 2 % while the top platen loads it (the triaxial issue's first test).
 #include "avatar/dem/rigid_triaxial.h"
 #include "avatar/vdb/avatar_builders.h"
+#include "dem_fixtures.h"
 
 #include <catch2/catch.hpp>
 
@@ -13,13 +14,7 @@ TEST_CASE(
     "[dem][triaxial]") {
   AvatarOptions ao;
   ao.material.voxelSize_m = 2.8e-5;  // D50 = 0.34 mm spheres, 12 voxels across
-  RigidTriaxialOptions o;
-  o.grains = 200;
-  o.contact.normalStiffness_N_m = 1e4;  // overlaps about 0.4 % of a diameter at 100 kPa
-  o.contact.shearStiffness_N_m = 1e4;
-  o.contact.friction = 0.5;
-  o.maxWallSpeed_m_s = 0.1;
-  o.servoGain = 2.0;
+  RigidTriaxialOptions o = test::servoTriaxialOptions(200, 0.5);
   RigidTriaxial test({makeSphereAvatar(12, ao)}, o);
   bool reached = false;
   const std::size_t steps = test.compactIsotropically(0.01, 500, 20000, reached);
@@ -74,15 +69,9 @@ struct Curve {
 Curve sphereTriaxial(double compactionFriction) {
   AvatarOptions ao;
   ao.material.voxelSize_m = 3.4e-4 / 12;
-  RigidTriaxialOptions o;
-  o.grains = 200;
+  RigidTriaxialOptions o = test::servoTriaxialOptions(200, 0.5);
   o.grainsAcross = 6;
-  o.contact.normalStiffness_N_m = 1e4;
-  o.contact.shearStiffness_N_m = 1e4;
-  o.contact.friction = 0.5;
   o.compactionFriction = compactionFriction;
-  o.maxWallSpeed_m_s = 0.1;
-  o.servoGain = 2.0;
   o.axialStrainRate_1_s = 5.0;
   RigidTriaxial test({makeSphereAvatar(12, ao)}, o);
   bool reached = false;
@@ -124,14 +113,9 @@ TEST_CASE("target porosity by friction control: reached within 0.01, impossible 
           "[dem][triaxial][slow]") {
   AvatarOptions ao;
   ao.material.voxelSize_m = 3.4e-4 / 12;
-  RigidTriaxialOptions o;
-  o.grains = 120;
+  RigidTriaxialOptions o = test::servoTriaxialOptions(120, 0.5);
   o.grainsAcross = 5;
-  o.contact.normalStiffness_N_m = 1e4;
-  o.contact.shearStiffness_N_m = 1e4;
-  o.contact.friction = 0.5;
   o.maxWallSpeed_m_s = 0.3;  // a quicker compaction: this test runs several
-  o.servoGain = 2.0;
   const std::vector<AvatarPtr> library = {makeSphereAvatar(12, ao)};
   double friction = -1.0;
   // Between the frictionless (densest) and the frictional packing of this specimen.
