@@ -162,25 +162,22 @@ MembraneSpecimen membraneSpecimen(const GrainState& periodic,
   const double voxel = bodies[0].avatar->voxelSize_m();
   AvatarOptions ao;
   ao.material.voxelSize_m = voxel;
-  const AvatarPtr sphere = makeSphereAvatar(2 * m.sphereRadius_m / voxel, ao);
-  m.sphereRadius_m = 0.5 * sphere->equivalentDiameter_vox() * voxel;
-  m.radius_m = around + m.sphereRadius_m;
+  // A membrane of sphere avatars of nominal radius r (the avatar's own diameter is what counts).
+  AvatarPtr sphere;
+  auto fit = [&](double radius_m) {
+    sphere = makeSphereAvatar(2 * radius_m / voxel, ao);
+    m.sphereRadius_m = 0.5 * sphere->equivalentDiameter_vox() * voxel;
+    m.radius_m = around + m.sphereRadius_m;
+    return std::make_unique<Membrane>(m);
+  };
   MembraneSpecimen out;
   out.pressure_Pa = pressure_Pa;
-  out.membrane = std::make_unique<Membrane>(m);
+  out.membrane = fit(m.sphereRadius_m);
   // The lattice rounds rows and rings: one correction of the radius towards the count asked.
   const double ratio = double(out.membrane->spheres()) / double(membraneSpheres);
-  if (std::abs(ratio - 1) > 0.01) {
-    const AvatarPtr resized = makeSphereAvatar(2 * m.sphereRadius_m * std::sqrt(ratio) / voxel, ao);
-    m.sphereRadius_m = 0.5 * resized->equivalentDiameter_vox() * voxel;
-    m.radius_m = around + m.sphereRadius_m;
-    out.membrane = std::make_unique<Membrane>(m);
-    const std::vector<Body> spheres = out.membrane->makeBodies(resized, bodies.size());
-    bodies.insert(bodies.end(), spheres.begin(), spheres.end());
-  } else {
-    const std::vector<Body> spheres = out.membrane->makeBodies(sphere, bodies.size());
-    bodies.insert(bodies.end(), spheres.begin(), spheres.end());
-  }
+  if (std::abs(ratio - 1) > 0.01) out.membrane = fit(m.sphereRadius_m * std::sqrt(ratio));
+  const std::vector<Body> spheres = out.membrane->makeBodies(sphere, bodies.size());
+  bodies.insert(bodies.end(), spheres.begin(), spheres.end());
   SimulationOptions so = options;
   so.boundaryContact = {options.contact};
   so.boundaryContact[0].tangentialLaw = "none";
