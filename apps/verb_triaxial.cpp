@@ -1,31 +1,26 @@
-// avatar triaxial: the rigid-form triaxial test (isotropic compression to the cell pressure, then
-// drained axial loading) on a generated specimen, with curves.csv, the two curve plots, run.json,
-// VTK snapshots and stations (grain poses + contacts) for `avatar analyze`.
+// avatar triaxial: a triaxial test of either form (TriaxialRun: isotropic compression to the cell
+// pressure, then drained axial loading) with curves.csv, the two curve plots, run.json, VTK
+// snapshots, scene .vdb files, checkpoints and stations (grain poses + contacts) for
+// `avatar analyze`.
 #include "cli_args.h"
 #include "verbs.h"
 
-#include "avatar/dem/analysis/contact_stress.h"
 #include "avatar/dem/analysis/csv_table.h"
 #include "avatar/dem/analysis/simulation_station.h"
 #include "avatar/dem/analysis/triaxial_figures.h"
-#include "avatar/dem/box_deposition.h"
 #include "avatar/dem/dem_output.h"
 #include "avatar/dem/scene.h"
-#include "avatar/dem/step_benchmark.h"
 #include "avatar/dem/triaxial_checkpoint.h"
 #include "avatar/dem/triaxial_config.h"
+#include "avatar/dem/triaxial_run.h"
 #include "avatar/vdb/atomic_file.h"
-#include "avatar/vdb/avatar_io.h"
-#include "avatar/vdb/morphology_io.h"
 #include "avatar/version.h"
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <sstream>
 
@@ -36,37 +31,14 @@ void writeCurves(const std::string& path, const std::vector<TriaxialPoint>& rows
   writeTextAtomically(path, 8, [&](std::ostream& out) {
     out << "axial_strain,volumetric_strain,sigma1_Pa,sigma3_Pa,stress_ratio,q_Pa,p_Pa,porosity,"
            "coordination,inertial_number,platen_tilt_rad,platen_lateral_m,contact_axial_Pa,"
-           "contact_radial_Pa\n";
+           "contact_radial_Pa,cell_pressure_Pa,platen_stress_Pa\n";
     for (const TriaxialPoint& r : rows)
       out << r.axialStrain << "," << r.volumetricStrain << "," << r.sigma1_Pa << "," << r.sigma3_Pa
           << "," << r.stressRatio << "," << r.q_Pa << "," << r.p_Pa << "," << r.porosity << ","
           << r.coordination << "," << r.inertialNumber << "," << r.platenTilt_rad << ","
-          << r.platenLateral_m << "," << r.contactAxial_Pa << "," << r.contactRadial_Pa << "\n";
+          << r.platenLateral_m << "," << r.contactAxial_Pa << "," << r.contactRadial_Pa << ","
+          << r.cellPressure_Pa << "," << r.platenStress_Pa << "\n";
   });
-}
-
-// The grains of a given specimen: its state file's placements with the folder's avatars.
-std::vector<Body> givenGrains(const TriaxialConfig& config) {
-  std::map<std::string, AvatarPtr> avatars;
-  AvatarMaterial material;
-  material.density_kg_m3 = config.density_kg_m3;
-  for (const auto& entry : std::filesystem::directory_iterator(config.avatarsDir)) {
-    const std::string id = entry.path().stem().string(), ext = entry.path().extension().string();
-    if (ext == ".vdb") {
-      avatars[id] = readAvatarVdb(entry.path().string());  // its own voxel size and density
-    } else if (ext == ".txt") {
-      if (!(config.avatarsVoxel_m > 0))
-        throw std::runtime_error(entry.path().string() +
-                                 ": a morphology file needs avatars_voxel_m (m) in the config");
-      AvatarOptions o;
-      o.material = material;
-      o.material.voxelSize_m = config.avatarsVoxel_m;
-      avatars[id] = readMorphology(entry.path().string(), o);
-    }
-  }
-  if (avatars.empty())
-    throw std::runtime_error(config.avatarsDir + ": no avatars (ID.vdb or ID.txt) in the folder");
-  return bodiesFromState(readGrainState(config.stateFile), avatars);
 }
 
 // curves.csv read back for a resumed run.
@@ -86,7 +58,9 @@ std::vector<TriaxialPoint> readCurves(const std::string& path) {
                          "platen_tilt_rad",
                          "platen_lateral_m",
                          "contact_axial_Pa",
-                         "contact_radial_Pa"};
+                         "contact_radial_Pa",
+                         "cell_pressure_Pa",
+                         "platen_stress_Pa"};
   for (std::size_t r = 0; r < t.rows(); ++r) {
     TriaxialPoint& p = rows[r];
     double* fields[] = {&p.axialStrain,
@@ -102,7 +76,9 @@ std::vector<TriaxialPoint> readCurves(const std::string& path) {
                         &p.platenTilt_rad,
                         &p.platenLateral_m,
                         &p.contactAxial_Pa,
-                        &p.contactRadial_Pa};
+                        &p.contactRadial_Pa,
+                        &p.cellPressure_Pa,
+                        &p.platenStress_Pa};
     for (std::size_t k = 0; k < 14; ++k) *fields[k] = t.at(r, t.column(names[k]));
   }
   if (rows.empty()) throwFileError(path, "no rows to resume from");
@@ -123,109 +99,44 @@ int runTriaxial(int argc, char** argv) {
   std::ostringstream used;
   writeTriaxialConfig(used, config);
   std::cerr << "triaxial (" << config.form << " form) with:\n" << used.str();
-  AvatarOptions ao;
-  ao.material.voxelSize_m = config.d50_m / config.voxelsPerDiameter;
-  ao.material.density_kg_m3 = config.density_kg_m3;
-  std::unique_ptr<RigidTriaxial> specimen;
-  double compactionFriction = config.triaxial.compactionFriction;
-  if (!config.stateFile.empty()) {
-    specimen = std::make_unique<RigidTriaxial>(givenGrains(config), config.triaxial);
-  } else {
-    std::vector<AvatarPtr> library;
-    for (std::size_t k = 1; k <= config.shapes; ++k)
-      library.push_back(config.shape == "sphere"
-                            ? makeSphereAvatar(config.voxelsPerDiameter, ao)
-                            : makeIrregularGrain(config.voxelsPerDiameter, uint32_t(k), ao));
-    if (config.targetPorosity > 0 && !resume)  // a resume overwrites the grains' state
-      specimen = compactToPorosity(library, config.triaxial, config.targetPorosity, 0.005, 6,
-                                   compactionFriction, &std::cerr);
-    else
-      specimen = std::make_unique<RigidTriaxial>(library, config.triaxial);
-  }
-  RigidTriaxial& test = *specimen;
+  TriaxialRun run(config, resume, &std::cerr);
   std::filesystem::create_directories(dir + "/stations");
 
-  const std::size_t maxIso = 400000;
-  std::size_t isoSteps = 0, steps = 0;
+  std::size_t steps = 0;
   double porosity0 = 0.0, nextOutput = 0.0;
   double nextScene = config.sceneVdbEveryStrain > 0 ? 0.0 : 1e300;
-  std::unique_ptr<MembraneTriaxial> membrane;
   std::vector<TriaxialPoint> rows;
   if (resume) {
     // The same specimen rebuilt from the config, then the checkpoint's state put on it.
     const TriaxialProgress progress = readTriaxialProgress(dir + "/checkpoint.txt");
-    if (progress.form != config.form)
-      throw std::runtime_error(dir + "/checkpoint.txt: the run was form = " + progress.form +
-                               ", the config says " + config.form);
-    if (progress.membrane)
-      membrane = std::make_unique<MembraneTriaxial>(test, config.triaxial, config.membrane,
-                                                    &*progress.membrane);
-    else
-      test.resumeLoading(progress.h0_m, progress.v0_m3);
-    (membrane ? membrane->simulation() : test.simulation()).loadCheckpoint(dir + "/checkpoint.bin");
-    isoSteps = progress.isotropicSteps;
+    try {
+      run.resume(progress, dir + "/checkpoint.bin");
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(dir + "/checkpoint: " + e.what());
+    }
     steps = progress.loadingSteps;
     porosity0 = progress.porosity0;
     nextOutput = progress.nextOutput;
     nextScene = progress.nextScene;
-    compactionFriction = progress.compactionFriction;
     rows = readCurves(dir + "/curves.csv");
     std::cerr << "resumed at loading step " << steps << ", axial strain " << rows.back().axialStrain
               << "\n";
   } else {
-    // Isotropic compression: until both stresses settle at the cell pressure.
-    bool reached = false;
-    isoSteps = test.compactIsotropically(0.01, 500, maxIso, reached, &std::cerr);
-    if (!reached)
-      throw std::runtime_error("isotropic compression did not reach the cell pressure in " +
-                               std::to_string(maxIso) +
-                               " steps; raise max_wall_speed_m_s or servo_gain");
-    test.startLoading();
-    if (config.form == "membrane") {
-      // The rigid form prepared the specimen; now the membrane and the tilting platen take over.
-      std::cerr << "rigid isotropic state after " << isoSteps << " steps; fitting the membrane\n";
-      membrane = std::make_unique<MembraneTriaxial>(test, config.triaxial, config.membrane);
-      std::cerr << "rigid: radius " << test.state().radius_m << " m, porosity " << test.porosity()
-                << "; membrane: " << membrane->membrane().spheres() << " spheres, radius "
-                << membrane->state().radius_m << " m, porosity "
-                << 1 - membrane->solidVolume_m3() / membrane->state().volume_m3 << "\n";
-      isoSteps += membrane->compactIsotropically(0.01, 500, maxIso, reached, &std::cerr);
-      if (!reached)
-        throw std::runtime_error("isotropic compression in the membrane did not settle in " +
-                                 std::to_string(maxIso) + " steps; raise servo_gain");
-      membrane->startLoading();
-    }
+    run.compactIsotropically(&std::cerr);
+    rows.push_back(run.point());
+    porosity0 = rows.back().porosity;
+    std::cerr << "isotropic state reached after " << run.isotropicSteps() << " steps, porosity "
+              << porosity0 << "\n";
   }
-  const Simulation& sim = membrane ? membrane->simulation() : test.simulation();
-  auto stepAxial = [&] { membrane ? membrane->stepAxial() : test.stepAxial(); };
-  auto point = [&] {
-    TriaxialPoint p = membrane ? membrane->point() : test.point();
-    // The contact-force stress beside the boundary stresses (they agree at equilibrium).
-    const double volume = membrane ? membrane->state().volume_m3 : test.state().volume_m3;
-    const Eigen::Matrix3d s = christoffersenStress_Pa(stationContacts(sim), volume);
-    p.contactAxial_Pa = s(2, 2);
-    p.contactRadial_Pa = 0.5 * (s(0, 0) + s(1, 1));
-    return p;
-  };
-  if (!resume) {
-    porosity0 = point().porosity;
-    rows.push_back(point());
-    std::cerr << "isotropic state reached after " << isoSteps << " steps, porosity " << porosity0
-              << "\n";
-  }
+  const MembraneTriaxial* membrane = run.membrane();
+  const Simulation& sim = run.simulation();
   // Checkpoint: the simulation's state and where the run stands, written whole each time.
   auto checkpoint = [&] {
-    TriaxialProgress p;
-    p.form = config.form;
+    TriaxialProgress p = run.progress();
     p.loadingSteps = steps;
-    p.isotropicSteps = isoSteps;
     p.porosity0 = porosity0;
     p.nextOutput = nextOutput;
     p.nextScene = nextScene;
-    p.compactionFriction = compactionFriction;
-    p.h0_m = test.startHeight_m();
-    p.v0_m3 = test.startVolume_m3();
-    if (membrane) p.membrane = membrane->resumeState();
     sim.saveCheckpoint(dir + "/checkpoint.bin");
     writeTriaxialProgress(dir + "/checkpoint.txt", p);
   };
@@ -233,9 +144,9 @@ int runTriaxial(int argc, char** argv) {
   const double sceneVoxel = config.sceneVoxel_m > 0 ? config.sceneVoxel_m : config.d50_m / 8;
   bool warned = false;
   while (rows.back().axialStrain < config.axialStrain) {
-    stepAxial();
+    run.stepAxial();
     if (++steps % 50 != 0) continue;
-    rows.push_back(point());
+    rows.push_back(run.point());
     const TriaxialPoint& r = rows.back();
     if (r.inertialNumber > 1e-3 && !warned) {
       std::cerr << "warning: inertial number " << r.inertialNumber
@@ -293,9 +204,9 @@ int runTriaxial(int argc, char** argv) {
       out << "  \"" << key << "\": " << (text ? "\"" + value + "\"" : value) << ",\n";
     }
     out << "  \"time_step_s\": " << sim.options().timeStep_s
-        << ",\n  \"isotropic_steps\": " << isoSteps << ",\n  \"loading_steps\": " << steps
-        << ",\n  \"porosity_after_isotropic\": " << porosity0
-        << ",\n  \"compaction_friction_used\": " << compactionFriction
+        << ",\n  \"isotropic_steps\": " << run.isotropicSteps()
+        << ",\n  \"loading_steps\": " << steps << ",\n  \"porosity_after_isotropic\": " << porosity0
+        << ",\n  \"compaction_friction_used\": " << run.compactionFriction()
         << ",\n  \"mass_scaling\": \"none\",\n  \"membrane_spheres\": "
         << (membrane ? membrane->membrane().spheres() : 0) << ",\n  \"wall_time_s\": " << wall
         << "\n}\n";
@@ -305,7 +216,7 @@ int runTriaxial(int argc, char** argv) {
   std::printf(
       "TRIAXIAL form=%s grains=%zu porosity0=%.4f peak_stress_ratio=%.3f at_axial_strain=%.4f "
       "final_volumetric_strain=%.5f wall_s=%.1f\n",
-      config.form.c_str(), test.simulation().bodies().size(), porosity0, rows[peak].stressRatio,
+      config.form.c_str(), run.rigid().constants().grains, porosity0, rows[peak].stressRatio,
       rows[peak].axialStrain, rows.back().volumetricStrain, wall);
   return 0;
 }

@@ -2,12 +2,13 @@
 # The triaxial benchmark (issue: the triaxial test): a 3,000-grain specimen (the 2016 study's
 # size) to 15 % axial strain in the rigid and the realistic (membrane) form, 2 threads; prints
 # BENCH triaxial grains=N form=rigid|membrane axial_strain=X wall_s=X peak_rss_mb=X
-# Usage: bench/triaxial_bench.sh [DIR]   (long: expect an hour or more per form on 2 cores)
+# Usage: [FORMS="rigid membrane"] bench/triaxial_bench.sh [DIR]
+# (long: 35-60 minutes per form on 2 cores; keep the machine otherwise idle)
 set -euo pipefail
 app="$(cd "$(dirname "$0")/.." && pwd)/build/apps/avatar"
 dir="${1:-$(dirname "$0")/../build/triaxial-bench}"
 mkdir -p "$dir"
-for form in rigid membrane; do
+for form in ${FORMS:-rigid membrane}; do
   cfg="$dir/$form.cfg"
   printf 'form = %s\ngrains = 3000\ngrains_across = 12\naxial_strain = 0.15\noutput_every_strain = 0.05\n' "$form" > "$cfg"
   /usr/bin/time -v "$app" triaxial "$cfg" -o "$dir/$form" > "$dir/$form.out" 2> "$dir/$form.log"

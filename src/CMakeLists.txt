@@ -20,6 +20,7 @@ add_library(avatar_dem
   state_io.cpp
   triaxial_checkpoint.cpp
   triaxial_config.cpp
+  triaxial_run.cpp
   step_benchmark.cpp
   tilting_platen.cpp
   wall.cpp)

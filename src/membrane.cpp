@@ -100,7 +100,7 @@ void Membrane::addForces(const std::vector<Body>& bodies, double pressure_Pa,
 double Membrane::enclosedVolume_m3(const std::vector<Body>& bodies) const {
   // Divergence theorem over the closed centre surface: lateral triangles plus fans closing the
   // end rows, V = (1/3) sum (c - o) . n A with o on the axis; then the offset to the inner
-  // surface, V_inner = V - r A_lateral + pi r^2 H (exact for a cylinder).
+  // surface, V_inner = V - d A_lateral + pi d^2 H (exact for a cylinder).
   auto x = [&](std::size_t i) -> const Eigen::Vector3d& { return bodies[first_ + i].position_m; };
   Eigen::Vector3d o = options_.axisPoint_m;
   o.z() = 0.5 * (options_.bottom_m + options_.top_m);
@@ -128,8 +128,18 @@ double Membrane::enclosedVolume_m3(const std::vector<Body>& bodies) const {
       add(centre, x(static_cast<std::size_t>(ring) * perRing_ + k),
           x(static_cast<std::size_t>(ring) * perRing_ + (k + 1) % perRing_), outward);
   }
-  const double r = options_.sphereRadius_m;
-  return volume - r * lateral + kPi * r * r * height;
+  const double d = innerDepth_m();
+  return volume - d * lateral + kPi * d * d * height;
+}
+
+double Membrane::innerDepth_m() const {
+  const double r = options_.sphereRadius_m, a = 0.5 * options_.nestingGrainDiameter_m;
+  if (!(a > 0.0)) return r;
+  // A grain of radius a resting on three touching spheres (centres an equilateral triangle of
+  // side 2r, circumradius 2r / sqrt 3) has its centre sqrt((r + a)^2 - 4r^2/3) inside their
+  // plane; a grain too small to rest there falls through, and the depth is capped at r's tip.
+  const double h2 = (r + a) * (r + a) - 4.0 * r * r / 3.0;
+  return h2 > a * a ? std::min(std::sqrt(h2) - a, r) : r;
 }
 
 double Membrane::ringRadius_m(const std::vector<Body>& bodies, int ring) const {

@@ -25,6 +25,9 @@ struct MembraneOptions {
   double bondNormal_N_m = 100.0;  ///< the 2018 study's bond stiffnesses
   double bondShear_N_m = 100.0;
   double density_kg_m3 = 960.0;  ///< latex
+  /// Median grain diameter, for where the grains touch the membrane (innerDepth_m); 0 = the
+  /// sphere tips.
+  double nestingGrainDiameter_m = 0.0;
 };
 
 class Membrane {
@@ -41,9 +44,16 @@ class Membrane {
   void addForces(const std::vector<Body>& bodies, double pressure_Pa,
                  std::vector<Eigen::Vector3d>& force) const;
 
-  /// The volume enclosed by the membrane's inner surface (the centre surface offset inwards by
-  /// the sphere radius) between the planes of its end rows (m^3).
+  /// The volume enclosed by the membrane's inner surface between the planes of its end rows
+  /// (m^3): the closed surface of sphere centres offset inwards by innerDepth_m().
   double enclosedVolume_m3(const std::vector<Body>& bodies) const;
+  /// Depth of the inner surface inside the centre surface (m): where a grain of
+  /// nestingGrainDiameter_m reaches when it rests in the dimple between three touching spheres
+  /// (the sphere radius when none is given). The grains touch the membrane there, as they touch
+  /// a rigid wall at its face; offsetting by the whole sphere radius instead cuts the grains
+  /// nested between spheres off the volume (150 spheres in the test set-up: porosity 0.383 against
+  /// the rigid form's 0.482 at the same cell pressure).
+  double innerDepth_m() const;
   /// Mean distance of the sphere centres of ring `ring` from the axis (m).
   double ringRadius_m(const std::vector<Body>& bodies, int ring) const;
 

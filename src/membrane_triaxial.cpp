@@ -45,8 +45,15 @@ MembraneTriaxial::MembraneTriaxial(const RigidTriaxial& prepared, const RigidTri
   m.radius_m = s.radius_m + m.sphereRadius_m;
   m.bottom_m = before.walls()[kBottom].point_m.z();
   m.top_m = before.walls()[kPlaten].point_m.z();
-  m.bondNormal_N_m = options_.bondNormal_N_m;
-  m.bondShear_N_m = options_.bondShear_N_m;
+  // What keeps grains in is the gap a grain pressed between two spheres opens, about p r^2 / k
+  // against the spheres' size r: the published 100 N/m for r = 0.22 mm at 100 kPa, scaled to
+  // keep p r / k. (Scaling k with the specimen's radius instead, to keep the share of the
+  // pressure the membrane's hoop stiffness carries, let 314 grain-checks escape in the 150-grain
+  // test run to 15 %.)
+  const double published = 100.0 * (m.sphereRadius_m / 0.22e-3) * (rigid_.cellPressure_Pa / 1e5);
+  m.bondNormal_N_m = options_.bondNormal_N_m > 0 ? options_.bondNormal_N_m : published;
+  m.bondShear_N_m = options_.bondShear_N_m > 0 ? options_.bondShear_N_m : published;
+  m.nestingGrainDiameter_m = specimen.meanDiameter_m;
   m.density_kg_m3 = options_.membraneDensity_kg_m3;
   membrane_ = std::make_unique<Membrane>(m);
   AvatarOptions sphereOptions;
@@ -119,7 +126,7 @@ TriaxialState MembraneTriaxial::state() const {
   const double area = s.volume_m3 / s.height_m;
   s.radius_m = std::sqrt(area / kPi);
   s.sigma1_Pa = sim_->wallNormalForce_N(kPlaten) / area;
-  s.sigma3_Pa = rigid_.cellPressure_Pa;  // the membrane's pressure: what the cell applies
+  s.sigma3_Pa = rigid_.cellPressure_Pa;  // what the cell applies (point() has the specimen's)
   return s;
 }
 
@@ -184,11 +191,41 @@ void MembraneTriaxial::startLoading() {
 
 TriaxialPoint MembraneTriaxial::point() const {
   if (!(h0_m_ > 0.0)) throw std::logic_error("triaxial: call startLoading() before point()");
-  TriaxialPoint p = curvePoint(state(), h0_m_, v0_m3_, constants_, sim_->statistics().touchingPairs,
+  TriaxialState s = state();
+  const double platen = s.sigma1_Pa;
+  const SpecimenStress specimen = specimenStress_Pa();
+  s.sigma1_Pa = specimen.axial_Pa;
+  s.sigma3_Pa = specimen.radial_Pa;
+  TriaxialPoint p = curvePoint(s, h0_m_, v0_m3_, constants_, sim_->statistics().touchingPairs,
                                rigid_.axialStrainRate_1_s);
+  p.cellPressure_Pa = rigid_.cellPressure_Pa;
+  p.platenStress_Pa = platen;
   p.platenTilt_rad = platen_->tilt_rad();
   p.platenLateral_m = platen_->lateralDisplacement_m().norm();
   return p;
+}
+
+MembraneTriaxial::SpecimenStress MembraneTriaxial::specimenStress_Pa() const {
+  // The boundary's side of sigma V = sum F (x) d: -sum f (x) x over the contacts of grains with
+  // the platens and the membrane (f on the grain, x the contact point from the specimen's
+  // centre). Axially -sum f_z z, radially -sum f . rho / 2 (rho from the axis).
+  const std::size_t first = membrane_->firstBody(), last = first + membrane_->spheres();
+  auto isBoundary = [&](int64_t body) {
+    return body < 0 || (body >= int64_t(first) && body < int64_t(last));
+  };
+  Eigen::Vector3d centre = membrane_->options().axisPoint_m;
+  centre.z() = 0.5 * (sim_->walls()[kBottom].point_m.z() + platen_->faceCentre_m().z());
+  double axial = 0.0, radial = 0.0;
+  for (const ContactOutput& c : sim_->contacts()) {
+    const bool aBoundary = isBoundary(c.a), bBoundary = isBoundary(c.b);
+    if (aBoundary == bBoundary) continue;
+    const Eigen::Vector3d x = c.point_m - centre;
+    const Eigen::Vector3d onGrain = aBoundary ? Eigen::Vector3d(-c.force_N) : c.force_N;
+    axial -= onGrain.z() * x.z();
+    radial -= 0.5 * (onGrain.x() * x.x() + onGrain.y() * x.y());
+  }
+  const double volume = state().volume_m3;
+  return {axial / volume, radial / volume};
 }
 
 std::size_t MembraneTriaxial::escapedGrains() const {

@@ -2,7 +2,8 @@
 // form is fitted with a flexible membrane (membrane.h) at the cell pressure and loaded through a
 // platen that tilts about the ram tip (tilting_platen.h); the bottom platen stays fixed. Volume
 // is measured from the closed surface of the membrane and platens, the axial stress from the
-// platen's force over the specimen's mean cross-section V / H.
+// platen's force over the specimen's mean cross-section V / H, the radial stress from the
+// membrane's contact forces.
 #pragma once
 
 #include "avatar/dem/membrane.h"
@@ -18,7 +19,8 @@ struct MembraneTriaxialOptions {
   /// Published values scaled with the specimen: sphere radius 0.22 / 0.34 of D50; platen radius
   /// 7.5 / 5 and height 11.4 / 5 of the specimen radius. Zero: those scaled defaults.
   double sphereRadius_m = 0.0;
-  double bondNormal_N_m = 100.0, bondShear_N_m = 100.0;
+  /// 0: the published 100 N/m, scaled by (sphere radius / 0.22 mm) (cell pressure / 100 kPa).
+  double bondNormal_N_m = 0.0, bondShear_N_m = 0.0;
   double membraneDensity_kg_m3 = 960.0;
   ContactParameters membraneContact;  ///< k_n only (k_s = 0, frictionless): the 2018 values
   TiltingPlatenOptions platen;        ///< radius and height 0: scaled from the specimen
@@ -59,8 +61,21 @@ class MembraneTriaxial {
   /// The ram at the axial strain rate.
   void stepAxial();
   void startLoading();
+  /// sigma1 = the platen's force over V / H, sigma3 = the cell pressure (what the servo and
+  /// the ram's load cell see, each step).
   TriaxialState state() const;
+  /// sigma1 and sigma3 = specimenStress_Pa(); the platen's stress and the cell pressure beside.
   TriaxialPoint point() const;
+  /// The stresses the boundaries put on the specimen (Pa): the moments of the grains' contact
+  /// forces with the platens and the membrane over V (axially sum f_z z, radially sum f . rho
+  /// / 2). They differ from the platen's stress and the cell pressure by what the membrane itself
+  /// carries (the lab's membrane correction: its hoop and axial stiffness, and its bumps, which
+  /// hold grains like a rough wall) and by the pressure on the centre surface handed to grains
+  /// nearer the axis; the contact-force stress of the grains equals them at equilibrium.
+  struct SpecimenStress {
+    double axial_Pa = 0.0, radial_Pa = 0.0;
+  };
+  SpecimenStress specimenStress_Pa() const;
 
   /// Grains whose centroid is outside the membrane (radially beyond the nearest membrane sphere)
   /// or beyond a platen face.

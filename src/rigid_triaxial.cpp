@@ -213,8 +213,11 @@ void RigidTriaxial::resumeLoading(double h0_m, double v0_m3) {
 
 TriaxialPoint RigidTriaxial::point() const {
   if (!(h0_m_ > 0.0)) throw std::logic_error("triaxial: call startLoading() before point()");
-  return curvePoint(state(), h0_m_, v0_m3_, constants_, sim_.statistics().touchingPairs,
-                    options_.axialStrainRate_1_s);
+  TriaxialPoint p = curvePoint(state(), h0_m_, v0_m3_, constants_, sim_.statistics().touchingPairs,
+                               options_.axialStrainRate_1_s);
+  p.cellPressure_Pa = options_.cellPressure_Pa;
+  p.platenStress_Pa = p.sigma1_Pa;
+  return p;
 }
 
 std::unique_ptr<RigidTriaxial> compactToPorosity(const std::vector<AvatarPtr>& library,

@@ -42,6 +42,10 @@ struct TriaxialPoint {
   double axialStrain = 0.0;       ///< 1 - H / H0 (compression positive)
   double volumetricStrain = 0.0;  ///< (V - V0) / V0 (positive = dilation)
   double sigma1_Pa = 0.0, sigma3_Pa = 0.0;
+  double cellPressure_Pa = 0.0;  ///< the applied one (sigma3 is what the specimen feels)
+  /// The loading platen's force over the mean section (sigma1 in the rigid form; in the
+  /// membrane form sigma1 is the specimen's, less what the membrane carries).
+  double platenStress_Pa = 0.0;
   double stressRatio = 0.0;       ///< sigma1 / sigma3
   double q_Pa = 0.0, p_Pa = 0.0;  ///< sigma1 - sigma3, (sigma1 + 2 sigma3) / 3
   double porosity = 0.0;          ///< 1 - solid volume / enclosed volume

@@ -35,7 +35,8 @@ void writeTriaxialProgress(const std::string& path, const TriaxialProgress& p) {
       const MembraneOptions& o = m.membrane;
       put(out, "membrane",
           {o.axisPoint_m.x(), o.axisPoint_m.y(), o.axisPoint_m.z(), o.radius_m, o.bottom_m, o.top_m,
-           o.sphereRadius_m, o.bondNormal_N_m, o.bondShear_N_m, o.density_kg_m3});
+           o.sphereRadius_m, o.bondNormal_N_m, o.bondShear_N_m, o.density_kg_m3,
+           o.nestingGrainDiameter_m});
       put(out, "platen",
           {m.platen.radius_m, m.platen.height_m, m.platen.density_kg_m3, m.platen.damping});
       const TiltingPlaten::State& s = m.platenState;
@@ -91,7 +92,7 @@ TriaxialProgress readTriaxialProgress(const std::string& path) {
   p.v0_m3 = ref[1];
   if (p.form == "membrane") {
     MembraneResume m;
-    const std::vector<double> o = get("membrane", 10);
+    const std::vector<double> o = get("membrane", 11);
     m.membrane.axisPoint_m = Eigen::Vector3d(o[0], o[1], o[2]);
     m.membrane.radius_m = o[3];
     m.membrane.bottom_m = o[4];
@@ -100,6 +101,7 @@ TriaxialProgress readTriaxialProgress(const std::string& path) {
     m.membrane.bondNormal_N_m = o[7];
     m.membrane.bondShear_N_m = o[8];
     m.membrane.density_kg_m3 = o[9];
+    m.membrane.nestingGrainDiameter_m = o[10];
     const std::vector<double> pl = get("platen", 4);
     m.platen.radius_m = pl[0];
     m.platen.height_m = pl[1];

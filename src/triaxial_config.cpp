@@ -51,9 +51,10 @@ std::map<std::string, Key> keys(TriaxialConfig& c) {
       {"max_wall_speed_m_s", real(t.maxWallSpeed_m_s, true)},
       {"servo_gain", real(t.servoGain, true)},
       {"damping", real(t.damping, false)},
-      // The realistic form (form = membrane): 0 for a length = scaled from the published one.
+      // The realistic form (form = membrane): 0 for a length or a bond stiffness = scaled from the
+      // published one.
       {"membrane_sphere_radius_m", real(c.membrane.sphereRadius_m, false)},
-      {"membrane_bond_normal_N_m", real(c.membrane.bondNormal_N_m, true)},
+      {"membrane_bond_normal_N_m", real(c.membrane.bondNormal_N_m, false)},
       {"membrane_bond_shear_N_m", real(c.membrane.bondShear_N_m, false)},
       {"membrane_density_kg_m3", real(c.membrane.membraneDensity_kg_m3, true)},
       {"membrane_normal_stiffness_N_m", real(c.membrane.membraneContact.normalStiffness_N_m, true)},

@@ -59,6 +59,15 @@ TEST_CASE("membrane lattice: rows, bonds and the enclosed volume of the undeform
   const double area = 0.5 * n * R * R * std::sin(2 * M_PI / n) -
                       s * 2 * n * R * std::sin(M_PI / n) + s * s * n * std::tan(M_PI / n);
   CHECK(m.enclosedVolume_m3(bodies) == Approx(area * r.o.top_m).epsilon(0.005));
+
+  // Grains touch it where one nests between three spheres: for a grain the spheres' size, four
+  // touching spheres form a regular tetrahedron of edge 2r and height 2r sqrt(2/3).
+  MembraneOptions nested = r.o;
+  nested.nestingGrainDiameter_m = 2 * s;
+  CHECK(Membrane(nested).innerDepth_m() ==
+        Approx((2 * std::sqrt(2.0 / 3.0) - 1) * s).epsilon(1e-12));
+  nested.nestingGrainDiameter_m = 0.2 * s;  // falls through the dimple: the tips
+  CHECK(Membrane(nested).innerDepth_m() == s);
 }
 
 TEST_CASE("membrane under pressure shrinks as a thin elastic cylinder", "[dem][membrane]") {

@@ -1,6 +1,6 @@
 // The realistic form: a specimen prepared in the rigid form, fitted with the membrane and the
 // tilting platen, brought to the cell pressure and loaded. The membrane holds every grain, the
-// radial stress is the membrane's pressure, the contact-force stress (membrane and platen
+// porosity it sees is the rigid form's, the contact-force stress (membrane and platen
 // contacts as the boundary) matches the boundary stresses, and the platen turns only about the
 // ram tip.
 #include "avatar/dem/analysis/contact_stress.h"
@@ -36,39 +36,48 @@ TEST_CASE(
   REQUIRE(reached);
   CHECK(test.escapedGrains() == 0);
 
-  // At the isotropic state the contact-force stress over the membrane's volume (membrane and
-  // platen contacts included) equals the boundary stresses: axially the platen's force over the
-  // mean section V / H; radially the moment of the membrane's push on the grains, sum f_r r / 2V
-  // (the traction side of sigma V = sum F (x) d). That push is the cell pressure less what the
-  // membrane's own hoop stiffness carries (the lab's membrane correction; large in a specimen
-  // this thin).
-  const TriaxialState s = test.state();
-  const Station station = stationOf(test.simulation());
-  const Eigen::Matrix3d sigma = christoffersenStress_Pa(station.contacts, s.volume_m3);
-  double push = 0.0;
-  const Eigen::Vector3d axis = test.membrane().options().axisPoint_m;
-  for (const StationContact& c : station.contacts) {
-    if (c.b > -1 - int64_t(test.simulation().walls().size())) continue;  // membrane contacts only
-    Eigen::Vector3d radial = c.point_m - axis;
-    radial.z() = 0;
-    push -= c.force_N.dot(radial.normalized()) * radial.norm();
-  }
-  const double radialBoundary = push / (2 * s.volume_m3);
-  INFO("sigma1 " << s.sigma1_Pa << " contacts zz " << sigma(2, 2) << " radial "
-                 << 0.5 * (sigma(0, 0) + sigma(1, 1)) << " membrane push " << radialBoundary);
-  CHECK(sigma(2, 2) == Approx(s.sigma1_Pa).epsilon(0.06));
-  CHECK(0.5 * (sigma(0, 0) + sigma(1, 1)) == Approx(radialBoundary).epsilon(0.05));
-
+  // The membrane's volume (its inner surface where a median grain nests between three spheres)
+  // sees about the packing the rigid wall saw at the same pressure: 0.523 against 0.482 here,
+  // where the specimen's radius is only 3.4 sphere radii and each 0.1 sphere radius of the
+  // inner surface's depth moves the porosity by 0.03 (the sphere tips gave 0.38).
+  const double rigidPorosity = rigid.porosity();
+  const double membranePorosity = 1 - test.solidVolume_m3() / test.state().volume_m3;
+  INFO("porosity rigid " << rigidPorosity << " membrane " << membranePorosity);
+  CHECK(std::abs(membranePorosity - rigidPorosity) < 0.05);
   test.startLoading();
+
+  // At the isotropic state the contact-force stress over the membrane's volume (membrane and
+  // platen contacts included) equals the stresses the boundaries put on the specimen (sigma1,
+  // sigma3: the moments of the platen and membrane contact forces over V); those are the cell
+  // pressure and the platen's stress less what the membrane carries (the membrane correction).
+  const TriaxialPoint iso = test.point();
+  const Eigen::Matrix3d sigma =
+      christoffersenStress_Pa(stationOf(test.simulation()).contacts, test.state().volume_m3);
+  INFO("specimen sigma1 " << iso.sigma1_Pa << " sigma3 " << iso.sigma3_Pa << " platen "
+                          << iso.platenStress_Pa << "; contacts zz " << sigma(2, 2) << " radial "
+                          << 0.5 * (sigma(0, 0) + sigma(1, 1)));
+  CHECK(sigma(2, 2) == Approx(iso.sigma1_Pa).epsilon(0.02));
+  CHECK(0.5 * (sigma(0, 0) + sigma(1, 1)) == Approx(iso.sigma3_Pa).epsilon(0.02));
+  CHECK(iso.cellPressure_Pa == o.cellPressure_Pa);
+  CHECK(iso.platenStress_Pa == Approx(o.cellPressure_Pa).epsilon(0.02));
+  CHECK(iso.sigma3_Pa < o.cellPressure_Pa);
+  // The membrane's hoop stiffness and its fixed end rows (2 of 10 here) carry a good part of it.
+  CHECK(iso.sigma3_Pa > 0.6 * o.cellPressure_Pa);
+
   const Eigen::Vector3d tip0 = test.platen().tip_m();
-  for (int n = 0; n < 8000; ++n) test.stepAxial();
-  const TriaxialPoint p = test.point();
+  // A full run: to 15 % axial strain, no grain through the membrane at any point on the way.
+  std::size_t escapes = 0, loadingSteps = 0;
+  TriaxialPoint p = test.point();
+  while (p.axialStrain < 0.15) {
+    test.stepAxial();
+    if (++loadingSteps % 1000 != 0) continue;
+    p = test.point();
+    escapes += test.escapedGrains();
+  }
   INFO("axial strain " << p.axialStrain << " ratio " << p.stressRatio << " tilt "
                        << p.platenTilt_rad << " lateral " << p.platenLateral_m);
-  CHECK(test.escapedGrains() == 0);
-  CHECK(p.sigma3_Pa == o.cellPressure_Pa);
+  CHECK(escapes == 0);
   CHECK(p.stressRatio > 1.2);
-  CHECK(p.axialStrain > 0.02);
   // The tip moved only along the ram; the face's lateral motion is the tilt about the tip.
   CHECK(test.platen().tip_m().x() == tip0.x());
   CHECK(test.platen().tip_m().y() == tip0.y());
