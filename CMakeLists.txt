@@ -64,12 +64,12 @@ endif()
 # Umbrella target and installable package: find_package(avatar) -> avatar::avatar.
 add_library(avatar INTERFACE)
 add_library(avatar::avatar ALIAS avatar)
-target_link_libraries(avatar INTERFACE avatar_imaging avatar_analysis avatar_dem avatar_plot avatar_shape avatar_vdb)
+target_link_libraries(avatar INTERFACE avatar_imaging avatar_diagnose avatar_analysis avatar_dem avatar_plot avatar_shape avatar_vdb)
 target_include_directories(avatar INTERFACE
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
-install(TARGETS avatar avatar_vdb avatar_shape avatar_dem avatar_plot avatar_analysis avatar_delaunay
+install(TARGETS avatar avatar_vdb avatar_shape avatar_dem avatar_plot avatar_analysis avatar_diagnose avatar_delaunay
   avatar_imaging avatar_warnings
   EXPORT avatarTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

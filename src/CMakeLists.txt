@@ -29,3 +29,4 @@ target_link_libraries(avatar_dem PUBLIC avatar_vdb TBB::tbb PRIVATE avatar_warni
 
 add_subdirectory(plot)
 add_subdirectory(analysis)
+add_subdirectory(diagnose)

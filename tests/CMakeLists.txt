@@ -1,4 +1,4 @@
-# Catch2 v2 suite, mirroring the source tree; tags: [vdb] [dem] [imaging] [analysis] [plot] [tools] [slow]
+# Catch2 v2 suite, mirroring the source tree; tags: [vdb] [dem] [imaging] [analysis] [plot] [diagnose] [tools] [slow]
 # [data].
 find_package(Catch2 2 REQUIRED)
 find_package(ZLIB REQUIRED)  # the PNG test decodes what it wrote
@@ -30,8 +30,10 @@ add_executable(avatar_tests
   analysis/test_fabric.cpp
   analysis/test_station_io.cpp
   analysis/test_sequence_output.cpp
-  plot/test_plot.cpp)
-target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_analysis avatar_plot avatar_dem avatar_shape avatar_vdb Catch2::Catch2 ZLIB::ZLIB avatar_warnings)
+  plot/test_plot.cpp
+  diagnose/test_curve_features.cpp
+  diagnose/test_measured_test.cpp)
+target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_diagnose avatar_analysis avatar_plot avatar_dem avatar_shape avatar_vdb Catch2::Catch2 ZLIB::ZLIB avatar_warnings)
 target_compile_definitions(avatar_tests PRIVATE
   AVATAR_DEFAULT_MEASURED_DATA="${CMAKE_SOURCE_DIR}/../shared/data/measured")
 catch_discover_tests(avatar_tests)

@@ -1,0 +1,55 @@
+// What a simulation gets wrong against a measured test, beyond its own scatter: the curve error
+// (normalised per quantity), per-feature discrepancies with a size and a confidence, and trends
+// of the discrepancies across tests (with density and with pressure).
+#pragma once
+
+#include "avatar/dem/diagnose/curve_features.h"
+
+#include <string>
+#include <vector>
+
+namespace avatar {
+
+/// RMS difference of the stress ratio and of the volumetric strain on a common grid of axial
+/// strain over [0, the shorter range], each over the measured curve's range of that quantity;
+/// `combined` is their mean. 0 for identical curves; a constant offset d in the stress ratio
+/// gives d / range.
+struct CurveError {
+  double stressRatio = 0.0, volumetricStrain = 0.0, combined = 0.0;
+};
+CurveError curveError(const TriaxialCurves& measured, const TriaxialCurves& simulated,
+                      double maxAxialStrain = 0.0, double gridStep = 1e-3);
+
+/// Mean and standard deviation of features over realisations (random specimens).
+struct FeatureScatter {
+  CurveFeatures mean, sd;
+  std::size_t realisations = 0;
+};
+FeatureScatter featureScatter(const std::vector<CurveFeatures>& realisations);
+
+struct Discrepancy {
+  std::string test, feature;
+  double measured = 0.0, simulated = 0.0;
+  double relativeError = 0.0;  ///< (simulated - measured) / CurveFeatures::scale
+  /// Probability that the difference is not scatter: erf(|d| / (sqrt 2 s)), with s^2 the
+  /// realisations' variance (1 + 1/n) plus the measurement's (featureNoise).
+  double confidence = 0.0;
+};
+std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatures& measured,
+                                       const CurveFeatures& measurementSd,
+                                       const FeatureScatter& simulated);
+
+/// How a feature's relative error changes across tests with a state variable (initial porosity
+/// for density, log10 of the cell pressure for pressure): least-squares slope, its standard
+/// error, and the confidence that the slope is not zero (two-sided, normal).
+struct DiscrepancyTrend {
+  std::string feature, variable;  ///< variable: "density" (per unit porosity) | "pressure"
+  double slope = 0.0, standardError = 0.0, confidence = 0.0;
+};
+struct TestState {
+  double porosity0 = 0.0, cellPressure_Pa = 0.0;
+};
+std::vector<DiscrepancyTrend> discrepancyTrends(
+    const std::vector<TestState>& states, const std::vector<std::vector<Discrepancy>>& perTest);
+
+}  // namespace avatar

@@ -1,0 +1,56 @@
+// Measured drained triaxial tests, read into one form: curves in SI and this tool's conventions
+// (strains as fractions, compression positive axially, volumetric strain positive = dilation as
+// in curves.csv, stresses in Pa) and the test's initial state. Two inputs: the Karlsruhe fine
+// sand database's .dat files (Wichtmann and Triantafyllidis 2016) and a plain CSV with named
+// columns whose names carry their units.
+#pragma once
+
+#include "avatar/dem/rigid_triaxial.h"
+
+#include <string>
+#include <vector>
+
+namespace avatar {
+
+/// One test's curves, all the same length, ordered by axial strain.
+struct TriaxialCurves {
+  std::vector<double> axialStrain;       ///< 1 - H / H0
+  std::vector<double> volumetricStrain;  ///< (V - V0) / V0, positive = dilation
+  std::vector<double> stressRatio;       ///< sigma1 / sigma3
+  std::vector<double> q_Pa, p_Pa;        ///< sigma1 - sigma3, (sigma1 + 2 sigma3) / 3
+  std::size_t size() const { return axialStrain.size(); }
+};
+
+struct MeasuredTest {
+  std::string id;    ///< the file's stem (TMD7) unless the file names one
+  std::string path;  ///< where it was read from
+  TriaxialCurves curves;
+  double voidRatio0 = 0.0;       ///< at the start of axial loading
+  double porosity0 = 0.0;        ///< e0 / (1 + e0)
+  double cellPressure_Pa = 0.0;  ///< sigma3, held constant in a drained test
+};
+
+/// A KFSDB .dat file: line 1 column names, line 2 units, then whitespace-separated rows of
+/// eps1 [%], epsv [%] (positive = contraction), eps3 [%], epsq [%], void ratio [-], q [kPa],
+/// p [kPa], eta [-]. The units line is checked (a file in other units is refused naming the
+/// column); sigma3 = p - q / 3 (its median over the test); e0 from the first row.
+MeasuredTest readKfsdbTest(const std::string& path);
+
+/// A CSV: columns axial_strain and volumetric_strain (fractions; _pct for percent), and
+/// either q_Pa and p_Pa (or q_kPa, p_kPa) or stress_ratio with sigma3_Pa / cell pressure;
+/// metadata lines before the header (`# key=value`): void_ratio0 or porosity0, and
+/// cell_pressure_Pa (needed with stress_ratio alone). The id is the file's stem.
+/// Volumetric strain may be given as volumetric_strain_compression (positive = contraction).
+MeasuredTest readMeasuredCsv(const std::string& path);
+
+/// By extension: .dat -> readKfsdbTest, anything else -> readMeasuredCsv.
+MeasuredTest readMeasuredTest(const std::string& path);
+
+/// The curves of a simulated test (TriaxialRun / runTriaxialCurves).
+TriaxialCurves curvesOf(const std::vector<TriaxialPoint>& points);
+
+/// Refuses curves a feature cannot be read from, naming `what` (file or test): fewer than 10
+/// points, non-finite values, an axial strain that never grows, non-positive stresses.
+void checkCurves(const TriaxialCurves& curves, const std::string& what);
+
+}  // namespace avatar
