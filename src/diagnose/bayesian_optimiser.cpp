@@ -1,0 +1,177 @@
+#include "avatar/dem/diagnose/bayesian_optimiser.h"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+namespace avatar {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Negative log marginal likelihood of standardised y under a kernel matrix (with noise).
+double negativeLogLikelihood(const Eigen::MatrixXd& k, const Eigen::VectorXd& y) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(k);
+  if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+  const Eigen::VectorXd a = llt.solve(y);
+  const Eigen::MatrixXd l = llt.matrixL();
+  return 0.5 * y.dot(a) + l.diagonal().array().log().sum() +
+         0.5 * double(y.size()) * std::log(2 * kPi);
+}
+
+double normalPdf(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2 * kPi); }
+double normalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+}  // namespace
+
+GaussianProcess::GaussianProcess(const std::vector<Eigen::VectorXd>& x,
+                                 const std::vector<double>& y)
+    : x_(x) {
+  if (x.empty() || x.size() != y.size()) throw std::invalid_argument("GP: one value per point");
+  const std::size_t n = x.size();
+  mean_ = std::accumulate(y.begin(), y.end(), 0.0) / double(n);
+  double var = 0.0;
+  for (double v : y) var += (v - mean_) * (v - mean_) / double(n);
+  scale_ = var > 0 ? std::sqrt(var) : 1.0;
+  Eigen::VectorXd ys(n);
+  for (std::size_t i = 0; i < n; ++i) ys[Eigen::Index(i)] = (y[i] - mean_) / scale_;
+  // Length scale and noise by maximum marginal likelihood over a small grid.
+  auto matrix = [&](double noise) {
+    Eigen::MatrixXd k(n, n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        k(Eigen::Index(i), Eigen::Index(j)) = kernel(x[i], x[j]) + (i == j ? noise : 0.0);
+    return k;
+  };
+  double best = std::numeric_limits<double>::infinity(), bestLength = length_;
+  for (double length : {0.03, 0.05, 0.07, 0.1, 0.13, 0.17, 0.22, 0.3, 0.4, 0.55, 0.75, 1.0, 1.5})
+    for (double noise : {1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 0.05, 0.2}) {
+      length_ = length;
+      const double nll = negativeLogLikelihood(matrix(noise), ys);
+      if (nll < best) {
+        best = nll;
+        bestLength = length;
+        noise_ = noise;
+      }
+    }
+  length_ = bestLength;
+  const Eigen::MatrixXd k = matrix(noise_);
+  const Eigen::LLT<Eigen::MatrixXd> llt(k);
+  if (llt.info() != Eigen::Success) throw std::runtime_error("GP: kernel matrix not positive");
+  lower_ = llt.matrixL();
+  alpha_ = llt.solve(ys);
+}
+
+double GaussianProcess::kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  return std::exp(-0.5 * (a - b).squaredNorm() / (length_ * length_));
+}
+
+void GaussianProcess::predict(const Eigen::VectorXd& at, double& mean, double& sd) const {
+  const Eigen::Index n = Eigen::Index(x_.size());
+  Eigen::VectorXd k(n);
+  for (Eigen::Index i = 0; i < n; ++i) k[i] = kernel(at, x_[std::size_t(i)]);
+  const Eigen::VectorXd v = lower_.triangularView<Eigen::Lower>().solve(k);
+  mean = mean_ + scale_ * k.dot(alpha_);
+  sd = scale_ * std::sqrt(std::max(1e-12, 1.0 - v.squaredNorm()));
+}
+
+OptimiserResult minimiseBayesian(const std::function<double(const std::vector<double>&)>& objective,
+                                 const ParameterBox& box, const OptimiserOptions& o) {
+  const std::size_t d = box.dimensions();
+  if (box.upper.size() != d || box.logScale.size() != d)
+    throw std::invalid_argument("optimiser: lower, upper and logScale need one entry each");
+  for (std::size_t a = 0; a < d; ++a)
+    if (!(box.upper[a] > box.lower[a]) || (box.logScale[a] && !(box.lower[a] > 0)))
+      throw std::invalid_argument("optimiser: parameter " + std::to_string(a) +
+                                  " needs lower < upper (and lower > 0 on a log scale)");
+  auto toParameters = [&](const Eigen::VectorXd& u) {
+    std::vector<double> p(d);
+    for (std::size_t a = 0; a < d; ++a) {
+      const double t = u[Eigen::Index(a)];
+      p[a] = box.logScale[a]
+                 ? std::pow(10.0, std::log10(box.lower[a]) +
+                                      t * (std::log10(box.upper[a]) - std::log10(box.lower[a])))
+                 : box.lower[a] + t * (box.upper[a] - box.lower[a]);
+    }
+    return p;
+  };
+  OptimiserResult r;
+  std::vector<Eigen::VectorXd> unit;
+  auto evaluate = [&](const Eigen::VectorXd& u) {
+    const std::vector<double> p = toParameters(u);
+    const double v = objective(p);
+    if (!std::isfinite(v)) throw std::runtime_error("optimiser: the objective is not finite");
+    unit.push_back(u);
+    r.evaluated.push_back(p);
+    r.values.push_back(v);
+  };
+  if (d == 0) {
+    evaluate(Eigen::VectorXd());
+    r.best = r.evaluated[0];
+    r.bestValue = r.values[0];
+    return r;
+  }
+  std::mt19937 rng(o.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  // Latin hypercube: one point per stratum on each axis, strata shuffled per axis.
+  const std::size_t initial = std::min(o.evaluations, o.initial ? o.initial : 2 * d + 1);
+  std::vector<std::vector<std::size_t>> strata(d);
+  for (std::size_t a = 0; a < d; ++a) {
+    strata[a].resize(initial);
+    std::iota(strata[a].begin(), strata[a].end(), 0);
+    std::shuffle(strata[a].begin(), strata[a].end(), rng);
+  }
+  for (std::size_t i = 0; i < initial; ++i) {
+    Eigen::VectorXd u(static_cast<Eigen::Index>(d));
+    for (std::size_t a = 0; a < d; ++a)
+      u[Eigen::Index(a)] = (double(strata[a][i]) + uniform(rng)) / double(initial);
+    evaluate(u);
+  }
+  while (r.values.size() < o.evaluations) {
+    // Errors span decades (a poor start is 100x the optimum): the surrogate models their log when
+    // all are positive, which keeps the valley resolved.
+    const bool positive =
+        std::all_of(r.values.begin(), r.values.end(), [](double v) { return v > 0; });
+    std::vector<double> modelled = r.values;
+    if (positive)
+      for (double& v : modelled) v = std::log(v);
+    const GaussianProcess gp(unit, modelled);
+    const double best = *std::min_element(modelled.begin(), modelled.end());
+    Eigen::VectorXd chosen;
+    double bestGain = -1.0;
+    auto expectedImprovement = [&](const Eigen::VectorXd& u) {
+      double mean, sd;
+      gp.predict(u, mean, sd);
+      const double z = (best - mean) / sd;
+      return (best - mean) * normalCdf(z) + sd * normalPdf(z);
+    };
+    for (std::size_t c = 0; c < o.candidates; ++c) {
+      Eigen::VectorXd u(static_cast<Eigen::Index>(d));
+      // Half the candidates near the best point so far (the surrogate's valley), half anywhere.
+      const std::size_t at =
+          std::size_t(std::min_element(r.values.begin(), r.values.end()) - r.values.begin());
+      std::normal_distribution<double> near(0.0, c % 4 == 1 ? 0.1 : 0.02);
+      for (std::size_t a = 0; a < d; ++a)
+        u[Eigen::Index(a)] =
+            c % 2 ? std::clamp(unit[at][Eigen::Index(a)] + near(rng), 0.0, 1.0) : uniform(rng);
+      const double gain = expectedImprovement(u);
+      if (gain > bestGain) {
+        bestGain = gain;
+        chosen = u;
+      }
+    }
+    evaluate(chosen);
+  }
+  const std::size_t at =
+      std::size_t(std::min_element(r.values.begin(), r.values.end()) - r.values.begin());
+  r.best = r.evaluated[at];
+  r.bestValue = r.values[at];
+  return r;
+}
+
+}  // namespace avatar

@@ -1,0 +1,59 @@
+// Calibration with few simulations: Bayesian optimisation with a Gaussian-process surrogate
+// (the field's practice for DEM calibration, e.g. Cheng et al. 2018, GrainLearning). Each
+// evaluation is a set of simulations, so the optimiser spends effort on the surrogate instead:
+// a Latin hypercube start, then each next point maximises the expected improvement of a GP
+// (squared-exponential kernel, length scale and noise by maximum marginal likelihood on a grid)
+// fitted to everything evaluated so far (to its log when all values are positive). Neither Eigen
+// nor the other dependencies offer one; the linear algebra is Eigen's (Cholesky).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace avatar {
+
+struct ParameterBox {
+  std::vector<double> lower, upper;
+  std::vector<bool> logScale;  ///< searched in log10 (stiffnesses, moduli)
+  std::size_t dimensions() const { return lower.size(); }
+};
+
+struct OptimiserOptions {
+  std::size_t evaluations = 16;   ///< total objective evaluations (initial design included)
+  std::size_t initial = 0;        ///< Latin hypercube points first; 0: 2 d + 1
+  std::size_t candidates = 2000;  ///< random points the expected improvement is maximised over
+  uint32_t seed = 1;
+};
+
+struct OptimiserResult {
+  std::vector<double> best;  ///< in the parameters' own units
+  double bestValue = 0.0;
+  std::vector<std::vector<double>> evaluated;  ///< every point, in evaluation order
+  std::vector<double> values;
+};
+
+/// Minimises `objective` over the box (zero dimensions: one evaluation of the empty point).
+OptimiserResult minimiseBayesian(const std::function<double(const std::vector<double>&)>& objective,
+                                 const ParameterBox& box, const OptimiserOptions& options = {});
+
+/// The GP surrogate on points in [0, 1]^d, exposed for tests and plots.
+class GaussianProcess {
+ public:
+  /// Fits to (x, y): y standardised, length scale and noise chosen by marginal likelihood.
+  GaussianProcess(const std::vector<Eigen::VectorXd>& x, const std::vector<double>& y);
+  /// Posterior mean and standard deviation at a point, in y's units.
+  void predict(const Eigen::VectorXd& at, double& mean, double& sd) const;
+  double lengthScale() const { return length_; }
+
+ private:
+  double kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
+  std::vector<Eigen::VectorXd> x_;
+  Eigen::VectorXd alpha_;
+  Eigen::MatrixXd lower_;  ///< Cholesky factor of K + noise I
+  double mean_ = 0.0, scale_ = 1.0, length_ = 0.3, noise_ = 1e-6;
+};
+
+}  // namespace avatar

@@ -1,0 +1,76 @@
+// The calibration optimiser: the GP surrogate interpolates what it was fitted to, and Bayesian
+// optimisation finds a minimum of the Branin function (0.397887) in 40 evaluations, better than
+// random search with the same budget.
+#include "avatar/dem/diagnose/bayesian_optimiser.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+using namespace avatar;
+
+namespace {
+
+double branin(const std::vector<double>& p) {
+  const double x = p[0], y = p[1], pi = M_PI;
+  const double b = 5.1 / (4 * pi * pi), c = 5 / pi, t = 1 / (8 * pi);
+  return std::pow(y - b * x * x + c * x - 6, 2) + 10 * (1 - t) * std::cos(x) + 10;
+}
+
+}  // namespace
+
+TEST_CASE("Gaussian process interpolates smooth data", "[diagnose]") {
+  std::vector<Eigen::VectorXd> x;
+  std::vector<double> y;
+  for (int i = 0; i < 8; ++i) {
+    Eigen::VectorXd u(1);
+    u[0] = i / 7.0;
+    x.push_back(u);
+    y.push_back(std::sin(4 * u[0]));
+  }
+  const GaussianProcess gp(x, y);
+  double mean, sd;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    gp.predict(x[i], mean, sd);
+    CHECK(mean == Approx(y[i]).margin(0.01));
+  }
+  Eigen::VectorXd between(1);
+  between[0] = 0.5 / 7.0 + 3 / 7.0;
+  gp.predict(between, mean, sd);
+  CHECK(mean == Approx(std::sin(4 * between[0])).margin(0.02));
+}
+
+TEST_CASE("Bayesian optimisation of the Branin function", "[diagnose]") {
+  ParameterBox box{{-5.0, 0.0}, {10.0, 15.0}, {false, false}};
+  OptimiserOptions o;
+  o.evaluations = 40;
+  const OptimiserResult r = minimiseBayesian(branin, box, o);
+  INFO("best " << r.bestValue << " at " << r.best[0] << ", " << r.best[1]);
+  CHECK(r.values.size() == 40);
+  CHECK(r.bestValue < 0.397887 + 0.1);
+  CHECK(r.bestValue == Approx(branin(r.best)));
+  // Random search with the same budget, 20 times: its median best is well above.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(-5, 10), uy(0, 15);
+  std::vector<double> randomBest;
+  for (int trial = 0; trial < 20; ++trial) {
+    double best = 1e300;
+    for (int i = 0; i < 40; ++i) best = std::min(best, branin({ux(rng), uy(rng)}));
+    randomBest.push_back(best);
+  }
+  std::sort(randomBest.begin(), randomBest.end());
+  CHECK(r.bestValue < randomBest[10]);
+  // Log-scaled axes and no parameters at all.
+  ParameterBox logBox{{1e3}, {1e6}, {true}};
+  const OptimiserResult s = minimiseBayesian(
+      [](const std::vector<double>& p) { return std::pow(std::log10(p[0]) - 4.5, 2); }, logBox,
+      {12, 0, 2000, 1});
+  CHECK(std::log10(s.best[0]) == Approx(4.5).margin(0.05));
+  const OptimiserResult none =
+      minimiseBayesian([](const std::vector<double>&) { return 2.0; }, ParameterBox{}, {});
+  CHECK(none.values.size() == 1);
+  CHECK_THROWS_WITH(minimiseBayesian(branin, ParameterBox{{1.0}, {0.5}, {false}}),
+                    Catch::Contains("lower < upper"));
+}
