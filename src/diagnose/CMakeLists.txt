@@ -1,6 +1,10 @@
-#avatar_diagnose : model discrepancy against measured triaxial tests : measured data readers,
-#curve features, discrepancies with their confidence, the registry of model extensions and the
-#calibration that measures each one's gain.
-add_library(avatar_diagnose bayesian_optimiser.cpp curve_features.cpp discrepancy.cpp measured_test
-                .cpp) add_library(avatar::diagnose ALIAS avatar_diagnose)
-    target_link_libraries(avatar_diagnose PUBLIC avatar_analysis avatar_dem PRIVATE avatar_warnings)
+# avatar_diagnose: model discrepancy against measured triaxial tests: measured data readers,
+# curve features, discrepancies with their confidence, the registry of model extensions and the
+# calibration that measures each one's gain.
+add_library(avatar_diagnose
+  bayesian_optimiser.cpp
+  curve_features.cpp
+  discrepancy.cpp
+  measured_test.cpp)
+add_library(avatar::diagnose ALIAS avatar_diagnose)
+target_link_libraries(avatar_diagnose PUBLIC avatar_analysis avatar_dem PRIVATE avatar_warnings)
