@@ -22,6 +22,7 @@ add_library(avatar_dem
   triaxial_config.cpp
   triaxial_run.cpp
   step_benchmark.cpp
+  periodic_triaxial.cpp
   tilting_platen.cpp
   wall.cpp)
 add_library(avatar::dem ALIAS avatar_dem)

@@ -1,6 +1,7 @@
 // Dense packings in a periodic cell, for benchmarks and element tests: grains on a loose lattice
 // with random orientations, compressed isotropically by the stress servo without friction (which
-// packs densely), then held at the target pressure with friction until at rest.
+// packs densely; a compaction friction packs looser), then held at the target pressure with
+// friction until at rest.
 #pragma once
 
 #include "avatar/dem/contact_model.h"
@@ -15,8 +16,9 @@ namespace avatar {
 
 struct PeriodicPackingOptions {
   std::size_t grains = 2000;
-  double pressure_Pa = 1e4;   ///< isotropic target stress (compression > 0)
-  ContactParameters contact;  ///< friction used after the frictionless compression
+  double pressure_Pa = 1e4;         ///< isotropic target stress (compression > 0)
+  ContactParameters contact;        ///< friction used after the compression
+  double compactionFriction = 0.0;  ///< friction during the compression: 0 packs densest
   double timeStep_s = 4.14e-5;
   double maxStrainRate_1_s = 2.0;
   std::size_t maxSteps = 20000;

@@ -23,6 +23,7 @@ add_executable(avatar_tests
   dem/test_rigid_triaxial.cpp
   dem/test_membrane.cpp
   dem/test_membrane_triaxial.cpp
+  dem/test_periodic_triaxial.cpp
   imaging/test_labels.cpp
   analysis/test_kinematics.cpp
   analysis/test_shear_band.cpp
