@@ -5,6 +5,7 @@ add_library(avatar_diagnose
   bayesian_optimiser.cpp
   curve_features.cpp
   discrepancy.cpp
-  measured_test.cpp)
+  measured_test.cpp
+  mechanisms.cpp)
 add_library(avatar::diagnose ALIAS avatar_diagnose)
 target_link_libraries(avatar_diagnose PUBLIC avatar_analysis avatar_dem PRIVATE avatar_warnings)
