@@ -4,6 +4,7 @@
 add_library(avatar_diagnose
   bayesian_optimiser.cpp
   curve_features.cpp
+  diagnosis.cpp
   discrepancy.cpp
   measured_test.cpp
   mechanisms.cpp)

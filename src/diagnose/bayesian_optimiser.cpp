@@ -132,7 +132,9 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
       u[Eigen::Index(a)] = (double(strata[a][i]) + uniform(rng)) / double(initial);
     evaluate(u);
   }
-  while (r.values.size() < o.evaluations) {
+  const std::size_t polish = std::size_t(std::floor(o.polish * double(o.evaluations)));
+  const std::size_t surrogate = std::max(initial, o.evaluations - std::min(polish, o.evaluations));
+  while (r.values.size() < surrogate) {
     // Errors span decades (a poor start is 100x the optimum): the surrogate models their log when
     // all are positive, which keeps the valley resolved.
     const bool positive =
@@ -167,8 +169,30 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
     }
     evaluate(chosen);
   }
-  const std::size_t at =
+  // Compass search: a step along each axis and back from the best point, kept where it
+  // improves, halved after a round without improvement.
+  std::size_t at =
       std::size_t(std::min_element(r.values.begin(), r.values.end()) - r.values.begin());
+  Eigen::VectorXd centre = unit[at];
+  double centreValue = r.values[at], step = 0.03;
+  while (r.values.size() < o.evaluations) {
+    bool improved = false;
+    for (std::size_t a = 0; a < 2 * d && r.values.size() < o.evaluations; ++a) {
+      Eigen::VectorXd u = centre;
+      const Eigen::Index axis = Eigen::Index(a / 2);
+      u[axis] = std::clamp(u[axis] + (a % 2 ? -step : step), 0.0, 1.0);
+      if (u == centre) continue;
+      evaluate(u);
+      if (r.values.back() < centreValue) {
+        centre = u;
+        centreValue = r.values.back();
+        improved = true;
+      }
+    }
+    if (!improved) step *= 0.5;
+    if (step < 1e-4) break;
+  }
+  at = std::size_t(std::min_element(r.values.begin(), r.values.end()) - r.values.begin());
   r.best = r.evaluated[at];
   r.bestValue = r.values[at];
   return r;

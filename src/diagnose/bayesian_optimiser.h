@@ -3,7 +3,8 @@
 // evaluation is a set of simulations, so the optimiser spends effort on the surrogate instead:
 // a Latin hypercube start, then each next point maximises the expected improvement of a GP
 // (squared-exponential kernel, length scale and noise by maximum marginal likelihood on a grid)
-// fitted to everything evaluated so far (to its log when all values are positive). Neither Eigen
+// fitted to everything evaluated so far (to its log when all values are positive), and a
+// compass search from the best point for the last evaluations. Neither Eigen
 // nor the other dependencies offer one; the linear algebra is Eigen's (Cholesky).
 #pragma once
 
@@ -25,6 +26,9 @@ struct OptimiserOptions {
   std::size_t evaluations = 16;   ///< total objective evaluations (initial design included)
   std::size_t initial = 0;        ///< Latin hypercube points first; 0: 2 d + 1
   std::size_t candidates = 2000;  ///< random points the expected improvement is maximised over
+  /// Share of the evaluations kept for a compass search from the best point at the end: the
+  /// surrogate finds the valley, the search its floor.
+  double polish = 0.35;
   uint32_t seed = 1;
 };
 

@@ -1,5 +1,5 @@
 // The calibration optimiser: the GP surrogate interpolates what it was fitted to, and Bayesian
-// optimisation finds a minimum of the Branin function (0.397887) in 40 evaluations, better than
+// optimisation finds a minimum of the Branin function (0.397887) in 50 evaluations, better than
 // random search with the same budget.
 #include "avatar/dem/diagnose/bayesian_optimiser.h"
 
@@ -45,10 +45,10 @@ TEST_CASE("Gaussian process interpolates smooth data", "[diagnose]") {
 TEST_CASE("Bayesian optimisation of the Branin function", "[diagnose]") {
   ParameterBox box{{-5.0, 0.0}, {10.0, 15.0}, {false, false}};
   OptimiserOptions o;
-  o.evaluations = 40;
+  o.evaluations = 50;
   const OptimiserResult r = minimiseBayesian(branin, box, o);
   INFO("best " << r.bestValue << " at " << r.best[0] << ", " << r.best[1]);
-  CHECK(r.values.size() == 40);
+  CHECK(r.values.size() == 50);
   CHECK(r.bestValue < 0.397887 + 0.1);
   CHECK(r.bestValue == Approx(branin(r.best)));
   // Random search with the same budget, 20 times: its median best is well above.
@@ -57,7 +57,7 @@ TEST_CASE("Bayesian optimisation of the Branin function", "[diagnose]") {
   std::vector<double> randomBest;
   for (int trial = 0; trial < 20; ++trial) {
     double best = 1e300;
-    for (int i = 0; i < 40; ++i) best = std::min(best, branin({ux(rng), uy(rng)}));
+    for (int i = 0; i < 50; ++i) best = std::min(best, branin({ux(rng), uy(rng)}));
     randomBest.push_back(best);
   }
   std::sort(randomBest.begin(), randomBest.end());

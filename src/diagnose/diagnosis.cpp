@@ -1,0 +1,307 @@
+#include "avatar/dem/diagnose/diagnosis.h"
+
+#include "avatar/vdb/atomic_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace avatar {
+namespace {
+
+struct Evaluation {
+  double meanError = 0.0, standardError = 0.0;
+  std::vector<FeatureScatter> features;  ///< per test
+  std::vector<TriaxialCurves> first;     ///< per test, first realisation
+};
+
+class Runner {
+ public:
+  Runner(const std::vector<MeasuredTest>& tests, const TestSimulator& simulate,
+         const DiagnosisOptions& o)
+      : tests_(tests), simulate_(simulate), o_(o) {
+    for (const MeasuredTest& t : tests) conditions_.push_back(conditionOf(t, o.maxAxialStrain));
+  }
+
+  // Curve errors of one model's parameters on a set of tests, over the realisations.
+  Evaluation evaluate(const Mechanism& model, const std::vector<double>& parameters,
+                      const std::vector<std::size_t>& which, bool withFeatures) {
+    const ModelSettings settings = model.settings(parameters);
+    Evaluation e;
+    double sum = 0.0, within = 0.0;
+    std::size_t count = 0;
+    for (std::size_t t : which) {
+      std::vector<double> errors;
+      std::vector<CurveFeatures> features;
+      for (std::size_t r = 0; r < o_.realisations; ++r) {
+        const TriaxialCurves c = simulate_(settings, conditions_[t], o_.seed + uint32_t(r));
+        ++simulations;
+        errors.push_back(curveError(tests_[t].curves, c, o_.maxAxialStrain).combined);
+        if (withFeatures) {
+          FeatureOptions f = o_.features;
+          f.maxAxialStrain = conditions_[t].maxAxialStrain;
+          features.push_back(curveFeatures(c, f, tests_[t].id + " (" + model.id + ")"));
+        }
+        if (r == 0) e.first.push_back(c);
+      }
+      double mean = 0.0;
+      for (double x : errors) mean += x / double(errors.size());
+      for (double x : errors) within += (x - mean) * (x - mean);
+      sum += mean * double(errors.size());
+      count += errors.size();
+      if (withFeatures) e.features.push_back(featureScatter(features));
+    }
+    e.meanError = sum / double(count);
+    // The mean's standard error from the realisations' scatter within each test.
+    const double dof = double(count - std::min(count, which.size()));
+    e.standardError = dof > 0 ? std::sqrt(within / dof / double(count)) : 0.0;
+    return e;
+  }
+
+  ModelFit fit(const Mechanism& model, const std::vector<std::size_t>& calibration,
+               const std::vector<std::size_t>& prediction) {
+    if (o_.progress) *o_.progress << "diagnose: calibrating " << model.id << "\n" << std::flush;
+    OptimiserOptions oo;
+    oo.evaluations = o_.evaluationsPerParameter * std::max<std::size_t>(1, model.parameters.size());
+    oo.seed = o_.seed;
+    const OptimiserResult best = minimiseBayesian(
+        [&](const std::vector<double>& p) {
+          return evaluate(model, p, calibration, false).meanError;
+        },
+        parameterBox(model), oo);
+    ModelFit f;
+    f.id = model.id;
+    for (const ModelParameter& p : model.parameters) f.parameterNames.push_back(p.name);
+    f.parameters = best.best;
+    f.calibrationError = best.bestValue;
+    const Evaluation e = evaluate(model, best.best, prediction, false);
+    f.predictionError = e.meanError;
+    f.predictionStandardError = e.standardError;
+    if (o_.progress)
+      *o_.progress << "diagnose: " << model.id << " calibration error " << f.calibrationError
+                   << ", prediction error " << f.predictionError << "\n"
+                   << std::flush;
+    return f;
+  }
+
+  const std::vector<TestCondition>& conditions() const { return conditions_; }
+  std::size_t simulations = 0;
+
+ private:
+  const std::vector<MeasuredTest>& tests_;
+  const TestSimulator& simulate_;
+  const DiagnosisOptions& o_;
+  std::vector<TestCondition> conditions_;
+};
+
+// Half the tests (rounded up), spread over the states they cover: greedy maximin in
+// (porosity, log10 pressure), each scaled by its range, from the densest test. Every other test
+// in file order would calibrate on one pressure and predict another when files are sorted so.
+std::vector<bool> spreadCalibrationSet(const std::vector<MeasuredTest>& tests) {
+  const std::size_t n = tests.size(), want = (n + 1) / 2;
+  std::vector<double> x(n), y(n);
+  double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
+  for (std::size_t t = 0; t < n; ++t) {
+    x[t] = tests[t].porosity0;
+    y[t] = std::log10(tests[t].cellPressure_Pa);
+    xlo = std::min(xlo, x[t]);
+    xhi = std::max(xhi, x[t]);
+    ylo = std::min(ylo, y[t]);
+    yhi = std::max(yhi, y[t]);
+  }
+  const double xs = xhi > xlo ? xhi - xlo : 1.0, ys = yhi > ylo ? yhi - ylo : 1.0;
+  std::vector<bool> chosen(n, false);
+  chosen[std::size_t(std::min_element(x.begin(), x.end()) - x.begin())] = true;
+  for (std::size_t k = 1; k < want; ++k) {
+    std::size_t pick = 0;
+    double farthest = -1.0;
+    for (std::size_t t = 0; t < n; ++t) {
+      if (chosen[t]) continue;
+      double nearest = 1e300;
+      for (std::size_t c = 0; c < n; ++c)
+        if (chosen[c])
+          nearest = std::min(nearest, std::hypot((x[t] - x[c]) / xs, (y[t] - y[c]) / ys));
+      if (nearest > farthest + 1e-12) {
+        farthest = nearest;
+        pick = t;
+      }
+    }
+    chosen[pick] = true;
+  }
+  return chosen;
+}
+
+std::vector<bool> namedCalibrationSet(const std::vector<MeasuredTest>& tests,
+                                      const std::vector<std::string>& ids) {
+  std::vector<bool> chosen(tests.size(), false);
+  for (const std::string& id : ids) {
+    bool found = false;
+    for (std::size_t t = 0; t < tests.size(); ++t)
+      if (tests[t].id == id) chosen[t] = found = true;
+    if (!found)
+      throw std::invalid_argument("diagnose: --calibrate names " + id +
+                                  ", which is not among the measured tests");
+  }
+  return chosen;
+}
+
+std::string percent(double x) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(0) << 100.0 * x << " %";
+  return s.str();
+}
+
+}  // namespace
+
+TestCondition conditionOf(const MeasuredTest& test, double maxAxialStrain) {
+  TestCondition c;
+  c.id = test.id;
+  c.porosity0 = test.porosity0;
+  c.cellPressure_Pa = test.cellPressure_Pa;
+  c.maxAxialStrain = maxAxialStrain > 0 ? std::min(maxAxialStrain, test.curves.axialStrain.back())
+                                        : test.curves.axialStrain.back();
+  return c;
+}
+
+Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& simulate,
+                   const DiagnosisOptions& o) {
+  if (tests.size() < 2)
+    throw std::invalid_argument("diagnose: at least two tests (one to calibrate, one to predict)");
+  if (o.realisations < 1) throw std::invalid_argument("diagnose: at least one realisation");
+  Diagnosis d;
+  std::vector<std::size_t> calibration, prediction;
+  const std::vector<bool> chosen = o.calibrationTests.empty()
+                                       ? spreadCalibrationSet(tests)
+                                       : namedCalibrationSet(tests, o.calibrationTests);
+  for (std::size_t t = 0; t < tests.size(); ++t) {
+    (chosen[t] ? calibration : prediction).push_back(t);
+    (chosen[t] ? d.calibrationTests : d.predictionTests).push_back(tests[t].id);
+  }
+  if (calibration.empty() || prediction.empty())
+    throw std::invalid_argument(
+        "diagnose: the tests must split into a calibration set and a prediction set (both "
+        "non-empty)");
+
+  Runner runner(tests, simulate, o);
+  const Mechanism& baseline = modelRegistry().front();
+  d.baseline = runner.fit(baseline, calibration, prediction);
+
+  // What the baseline gets wrong, per test and feature, beyond its scatter and the measurement's.
+  std::vector<std::size_t> all(tests.size());
+  for (std::size_t t = 0; t < all.size(); ++t) all[t] = t;
+  const Evaluation features = runner.evaluate(baseline, d.baseline.parameters, all, true);
+  d.baseline.predicted = features.first;
+  std::vector<TestState> states;
+  std::vector<std::vector<Discrepancy>> perTest;
+  for (std::size_t t = 0; t < tests.size(); ++t) {
+    FeatureOptions f = o.features;
+    f.maxAxialStrain = runner.conditions()[t].maxAxialStrain;
+    const CurveFeatures measured = curveFeatures(tests[t].curves, f, tests[t].id);
+    const CurveFeatures noise = featureNoise(tests[t].curves, f);
+    perTest.push_back(discrepancies(tests[t].id, measured, noise, features.features[t]));
+    d.discrepancies.insert(d.discrepancies.end(), perTest.back().begin(), perTest.back().end());
+    states.push_back({tests[t].porosity0, tests[t].cellPressure_Pa});
+  }
+  d.trends = discrepancyTrends(states, perTest);
+
+  // Each candidate calibrated on the same tests; its gain on the others.
+  for (const std::string& id : o.candidates) {
+    const Mechanism& m = findModel(id);
+    ModelFit f;
+    try {
+      f = runner.fit(m, calibration, prediction);
+    } catch (const std::invalid_argument& e) {  // the simulator cannot run this mechanism
+      if (o.progress) *o.progress << "diagnose: " << id << " skipped: " << e.what() << "\n";
+      f.id = id;
+      f.predictionError = std::numeric_limits<double>::quiet_NaN();
+      d.candidates.push_back(f);
+      continue;
+    }
+    const double drop = d.baseline.predictionError - f.predictionError;
+    f.gain = d.baseline.predictionError > 0 ? drop / d.baseline.predictionError : 0.0;
+    const double se = std::hypot(d.baseline.predictionStandardError, f.predictionStandardError);
+    const double z = se > 0 ? drop / se : (drop > 0 ? 1e9 : 0.0);
+    f.significant = f.gain >= o.minimumGain && z >= o.significance + double(extraParameters(m));
+    d.candidates.push_back(f);
+  }
+  d.simulations = runner.simulations;
+
+  const ModelFit* best = nullptr;
+  for (const ModelFit& f : d.candidates)
+    if (f.significant && (!best || f.gain > best->gain)) best = &f;
+  bool beyondScatter = false;
+  const Discrepancy* worst = nullptr;
+  for (const Discrepancy& x : d.discrepancies)
+    if (x.confidence > 0.95 && std::abs(x.relativeError) > 0.1) {
+      beyondScatter = true;
+      if (!worst || std::abs(x.relativeError) > std::abs(worst->relativeError)) worst = &x;
+    }
+  // A cause is named only for a baseline that misses the data beyond scatter; an adequate one
+  // is `none` whatever a candidate with more freedom gains on it.
+  d.cause = !beyondScatter ? "none" : best ? best->id : "unexplained";
+
+  std::ostringstream s;
+  if (worst)
+    s << "the baseline's " << worst->feature << " is " << percent(std::abs(worst->relativeError))
+      << (worst->relativeError < 0 ? " low" : " high") << " on " << worst->test << " (confidence "
+      << std::setprecision(3) << worst->confidence << ")\n";
+  else
+    s << "the baseline matches every test within its scatter\n";
+  for (const DiscrepancyTrend& t : d.trends)
+    if (t.confidence > 0.95 && worst && t.feature == worst->feature)
+      s << "the " << t.feature << " error changes with " << t.variable << " (slope " << t.slope
+        << ", confidence " << t.confidence << ")\n";
+  s << "cause: " << d.cause;
+  if (best && d.cause == best->id)
+    s << " (" << findModel(best->id).description << "); prediction error on the tests not used "
+      << "to calibrate " << std::setprecision(3) << d.baseline.predictionError << " -> "
+      << best->predictionError;
+  s << "\n";
+  d.summary = s.str();
+  return d;
+}
+
+void writeDiagnosisJson(const std::string& path, const Diagnosis& d) {
+  auto number = [](double x) {
+    if (!std::isfinite(x)) return std::string("null");
+    std::ostringstream s;
+    s << std::setprecision(9) << x;
+    return s.str();
+  };
+  auto params = [&](const ModelFit& f) {
+    std::string out = "{";
+    for (std::size_t k = 0; k < f.parameters.size(); ++k)
+      out += (k ? ", \"" : "\"") + f.parameterNames[k] + "\": " + number(f.parameters[k]);
+    return out + "}";
+  };
+  writeTextAtomically(path, 9, [&](std::ostream& out) {
+    out << "{\n  \"cause\": \"" << d.cause << "\",\n  \"simulations\": " << d.simulations
+        << ",\n  \"baseline\": {\"params\": " << params(d.baseline)
+        << ", \"calibration_error\": " << number(d.baseline.calibrationError)
+        << ", \"prediction_error\": " << number(d.baseline.predictionError) << "},\n"
+        << "  \"candidates\": [";
+    for (std::size_t k = 0; k < d.candidates.size(); ++k) {
+      const ModelFit& f = d.candidates[k];
+      out << (k ? ",\n    " : "\n    ") << "{\"id\": \"" << f.id << "\", \"params\": " << params(f)
+          << ", \"prediction_error\": " << number(f.predictionError)
+          << ", \"gain\": " << number(f.gain)
+          << ", \"significant\": " << (f.significant ? "true" : "false") << "}";
+    }
+    out << "\n  ],\n  \"discrepancies\": [";
+    for (std::size_t k = 0; k < d.discrepancies.size(); ++k) {
+      const Discrepancy& x = d.discrepancies[k];
+      out << (k ? ",\n    " : "\n    ") << "{\"test\": \"" << x.test << "\", \"feature\": \""
+          << x.feature << "\", \"measured\": " << number(x.measured)
+          << ", \"simulated\": " << number(x.simulated)
+          << ", \"relative_error\": " << number(x.relativeError)
+          << ", \"confidence\": " << number(x.confidence) << "}";
+    }
+    out << "\n  ]\n}\n";
+  });
+}
+
+}  // namespace avatar

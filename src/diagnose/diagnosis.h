@@ -1,0 +1,76 @@
+// The diagnosis itself: calibrate the baseline on some tests, predict the others, measure what
+// it gets wrong beyond scatter, then calibrate each candidate mechanism the same way and name the
+// one whose prediction error on the tests not used to calibrate drops the most, significantly,
+// or `none` (the baseline is adequate) or `unexplained` (it is not, and no candidate helps).
+// The simulator is a parameter: the LS-DEM element test in production, anything with the same
+// signature in a test of this logic.
+#pragma once
+
+#include "avatar/dem/diagnose/discrepancy.h"
+#include "avatar/dem/diagnose/mechanisms.h"
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace avatar {
+
+/// What a simulation of a test must match: its initial state and strain range.
+struct TestCondition {
+  std::string id;
+  double porosity0 = 0.0, cellPressure_Pa = 0.0, maxAxialStrain = 0.0;
+};
+TestCondition conditionOf(const MeasuredTest& test, double maxAxialStrain = 0.0);
+
+/// One realisation (seed) of a test under a model.
+using TestSimulator =
+    std::function<TriaxialCurves(const ModelSettings&, const TestCondition&, uint32_t seed)>;
+
+struct DiagnosisOptions {
+  std::vector<std::string> candidates = {"hertz", "rolling_resistance", "membrane",
+                                         "platen_rotation"};
+  /// ids; empty: half the tests spread over their porosities and pressures (greedy maximin)
+  std::vector<std::string> calibrationTests;
+  std::size_t realisations = 2;  ///< seeds per test and parameter set
+  /// Calibration budget: this x the parameters (12 missed the narrow log-modulus valley of the
+  /// hidden-Hertz test; 15 found it)
+  std::size_t evaluationsPerParameter = 15;
+  double minimumGain = 0.3;     ///< a cause must cut the prediction error by this fraction
+  double significance = 2.0;    ///< and by this many standard errors (+1 per extra parameter)
+  double maxAxialStrain = 0.0;  ///< > 0: compare up to here
+  FeatureOptions features;
+  uint32_t seed = 1;
+  std::ostream* progress = nullptr;
+};
+
+struct ModelFit {
+  std::string id;
+  std::vector<std::string> parameterNames;
+  std::vector<double> parameters;
+  double calibrationError = 0.0;         ///< mean curve error on the calibration tests
+  double predictionError = 0.0;          ///< mean curve error on the other tests
+  double predictionStandardError = 0.0;  ///< of that mean, from the realisations' scatter
+  double gain = 0.0;                     ///< 1 - prediction error / the baseline's
+  bool significant = false;
+  std::vector<TriaxialCurves> predicted;  ///< per test (first realisation), for the plots
+};
+
+struct Diagnosis {
+  std::string cause;  ///< a mechanism id, "none" or "unexplained"
+  ModelFit baseline;
+  std::vector<ModelFit> candidates;
+  std::vector<Discrepancy> discrepancies;  ///< the baseline's, on the tests it predicted
+  std::vector<DiscrepancyTrend> trends;
+  std::vector<std::string> calibrationTests, predictionTests;
+  std::size_t simulations = 0;
+  std::string summary;  ///< a few human-readable lines
+};
+
+Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& simulate,
+                   const DiagnosisOptions& options = {});
+
+/// report.json: cause, baseline, candidates, discrepancies (written whole or not at all).
+void writeDiagnosisJson(const std::string& path, const Diagnosis& diagnosis);
+
+}  // namespace avatar
