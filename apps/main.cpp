@@ -48,6 +48,11 @@ void usage(std::ostream& out) {
       << "        beside station_X.csv is used; --tracking: files after the first are tracking\n"
       << "        tables relative to it): bands.csv, pair_*/{grains,profile,stress,rose}.csv, "
          "PNGs\n"
+      << "  diagnose --measured FILE FILE... [--calibrate T1,T2] [--candidates hertz,...]\n"
+      << "        [--grains 100] [--cylinder-grains 300] [--realisations 2]\n"
+      << "        [--evaluations-per-parameter 15] [--max-axial-strain 0.15] [--d50 M] -o DIR\n"
+      << "        what LS-DEM gets wrong against measured tests (KFSDB .dat or CSV), the cause\n"
+      << "        among the model extensions and its gain: report.json, summary.txt, PNGs\n"
       << "  version                             print the version\n";
 }
 
@@ -72,6 +77,7 @@ int main(int argc, char** argv) {
     if (verb == "deposit") return avatar::cli::runDeposit(argc, argv);
     if (verb == "triaxial") return avatar::cli::runTriaxial(argc, argv);
     if (verb == "analyze") return avatar::cli::runAnalyze(argc, argv);
+    if (verb == "diagnose") return avatar::cli::runDiagnose(argc, argv);
     std::cerr << "avatar: unknown verb '" << verb << "'\n";
     usage(std::cerr);
     return 2;

@@ -11,5 +11,6 @@ int runStepBench(int argc, char** argv);
 int runDeposit(int argc, char** argv);
 int runTriaxial(int argc, char** argv);
 int runAnalyze(int argc, char** argv);
+int runDiagnose(int argc, char** argv);
 
 }  // namespace avatar::cli

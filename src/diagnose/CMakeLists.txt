@@ -5,8 +5,10 @@ add_library(avatar_diagnose
   bayesian_optimiser.cpp
   curve_features.cpp
   diagnosis.cpp
+  dem_simulator.cpp
+  diagnosis_figures.cpp
   discrepancy.cpp
   measured_test.cpp
   mechanisms.cpp)
 add_library(avatar::diagnose ALIAS avatar_diagnose)
-target_link_libraries(avatar_diagnose PUBLIC avatar_analysis avatar_dem PRIVATE avatar_warnings)
+target_link_libraries(avatar_diagnose PUBLIC avatar_analysis avatar_dem PRIVATE avatar_plot avatar_warnings)

@@ -15,6 +15,7 @@ namespace {
 
 struct Evaluation {
   double meanError = 0.0, standardError = 0.0;
+  std::vector<double> testErrors;        ///< per test, mean over the realisations
   std::vector<FeatureScatter> features;  ///< per test
   std::vector<TriaxialCurves> first;     ///< per test, first realisation
 };
@@ -50,6 +51,7 @@ class Runner {
       }
       double mean = 0.0;
       for (double x : errors) mean += x / double(errors.size());
+      e.testErrors.push_back(mean);
       for (double x : errors) within += (x - mean) * (x - mean);
       sum += mean * double(errors.size());
       count += errors.size();
@@ -81,6 +83,11 @@ class Runner {
     const Evaluation e = evaluate(model, best.best, prediction, false);
     f.predictionError = e.meanError;
     f.predictionStandardError = e.standardError;
+    // The curves of every test at the calibrated parameters, for the figures.
+    f.predicted.resize(tests_.size());
+    for (std::size_t k = 0; k < prediction.size(); ++k) f.predicted[prediction[k]] = e.first[k];
+    const Evaluation c = evaluate(model, best.best, calibration, false);
+    for (std::size_t k = 0; k < calibration.size(); ++k) f.predicted[calibration[k]] = c.first[k];
     if (o_.progress)
       *o_.progress << "diagnose: " << model.id << " calibration error " << f.calibrationError
                    << ", prediction error " << f.predictionError << "\n"
@@ -194,7 +201,6 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
   std::vector<std::size_t> all(tests.size());
   for (std::size_t t = 0; t < all.size(); ++t) all[t] = t;
   const Evaluation features = runner.evaluate(baseline, d.baseline.parameters, all, true);
-  d.baseline.predicted = features.first;
   std::vector<TestState> states;
   std::vector<std::vector<Discrepancy>> perTest;
   for (std::size_t t = 0; t < tests.size(); ++t) {

@@ -75,6 +75,16 @@ expect_error "absent.csv" analyze "$dir/whole/final_state.txt" "$dir/absent.csv"
 expect_error "2 labels given for 3 stations" analyze "$dir/whole/final_state.txt" "$dir/whole/final_state.txt" "$dir/whole/final_state.txt" --labels 0,1 -o "$dir/an"
 "$app" analyze "$dir/whole/final_state.txt" "$dir/whole/final_state.txt" -o "$dir/an2" > /dev/null 2>&1 || { echo "FAIL: analyze of two state files"; fail=1; }
 [[ -s "$dir/an2/bands.csv" && -s "$dir/an2/pair_000_001/grains.csv" ]] || { echo "FAIL: analyze outputs missing"; fail=1; }
+# diagnose: measured files and model names checked before any simulation.
+{ echo '# porosity0=0.4'; echo 'axial_strain,volumetric_strain,q_kPa,p_kPa'
+  for i in $(seq 0 20); do echo "0.00$i,0,$((i * 5)),$((100 + i * 5 / 3))"; done; } > "$dir/m1.csv"
+cp "$dir/m1.csv" "$dir/m2.csv"
+expect_error "at least two measured tests" diagnose --measured "$dir/m1.csv" -o "$dir/dg"
+expect_error "unknown model 'breakage'" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --candidates breakage -o "$dir/dg"
+printf 'eps1 epsv eps3 epsq e q p eta\n[%%] [%%] [%%] [%%] [-] [MPa] [kPa] [-]\n\n' > "$dir/T1.dat"
+expect_error "column q is in [MPa]" diagnose --measured "$dir/T1.dat" "$dir/m2.csv" -o "$dir/dg"
+expect_error "T9" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --calibrate T9 --grains 8 -o "$dir/dg"
+[[ -e "$dir/dg/report.json" ]] && { echo "FAIL: diagnose left a report after an error"; fail=1; }
 # A triaxial run resumed from its checkpoint ends exactly where an uninterrupted one does.
 for form in rigid membrane; do
   for strain in 0.006 0.003; do

@@ -1,0 +1,86 @@
+// avatar diagnose: what the simulation gets wrong against measured triaxial tests, its cause and
+// the gain of the extended model (diagnose/diagnosis.h), with LS-DEM runs (dem_simulator.h):
+// report.json, summary.txt and per-test figures.
+#include "cli_args.h"
+#include "verbs.h"
+
+#include "avatar/dem/diagnose/dem_simulator.h"
+#include "avatar/dem/diagnose/diagnosis_figures.h"
+#include "avatar/vdb/atomic_file.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace avatar::cli {
+namespace {
+
+std::vector<std::string> commaList(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int runDiagnose(int argc, char** argv) {
+  const Args args(argc, argv, 2, {});
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> files;
+  if (args.has("measured")) files.push_back(args.text("measured"));
+  for (const std::string& p : args.positional()) files.push_back(p);
+  if (files.size() < 2)
+    throw UsageError("give at least two measured tests: --measured FILE FILE... (.dat or .csv)");
+  const std::string dir = args.text("o");
+  std::vector<MeasuredTest> tests;
+  for (const std::string& f : files) tests.push_back(readMeasuredTest(f));
+
+  DiagnosisOptions o;
+  if (args.has("calibrate")) o.calibrationTests = commaList(args.text("calibrate"));
+  if (args.has("candidates")) o.candidates = commaList(args.text("candidates"));
+  for (const std::string& id : o.candidates) findModel(id);  // unknown ids refused before any run
+  o.realisations = std::size_t(args.number("realisations", "", true, 2));
+  o.evaluationsPerParameter = std::size_t(args.number("evaluations-per-parameter", "", true, 15));
+  o.maxAxialStrain = args.number("max-axial-strain", "", true, 0.15);
+  o.progress = &std::cerr;
+  DemSimulatorOptions so;
+  so.grains = std::size_t(args.number("grains", "", true, 100));
+  so.cylinderGrains = std::size_t(args.number("cylinder-grains", "", true, 300));
+  so.d50_m = args.number("d50", "m", true, so.d50_m);
+  so.shape = args.text("shape", so.shape);
+  if (so.shape != "sphere" && so.shape != "irregular")
+    throw UsageError("--shape must be sphere or irregular");
+  auto simulator = std::make_shared<DemSimulator>(so, &std::cerr);
+  std::cerr << "diagnose: " << tests.size() << " tests, candidates";
+  for (const std::string& id : o.candidates) std::cerr << " " << id;
+  std::cerr << "\n";
+  const Diagnosis d = diagnose(tests, asTestSimulator(simulator), o);
+
+  std::filesystem::create_directories(dir);
+  writeDiagnosisJson(dir + "/report.json", d);
+  writeTextAtomically(dir + "/summary.txt", 4, [&](std::ostream& out) {
+    out << d.summary;
+    for (const auto& [id, porosity] : simulator->clamped())
+      out << "note: " << id << "'s porosity is beyond what the avatars pack; simulated at "
+          << porosity << "\n";
+  });
+  writeDiagnosisFigures(dir, tests, d);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const ModelFit* cause = nullptr;
+  for (const ModelFit& f : d.candidates)
+    if (f.id == d.cause) cause = &f;
+  std::cout << d.summary;
+  std::printf(
+      "BENCH diagnose tests=%zu candidates=%zu simulations=%zu wall_s=%.1f cause=%s "
+      "gain=%.3f\n",
+      tests.size(), o.candidates.size(), simulator->runs(), wall, d.cause.c_str(),
+      cause ? cause->gain : 0.0);
+  return 0;
+}
+
+}  // namespace avatar::cli

@@ -1,0 +1,103 @@
+#include "avatar/dem/diagnose/dem_simulator.h"
+
+#include "avatar/dem/box_deposition.h"
+#include "avatar/dem/triaxial_run.h"
+#include "avatar/vdb/avatar_builders.h"
+
+#include <algorithm>
+#include <ostream>
+#include <stdexcept>
+
+namespace avatar {
+
+DemSimulator::DemSimulator(const DemSimulatorOptions& o, std::ostream* progress)
+    : o_(o), progress_(progress) {
+  if (o.frictionSteps.size() < 2)
+    throw std::invalid_argument("DEM simulator: at least two compaction friction steps");
+  AvatarOptions ao;
+  ao.material.voxelSize_m = o.d50_m / o.voxelsPerDiameter;
+  ao.material.density_kg_m3 = o.density_kg_m3;
+  for (std::size_t k = 0; k < o.shapes; ++k) {
+    // Spheres of D50 (1 +- 0.18): equal spheres crystallise in a small periodic cell.
+    const double scale = o.shapes > 1 ? 0.82 + 0.36 * double(k) / double(o.shapes - 1) : 1.0;
+    library_.push_back(o.shape == "sphere"
+                           ? makeSphereAvatar(o.voxelsPerDiameter * scale, ao)
+                           : makeIrregularGrain(o.voxelsPerDiameter, uint32_t(k + 1), ao));
+  }
+}
+
+double DemSimulator::compactionFriction(double porosity, double pressure_Pa,
+                                        const ContactParameters& contact) {
+  std::vector<double>& curve = porosityCurves_[pressure_Pa];
+  if (curve.empty()) {
+    for (double friction : o_.frictionSteps) {
+      PeriodicTriaxialOptions p;
+      p.grains = o_.grains;
+      p.cellPressure_Pa = pressure_Pa;
+      p.contact = contact;
+      p.compactionFriction = friction;
+      p.axialStrain = 1e-4;  // the isotropic state is what is wanted
+      p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
+      curve.push_back(runPeriodicTriaxial(library_, p).porosity0);
+      ++runs_;
+      if (progress_)
+        *progress_ << "diagnose: compaction friction " << friction << " packs porosity "
+                   << curve.back() << " at " << pressure_Pa << " Pa\n";
+    }
+  }
+  // Porosity grows with the compaction friction (monotone within the scatter): interpolate.
+  const std::vector<double>& f = o_.frictionSteps;
+  if (porosity <= curve.front()) return f.front();
+  for (std::size_t k = 1; k < curve.size(); ++k)
+    if (porosity <= curve[k]) {
+      const double t = (porosity - curve[k - 1]) / std::max(curve[k] - curve[k - 1], 1e-9);
+      return f[k - 1] + t * (f[k] - f[k - 1]);
+    }
+  return f.back();
+}
+
+TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCondition& test,
+                                        uint32_t seed) {
+  const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa, model.contact);
+  const std::vector<double>& curve = porosityCurves_[test.cellPressure_Pa];
+  if (test.porosity0 < curve.front() || test.porosity0 > curve.back())
+    clamped_[test.id] = std::clamp(test.porosity0, curve.front(), curve.back());
+  ++runs_;
+  if (model.form == "periodic") {
+    PeriodicTriaxialOptions p;
+    p.grains = o_.grains;
+    p.cellPressure_Pa = test.cellPressure_Pa;
+    p.contact = model.contact;
+    p.compactionFriction = friction;
+    p.axialStrain = test.maxAxialStrain;
+    p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
+    p.seed = seed;
+    return curvesOf(runPeriodicTriaxial(library_, p, nullptr).points);
+  }
+  if (model.form != "rigid" && model.form != "membrane")
+    throw std::invalid_argument("DEM simulator: unknown form " + model.form);
+  TriaxialConfig c;
+  c.form = model.form;
+  c.shape = o_.shape;
+  c.shapes = o_.shapes;
+  c.d50_m = o_.d50_m;
+  c.voxelsPerDiameter = o_.voxelsPerDiameter;
+  c.density_kg_m3 = o_.density_kg_m3;
+  c.axialStrain = test.maxAxialStrain;
+  c.triaxial.grains = o_.cylinderGrains;
+  c.triaxial.grainsAcross = 7;
+  c.triaxial.cellPressure_Pa = test.cellPressure_Pa;
+  c.triaxial.contact = model.contact;
+  c.triaxial.compactionFriction = friction;
+  c.triaxial.seed = seed;
+  c.membrane.platenTilts = model.platenTilts;
+  return curvesOf(runTriaxialCurves(c, 50, nullptr));
+}
+
+TestSimulator asTestSimulator(const std::shared_ptr<DemSimulator>& simulator) {
+  return [simulator](const ModelSettings& m, const TestCondition& t, uint32_t seed) {
+    return (*simulator)(m, t, seed);
+  };
+}
+
+}  // namespace avatar

@@ -1,0 +1,55 @@
+// The LS-DEM side of a diagnosis: a TestSimulator that runs a measured test's conditions with a
+// model. Grain-scale mechanisms run as the periodic element test (periodic_triaxial.h: about a
+// hundred grains, no boundaries); boundary mechanisms (membrane, platen rotation) as the
+// cylindrical test of triaxial_run.h. A test's initial porosity is matched by the compaction
+// friction, read off a porosity-friction curve packed once per cell pressure; porosities beyond
+// what the avatars can pack are clamped and reported.
+#pragma once
+
+#include "avatar/dem/diagnose/diagnosis.h"
+#include "avatar/dem/periodic_triaxial.h"
+
+#include <iosfwd>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace avatar {
+
+struct DemSimulatorOptions {
+  std::size_t grains = 100;          ///< periodic cell
+  std::size_t cylinderGrains = 300;  ///< boundary mechanisms
+  std::string shape = "sphere";      ///< sphere (polydisperse, +-18 %) | irregular
+  std::size_t shapes = 4;
+  double d50_m = 3.4e-4;
+  double voxelsPerDiameter = 8.0;
+  double density_kg_m3 = 2650.0;
+  double axialStrainRate_1_s = 15.0;  ///< periodic cell: inertial number ~8e-4 at 100 kPa
+  std::vector<double> frictionSteps = {0.0, 0.1, 0.25, 0.5, 1.0};  ///< of the porosity curve
+};
+
+class DemSimulator {
+ public:
+  explicit DemSimulator(const DemSimulatorOptions& options, std::ostream* progress = nullptr);
+  /// One realisation; throws std::invalid_argument for a form it cannot run.
+  TriaxialCurves operator()(const ModelSettings& model, const TestCondition& test, uint32_t seed);
+  /// The compaction friction that packs `porosity` at `pressure_Pa` (clamped to the curve).
+  double compactionFriction(double porosity, double pressure_Pa, const ContactParameters& contact);
+  /// Porosity targets that were out of the avatars' reach (test id -> reachable bound).
+  const std::map<std::string, double>& clamped() const { return clamped_; }
+  std::size_t runs() const { return runs_; }
+
+ private:
+  DemSimulatorOptions o_;
+  std::ostream* progress_;
+  std::vector<AvatarPtr> library_;
+  std::map<double, std::vector<double>> porosityCurves_;  ///< pressure -> porosity per step
+  std::map<std::string, double> clamped_;
+  std::size_t runs_ = 0;
+};
+
+/// The simulator as the TestSimulator the diagnosis calls (shares `simulator`).
+TestSimulator asTestSimulator(const std::shared_ptr<DemSimulator>& simulator);
+
+}  // namespace avatar
