@@ -60,9 +60,17 @@ PeriodicTriaxialResult runPeriodicTriaxial(const std::vector<AvatarPtr>& library
   po.maxSteps = o.maxIsotropicSteps;
   po.seed = o.seed;
   po.progress = progress;
-  const PeriodicPacking packing = packPeriodic(library, ids, po);
   PeriodicTriaxialResult out;
-  out.isotropicSteps = packing.steps;
+  PeriodicPacking packing;
+  if (o.packing) {
+    packing.state = *o.packing;
+    packing.pressure_Pa = o.cellPressure_Pa;
+  } else {
+    packing = packPeriodic(library, ids, po);
+    out.isotropicSteps = packing.steps;
+  }
+  if (!packing.state.periodicCell_m)
+    throw std::invalid_argument("periodic triaxial: the packing given has no periodic cell");
   if (std::abs(packing.pressure_Pa - o.cellPressure_Pa) > 0.05 * o.cellPressure_Pa)
     throw std::runtime_error("periodic triaxial: the packing reached " +
                              std::to_string(packing.pressure_Pa) + " Pa of " +
@@ -87,9 +95,16 @@ PeriodicTriaxialResult runPeriodicTriaxial(const std::vector<AvatarPtr>& library
   cell.stressControlled = {true, true, true};
   cell.targetStress_Pa = Eigen::Vector3d::Constant(o.cellPressure_Pa);
   sim.setPeriodicCell(cell);
-  // The packing's contacts found again (their shear history starts anew: the grains are at rest).
-  for (int n = 0; n < 50; ++n) sim.step();
-  out.isotropicSteps += 50;
+  // The packing's contacts found again (their shear history starts anew: the grains are at rest);
+  // a reused packing settles to this contact law under a gentle servo.
+  const std::size_t settle = o.packing ? o.resettleSteps : 50;
+  if (o.packing) {
+    sim.periodicCell().maxStrainRate_1_s = 2.0 * o.axialStrainRate_1_s;
+    sim.periodicCell().servoGain = o.lateralServoGain;
+  }
+  for (std::size_t n = 0; n < settle; ++n) sim.step();
+  out.isotropicSteps += settle;
+  out.packing = packing.state;
 
   // Loading: z shortened at the strain rate, x and y held at the cell pressure.
   PeriodicCell& loading = sim.periodicCell();

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "avatar/dem/rigid_triaxial.h"
+#include "avatar/dem/state_io.h"
 
 #include <iosfwd>
 #include <vector>
@@ -30,11 +31,18 @@ struct PeriodicTriaxialOptions {
   std::size_t stepsPerPoint = 25;
   std::size_t maxIsotropicSteps = 100000;
   uint32_t seed = 1;
+  /// A packing made before by this function (the same library, pressure and compaction): the
+  /// isotropic compression is skipped and the state re-settled with this contact law for
+  /// `resettleSteps` under the isotropic servo. A calibration reuses one packing per test and
+  /// seed: the packing is most of a run's steps.
+  const GrainState* packing = nullptr;
+  std::size_t resettleSteps = 2000;
 };
 
 struct PeriodicTriaxialResult {
   std::vector<TriaxialPoint> points;  ///< from the isotropic state (strain 0) on
   double porosity0 = 0.0;             ///< at the isotropic state
+  GrainState packing;                 ///< the isotropic state loading started from
   std::size_t isotropicSteps = 0, loadingSteps = 0;
 };
 

@@ -5,6 +5,7 @@
 #include "avatar/vdb/avatar_builders.h"
 
 #include <algorithm>
+#include <cmath>
 #include <ostream>
 #include <stdexcept>
 
@@ -26,20 +27,32 @@ DemSimulator::DemSimulator(const DemSimulatorOptions& o, std::ostream* progress)
   }
 }
 
+PeriodicTriaxialResult DemSimulator::periodic(const ContactParameters& contact, double pressure_Pa,
+                                              double friction, double axialStrain, uint32_t seed) {
+  PeriodicTriaxialOptions p;
+  p.grains = o_.grains;
+  p.cellPressure_Pa = pressure_Pa;
+  p.contact = contact;
+  p.compactionFriction = friction;
+  p.axialStrain = axialStrain;
+  p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
+  p.seed = seed;
+  const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
+  const auto known = packings_.find(key);
+  if (known != packings_.end()) p.packing = &known->second;
+  PeriodicTriaxialResult r = runPeriodicTriaxial(library_, p);
+  if (known == packings_.end()) packings_[key] = r.packing;
+  ++runs_;
+  return r;
+}
+
 double DemSimulator::compactionFriction(double porosity, double pressure_Pa,
                                         const ContactParameters& contact) {
   std::vector<double>& curve = porosityCurves_[pressure_Pa];
   if (curve.empty()) {
     for (double friction : o_.frictionSteps) {
-      PeriodicTriaxialOptions p;
-      p.grains = o_.grains;
-      p.cellPressure_Pa = pressure_Pa;
-      p.contact = contact;
-      p.compactionFriction = friction;
-      p.axialStrain = 1e-4;  // the isotropic state is what is wanted
-      p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
-      curve.push_back(runPeriodicTriaxial(library_, p).porosity0);
-      ++runs_;
+      // The isotropic state is what is wanted: loading stops at once.
+      curve.push_back(periodic(contact, pressure_Pa, friction, 1e-4, 1).porosity0);
       if (progress_)
         *progress_ << "diagnose: compaction friction " << friction << " packs porosity "
                    << curve.back() << " at " << pressure_Pa << " Pa\n";
@@ -62,18 +75,10 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   const std::vector<double>& curve = porosityCurves_[test.cellPressure_Pa];
   if (test.porosity0 < curve.front() || test.porosity0 > curve.back())
     clamped_[test.id] = std::clamp(test.porosity0, curve.front(), curve.back());
+  if (model.form == "periodic")
+    return curvesOf(
+        periodic(model.contact, test.cellPressure_Pa, friction, test.maxAxialStrain, seed).points);
   ++runs_;
-  if (model.form == "periodic") {
-    PeriodicTriaxialOptions p;
-    p.grains = o_.grains;
-    p.cellPressure_Pa = test.cellPressure_Pa;
-    p.contact = model.contact;
-    p.compactionFriction = friction;
-    p.axialStrain = test.maxAxialStrain;
-    p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
-    p.seed = seed;
-    return curvesOf(runPeriodicTriaxial(library_, p, nullptr).points);
-  }
   if (model.form != "rigid" && model.form != "membrane")
     throw std::invalid_argument("DEM simulator: unknown form " + model.form);
   TriaxialConfig c;

@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace avatar {
@@ -46,6 +47,11 @@ class DemSimulator {
   std::vector<AvatarPtr> library_;
   std::map<double, std::vector<double>> porosityCurves_;  ///< pressure -> porosity per step
   std::map<std::string, double> clamped_;
+  /// Isotropic packings by (pressure, compaction friction in 1/1000, seed): packed once, then
+  /// re-settled with each model's contact law (packing is most of a run's steps).
+  std::map<std::tuple<double, long, uint32_t>, GrainState> packings_;
+  PeriodicTriaxialResult periodic(const ContactParameters& contact, double pressure_Pa,
+                                  double friction, double axialStrain, uint32_t seed);
   std::size_t runs_ = 0;
 };
 

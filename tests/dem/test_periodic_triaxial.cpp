@@ -60,4 +60,16 @@ TEST_CASE("periodic triaxial: servo, dense dilates and peaks, loose contracts",
   CHECK(dense.points.back().volumetricStrain > 0.0);  // dilation
   CHECK(loose.points.back().volumetricStrain < dense.points.back().volumetricStrain);
   CHECK(densePeak > looseEnd);
+
+  // The dense packing reused (what a calibration does): no isotropic compression, a short
+  // re-settling, the same response within the realisations' scatter.
+  PeriodicTriaxialOptions again = elementTest(0.0);
+  again.packing = &dense.packing;
+  const PeriodicTriaxialResult reused = runPeriodicTriaxial(spheres, again);
+  double reusedPeak = 0.0;
+  for (const TriaxialPoint& p : reused.points) reusedPeak = std::max(reusedPeak, p.stressRatio);
+  INFO("peak " << densePeak << " reused " << reusedPeak << "; steps " << reused.isotropicSteps);
+  CHECK(reused.isotropicSteps == again.resettleSteps);
+  CHECK(reused.porosity0 == Approx(dense.porosity0).margin(0.005));
+  CHECK(reusedPeak == Approx(densePeak).epsilon(0.05));
 }
