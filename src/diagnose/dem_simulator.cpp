@@ -58,7 +58,8 @@ double DemSimulator::compactionFriction(double porosity, double pressure_Pa,
                    << curve.back() << " at " << pressure_Pa << " Pa\n";
     }
   }
-  // Porosity grows with the compaction friction (monotone within the scatter): interpolate.
+  // Porosity grows with the compaction friction (monotone within the scatter): interpolate to
+  // the first step that reaches the target, or the loosest step.
   const std::vector<double>& f = o_.frictionSteps;
   if (porosity <= curve.front()) return f.front();
   for (std::size_t k = 1; k < curve.size(); ++k)
@@ -66,15 +67,24 @@ double DemSimulator::compactionFriction(double porosity, double pressure_Pa,
       const double t = (porosity - curve[k - 1]) / std::max(curve[k] - curve[k - 1], 1e-9);
       return f[k - 1] + t * (f[k] - f[k - 1]);
     }
-  return f.back();
+  return f[std::size_t(std::max_element(curve.begin(), curve.end()) - curve.begin())];
 }
 
-TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCondition& test,
+TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCondition& given,
                                         uint32_t seed) {
+  // Measured cell pressures scatter by a percent about their nominal value (TMD7 101.6 kPa,
+  // TMD12 101.0 kPa): simulated at two significant digits, so tests share packings.
+  TestCondition test = given;
+  const double decade = std::pow(10.0, std::floor(std::log10(test.cellPressure_Pa)) - 1);
+  test.cellPressure_Pa = std::round(test.cellPressure_Pa / decade) * decade;
   const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa, model.contact);
   const std::vector<double>& curve = porosityCurves_[test.cellPressure_Pa];
-  if (test.porosity0 < curve.front() || test.porosity0 > curve.back())
-    clamped_[test.id] = std::clamp(test.porosity0, curve.front(), curve.back());
+  // With a hundred grains the curve is monotone only within its scatter (0.421, 0.414, 0.426 at
+  // friction 0.25, 0.5, 1 measured at 50 kPa): the reach is its extremes.
+  const double lo = *std::min_element(curve.begin(), curve.end());
+  const double hi = *std::max_element(curve.begin(), curve.end());
+  if (test.porosity0 < lo || test.porosity0 > hi)
+    clamped_[test.id] = std::clamp(test.porosity0, lo, hi);
   if (model.form == "periodic")
     return curvesOf(
         periodic(model.contact, test.cellPressure_Pa, friction, test.maxAxialStrain, seed).points);
