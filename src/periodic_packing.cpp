@@ -29,7 +29,7 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
   SimulationOptions so;
   so.timeStep_s = o.timeStep_s;
   so.contact = o.contact;
-  so.contact.friction = o.compactionFriction;  // frictionless compression packs densely
+  so.contact.friction = o.compactionFriction;  // 0 (frictionless) packs densest
   so.narrowPhase.mode = ContactMode::PerPair;
   so.damping = {Damping::Kind::NonViscous, 0.4};
   Simulation sim(bodies, so);

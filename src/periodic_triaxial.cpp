@@ -78,13 +78,7 @@ PeriodicTriaxialResult runPeriodicTriaxial(const std::vector<AvatarPtr>& library
                              std::to_string(o.maxIsotropicSteps) +
                              " steps; raise max_isotropic_steps or max_servo_rate_1_s");
   const std::vector<Body> bodies = bodiesFromState(packing.state, avatars);
-  double solid = 0.0, diameter = 0.0, density = 0.0;
-  for (const Body& b : bodies) {
-    solid += b.avatar->volume_m3();
-    diameter +=
-        b.avatar->equivalentDiameter_vox() * b.avatar->voxelSize_m() / double(bodies.size());
-    density += b.mass_kg / b.avatar->volume_m3() / double(bodies.size());
-  }
+  const SpecimenConstants constants = specimenConstants(bodies);
   so.timeStep_s = dt;
   Simulation sim(bodies, so);
   PeriodicCell cell;
@@ -125,13 +119,8 @@ PeriodicTriaxialResult runPeriodicTriaxial(const std::vector<AvatarPtr>& library
     state.radius_m = 0.0;
     state.sigma1_Pa = s.axial;
     state.sigma3_Pa = s.lateral;
-    SpecimenConstants c;
-    c.grains = bodies.size();
-    c.solid_m3 = solid;
-    c.meanDiameter_m = diameter;
-    c.meanDensity_kg_m3 = density;
     TriaxialPoint p =
-        curvePoint(state, h0, v0, c, sim.statistics().touchingPairs, o.axialStrainRate_1_s);
+        curvePoint(state, h0, v0, constants, sim.statistics().touchingPairs, o.axialStrainRate_1_s);
     p.cellPressure_Pa = o.cellPressure_Pa;
     p.platenStress_Pa = s.axial;
     p.contactAxial_Pa = s.axial;

@@ -13,11 +13,39 @@
 namespace avatar {
 namespace {
 
+// One parameter set on a list of tests: per test (in the list's order), the curve error of each
+// realisation, the features' scatter (when asked for) and the first realisation's curves.
 struct Evaluation {
-  double meanError = 0.0, standardError = 0.0;
-  std::vector<double> testErrors;        ///< per test, mean over the realisations
-  std::vector<FeatureScatter> features;  ///< per test
-  std::vector<TriaxialCurves> first;     ///< per test, first realisation
+  std::vector<std::vector<double>> errors;
+  std::vector<FeatureScatter> features;
+  std::vector<TriaxialCurves> first;
+
+  // Mean error over the realisations of the tests at `positions` (all: empty), and that mean's
+  // standard error from the realisations' scatter within each test.
+  void summarise(const std::vector<std::size_t>& positions, double& mean,
+                 double& standardError) const {
+    double sum = 0.0, within = 0.0;
+    std::size_t count = 0, tests = 0;
+    for (std::size_t k = 0; k < errors.size(); ++k) {
+      if (!positions.empty() && std::find(positions.begin(), positions.end(), k) == positions.end())
+        continue;
+      const std::vector<double>& x = errors[k];
+      double m = 0.0;
+      for (double v : x) m += v / double(x.size());
+      for (double v : x) within += (v - m) * (v - m);
+      sum += m * double(x.size());
+      count += x.size();
+      ++tests;
+    }
+    mean = sum / double(count);
+    const double dof = double(count - std::min(count, tests));
+    standardError = dof > 0 ? std::sqrt(within / dof / double(count)) : 0.0;
+  }
+  double meanError() const {
+    double mean, se;
+    summarise({}, mean, se);
+    return mean;
+  }
 };
 
 class Runner {
@@ -33,8 +61,6 @@ class Runner {
                       const std::vector<std::size_t>& which, bool withFeatures) {
     const ModelSettings settings = model.settings(parameters);
     Evaluation e;
-    double sum = 0.0, within = 0.0;
-    std::size_t count = 0;
     for (std::size_t t : which) {
       std::vector<double> errors;
       std::vector<CurveFeatures> features;
@@ -49,30 +75,25 @@ class Runner {
         }
         if (r == 0) e.first.push_back(c);
       }
-      double mean = 0.0;
-      for (double x : errors) mean += x / double(errors.size());
-      e.testErrors.push_back(mean);
-      for (double x : errors) within += (x - mean) * (x - mean);
-      sum += mean * double(errors.size());
-      count += errors.size();
+      e.errors.push_back(errors);
       if (withFeatures) e.features.push_back(featureScatter(features));
     }
-    e.meanError = sum / double(count);
-    // The mean's standard error from the realisations' scatter within each test.
-    const double dof = double(count - std::min(count, which.size()));
-    e.standardError = dof > 0 ? std::sqrt(within / dof / double(count)) : 0.0;
     return e;
   }
 
+  // Calibrates on `calibration`, then runs every test once at the calibrated parameters: the
+  // prediction error from the tests in `prediction`, the curves for the figures and, when
+  // `features` is given, every test's feature scatter.
   ModelFit fit(const Mechanism& model, const std::vector<std::size_t>& calibration,
-               const std::vector<std::size_t>& prediction) {
+               const std::vector<std::size_t>& prediction,
+               std::vector<FeatureScatter>* features = nullptr) {
     if (o_.progress) *o_.progress << "diagnose: calibrating " << model.id << "\n" << std::flush;
     OptimiserOptions oo;
     oo.evaluations = o_.evaluationsPerParameter * std::max<std::size_t>(1, model.parameters.size());
     oo.seed = o_.seed;
     const OptimiserResult best = minimiseBayesian(
         [&](const std::vector<double>& p) {
-          return evaluate(model, p, calibration, false).meanError;
+          return evaluate(model, p, calibration, false).meanError();
         },
         parameterBox(model), oo);
     ModelFit f;
@@ -80,14 +101,12 @@ class Runner {
     for (const ModelParameter& p : model.parameters) f.parameterNames.push_back(p.name);
     f.parameters = best.best;
     f.calibrationError = best.bestValue;
-    const Evaluation e = evaluate(model, best.best, prediction, false);
-    f.predictionError = e.meanError;
-    f.predictionStandardError = e.standardError;
-    // The curves of every test at the calibrated parameters, for the figures.
-    f.predicted.resize(tests_.size());
-    for (std::size_t k = 0; k < prediction.size(); ++k) f.predicted[prediction[k]] = e.first[k];
-    const Evaluation c = evaluate(model, best.best, calibration, false);
-    for (std::size_t k = 0; k < calibration.size(); ++k) f.predicted[calibration[k]] = c.first[k];
+    std::vector<std::size_t> all(tests_.size());
+    for (std::size_t t = 0; t < all.size(); ++t) all[t] = t;
+    const Evaluation e = evaluate(model, best.best, all, features != nullptr);
+    e.summarise(prediction, f.predictionError, f.predictionStandardError);
+    f.predicted = e.first;
+    if (features) *features = e.features;
     if (o_.progress)
       *o_.progress << "diagnose: " << model.id << " calibration error " << f.calibrationError
                    << ", prediction error " << f.predictionError << "\n"
@@ -195,12 +214,10 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
 
   Runner runner(tests, simulate, o);
   const Mechanism& baseline = modelRegistry().front();
-  d.baseline = runner.fit(baseline, calibration, prediction);
+  std::vector<FeatureScatter> simulatedFeatures;
+  d.baseline = runner.fit(baseline, calibration, prediction, &simulatedFeatures);
 
   // What the baseline gets wrong, per test and feature, beyond its scatter and the measurement's.
-  std::vector<std::size_t> all(tests.size());
-  for (std::size_t t = 0; t < all.size(); ++t) all[t] = t;
-  const Evaluation features = runner.evaluate(baseline, d.baseline.parameters, all, true);
   std::vector<TestState> states;
   std::vector<std::vector<Discrepancy>> perTest;
   for (std::size_t t = 0; t < tests.size(); ++t) {
@@ -208,7 +225,7 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
     f.maxAxialStrain = runner.conditions()[t].maxAxialStrain;
     const CurveFeatures measured = curveFeatures(tests[t].curves, f, tests[t].id);
     const CurveFeatures noise = featureNoise(tests[t].curves, f);
-    perTest.push_back(discrepancies(tests[t].id, measured, noise, features.features[t]));
+    perTest.push_back(discrepancies(tests[t].id, measured, noise, simulatedFeatures[t]));
     d.discrepancies.insert(d.discrepancies.end(), perTest.back().begin(), perTest.back().end());
     states.push_back({tests[t].porosity0, tests[t].cellPressure_Pa});
   }
