@@ -27,60 +27,50 @@
 namespace avatar::cli {
 namespace {
 
+// The columns of curves.csv, in order: one table for writing and reading back.
+const std::pair<const char*, double TriaxialPoint::*> kCurveColumns[] = {
+    {"axial_strain", &TriaxialPoint::axialStrain},
+    {"volumetric_strain", &TriaxialPoint::volumetricStrain},
+    {"sigma1_Pa", &TriaxialPoint::sigma1_Pa},
+    {"sigma3_Pa", &TriaxialPoint::sigma3_Pa},
+    {"stress_ratio", &TriaxialPoint::stressRatio},
+    {"q_Pa", &TriaxialPoint::q_Pa},
+    {"p_Pa", &TriaxialPoint::p_Pa},
+    {"porosity", &TriaxialPoint::porosity},
+    {"coordination", &TriaxialPoint::coordination},
+    {"inertial_number", &TriaxialPoint::inertialNumber},
+    {"platen_tilt_rad", &TriaxialPoint::platenTilt_rad},
+    {"platen_lateral_m", &TriaxialPoint::platenLateral_m},
+    {"contact_axial_Pa", &TriaxialPoint::contactAxial_Pa},
+    {"contact_radial_Pa", &TriaxialPoint::contactRadial_Pa},
+    {"cell_pressure_Pa", &TriaxialPoint::cellPressure_Pa},
+    {"platen_stress_Pa", &TriaxialPoint::platenStress_Pa}};
+
 void writeCurves(const std::string& path, const std::vector<TriaxialPoint>& rows) {
   writeTextAtomically(path, 8, [&](std::ostream& out) {
-    out << "axial_strain,volumetric_strain,sigma1_Pa,sigma3_Pa,stress_ratio,q_Pa,p_Pa,porosity,"
-           "coordination,inertial_number,platen_tilt_rad,platen_lateral_m,contact_axial_Pa,"
-           "contact_radial_Pa,cell_pressure_Pa,platen_stress_Pa\n";
-    for (const TriaxialPoint& r : rows)
-      out << r.axialStrain << "," << r.volumetricStrain << "," << r.sigma1_Pa << "," << r.sigma3_Pa
-          << "," << r.stressRatio << "," << r.q_Pa << "," << r.p_Pa << "," << r.porosity << ","
-          << r.coordination << "," << r.inertialNumber << "," << r.platenTilt_rad << ","
-          << r.platenLateral_m << "," << r.contactAxial_Pa << "," << r.contactRadial_Pa << ","
-          << r.cellPressure_Pa << "," << r.platenStress_Pa << "\n";
+    const char* separator = "";
+    for (const auto& [name, field] : kCurveColumns) {
+      out << separator << name;
+      separator = ",";
+    }
+    out << "\n";
+    for (const TriaxialPoint& r : rows) {
+      separator = "";
+      for (const auto& [name, field] : kCurveColumns) {
+        out << separator << r.*field;
+        separator = ",";
+      }
+      out << "\n";
+    }
   });
 }
 
-// curves.csv read back for a resumed run.
+// curves.csv read back for a resumed run (every column: the resumed file is whole again).
 std::vector<TriaxialPoint> readCurves(const std::string& path) {
   const CsvTable t = CsvTable::read(path);
   std::vector<TriaxialPoint> rows(t.rows());
-  const char* names[] = {"axial_strain",
-                         "volumetric_strain",
-                         "sigma1_Pa",
-                         "sigma3_Pa",
-                         "stress_ratio",
-                         "q_Pa",
-                         "p_Pa",
-                         "porosity",
-                         "coordination",
-                         "inertial_number",
-                         "platen_tilt_rad",
-                         "platen_lateral_m",
-                         "contact_axial_Pa",
-                         "contact_radial_Pa",
-                         "cell_pressure_Pa",
-                         "platen_stress_Pa"};
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    TriaxialPoint& p = rows[r];
-    double* fields[] = {&p.axialStrain,
-                        &p.volumetricStrain,
-                        &p.sigma1_Pa,
-                        &p.sigma3_Pa,
-                        &p.stressRatio,
-                        &p.q_Pa,
-                        &p.p_Pa,
-                        &p.porosity,
-                        &p.coordination,
-                        &p.inertialNumber,
-                        &p.platenTilt_rad,
-                        &p.platenLateral_m,
-                        &p.contactAxial_Pa,
-                        &p.contactRadial_Pa,
-                        &p.cellPressure_Pa,
-                        &p.platenStress_Pa};
-    for (std::size_t k = 0; k < 14; ++k) *fields[k] = t.at(r, t.column(names[k]));
-  }
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    for (const auto& [name, field] : kCurveColumns) rows[r].*field = t.at(r, t.column(name));
   if (rows.empty()) throwFileError(path, "no rows to resume from");
   return rows;
 }

@@ -94,6 +94,8 @@ for form in rigid membrane; do
   "$app" triaxial "$dir/r0.003.cfg" -o "$dir/part_$form" > /dev/null 2>&1
   "$app" triaxial "$dir/r0.006.cfg" -o "$dir/part_$form" --resume > /dev/null 2>&1 || { echo "FAIL: triaxial --resume ($form)"; fail=1; }
   if ! cmp -s <(tail -1 "$dir/whole_$form/curves.csv") <(tail -1 "$dir/part_$form/curves.csv"); then echo "FAIL: resumed triaxial differs ($form)"; fail=1; fi
+  # Every row and column, the ones read back from before the resume included.
+  cmp -s "$dir/whole_$form/curves.csv" "$dir/part_$form/curves.csv" || { echo "FAIL: resumed triaxial curves.csv differs ($form)"; fail=1; }
 done
 expect_error "checkpoint.txt" triaxial "$dir/r0.006.cfg" -o "$dir/nothing_here" --resume
 printf 'form = membrane\ngrains = 60\ngrains_across = 3\nshape = sphere\n' > "$dir/thin.cfg"
