@@ -1,4 +1,16 @@
-# avatar_imaging: from XRCT volumes to avatars (labelled volumes today; the pipeline lands here).
-add_library(avatar_imaging labels_to_avatars.cpp)
+# avatar_imaging: from XRCT volumes to avatars (LS-imaging): volume files, synthetic scans,
+# filters, Otsu, distance transform, watershed, per-grain level sets, tracking, image contacts.
+find_package(TIFF REQUIRED)
+add_library(avatar_imaging
+  volume.cpp
+  volume_io.cpp
+  image_filters.cpp
+  synthetic_scan.cpp
+  otsu_threshold.cpp
+  distance_transform.cpp
+  watershed.cpp
+  grain_level_set.cpp
+  scan_to_avatars.cpp
+  labels_to_avatars.cpp)
 add_library(avatar::imaging ALIAS avatar_imaging)
-target_link_libraries(avatar_imaging PUBLIC avatar_dem avatar_vdb PRIVATE avatar_warnings)
+target_link_libraries(avatar_imaging PUBLIC avatar_dem avatar_shape avatar_vdb PRIVATE TIFF::TIFF avatar_warnings)

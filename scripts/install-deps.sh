@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(g++ make cmake pkg-config
   libopenvdb-dev libopenvdb-tools libblosc-dev libboost-iostreams-dev libimath-dev
-  libtbb-dev libeigen3-dev libcgal-dev catch2)
+  libtbb-dev libeigen3-dev libcgal-dev libtiff-dev catch2)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

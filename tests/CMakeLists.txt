@@ -25,6 +25,10 @@ add_executable(avatar_tests
   dem/test_membrane_triaxial.cpp
   dem/test_periodic_triaxial.cpp
   imaging/test_labels.cpp
+  imaging/test_volume_io.cpp
+  imaging/test_synthetic_scan.cpp
+  imaging/test_segmentation.cpp
+  imaging/test_scan_to_avatars.cpp
   analysis/test_kinematics.cpp
   analysis/test_shear_band.cpp
   analysis/test_contact_stress.cpp

@@ -45,4 +45,18 @@ DenseSdf denseFromFloatGrid(const openvdb::FloatGrid& grid, int padding_vox) {
   return dense;
 }
 
+openvdb::FloatGrid::Ptr floatGridFromDense(const DenseSdf& dense, float background_vox) {
+  ensureOpenVdbInitialized();
+  auto grid = openvdb::FloatGrid::create(background_vox);
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  auto acc = grid->getAccessor();
+  for (int k = 0; k < dense.dims.z(); ++k)
+    for (int j = 0; j < dense.dims.y(); ++j)
+      for (int i = 0; i < dense.dims.x(); ++i) {
+        const int I = dense.lo.x() + i, J = dense.lo.y() + j, K = dense.lo.z() + k;
+        acc.setValueOn(openvdb::Coord(I, J, K), dense.at(I, J, K));
+      }
+  return grid;
+}
+
 }  // namespace avatar

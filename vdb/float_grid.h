@@ -22,4 +22,8 @@ openvdb::FloatGrid::Ptr toFloatGrid(const SparseSdf& field, const Eigen::Vector3
 /// grown by padding_vox; inactive values keep their sign (background or -background).
 DenseSdf denseFromFloatGrid(const openvdb::FloatGrid& grid, int padding_vox);
 
+/// A dense box as a level-set FloatGrid in index space (unit voxels, the box's own indices):
+/// every voxel of the box active, background `background_vox` outside.
+openvdb::FloatGrid::Ptr floatGridFromDense(const DenseSdf& dense, float background_vox);
+
 }  // namespace avatar

@@ -1,0 +1,163 @@
+#include "avatar/imaging/grain_level_set.h"
+
+#include "avatar/imaging/distance_transform.h"
+#include "avatar/imaging/image_filters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace avatar {
+
+namespace {
+
+// Central-difference curvature kappa = div(grad phi / |grad phi|) at an interior voxel.
+double curvature(const DenseSdf& p, int i, int j, int k) {
+  const double px = 0.5 * (p.at(i + 1, j, k) - p.at(i - 1, j, k));
+  const double py = 0.5 * (p.at(i, j + 1, k) - p.at(i, j - 1, k));
+  const double pz = 0.5 * (p.at(i, j, k + 1) - p.at(i, j, k - 1));
+  const double c = p.at(i, j, k);
+  const double pxx = p.at(i + 1, j, k) - 2 * c + p.at(i - 1, j, k);
+  const double pyy = p.at(i, j + 1, k) - 2 * c + p.at(i, j - 1, k);
+  const double pzz = p.at(i, j, k + 1) - 2 * c + p.at(i, j, k - 1);
+  const double pxy = 0.25 * (p.at(i + 1, j + 1, k) - p.at(i + 1, j - 1, k) - p.at(i - 1, j + 1, k) + p.at(i - 1, j - 1, k));
+  const double pxz = 0.25 * (p.at(i + 1, j, k + 1) - p.at(i + 1, j, k - 1) - p.at(i - 1, j, k + 1) + p.at(i - 1, j, k - 1));
+  const double pyz = 0.25 * (p.at(i, j + 1, k + 1) - p.at(i, j + 1, k - 1) - p.at(i, j - 1, k + 1) + p.at(i, j - 1, k - 1));
+  const double g2 = px * px + py * py + pz * pz;
+  if (g2 < 1e-12) return 0.0;
+  const double num = pxx * (py * py + pz * pz) + pyy * (px * px + pz * pz) + pzz * (px * px + py * py) -
+                     2 * (px * py * pxy + px * pz * pxz + py * pz * pyz);
+  return num / std::pow(g2, 1.5);
+}
+
+}  // namespace
+
+DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t label, const Eigen::Vector3i& regionLo,
+                       const Eigen::Vector3i& regionHi, const PhaseModel& phases, const GrainSurfaceOptions& options) {
+  const float contrast = phases.grainMean - phases.voidMean;
+  if (contrast == 0.f) throw std::invalid_argument("grain level set: grain and void have the same mean intensity");
+  const Eigen::Vector3i lo = (regionLo.array() - options.margin_vox).max(0).matrix();
+  const Eigen::Vector3i hi = (regionHi.array() + options.margin_vox).min(image.dims.array() - 1).matrix();
+  const Eigen::Vector3i n = hi - lo + Eigen::Vector3i::Ones();
+  const std::size_t count = std::size_t(n.prod());
+  std::vector<uint8_t> own(count), allowed(count);
+  std::vector<float> speed(count), intensity(count);
+  const float mid = phases.threshold();
+  for (int k = 0; k < n.z(); ++k)
+    for (int j = 0; j < n.y(); ++j)
+      for (int i = 0; i < n.x(); ++i) {
+        const std::size_t c = std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
+        const std::size_t s = image.linear(lo.x() + i, lo.y() + j, lo.z() + k);
+        const int32_t l = labels.labels[s];
+        own[c] = l == label;
+        allowed[c] = l == 0 || l == label;
+        intensity[c] = image.values[s];
+        speed[c] = std::clamp((image.values[s] - mid) / (0.5f * contrast), -1.f, 1.f);
+      }
+  const std::vector<float> others = signedDistanceOfMask(allowed, n);  // positive inside other grains
+  DenseSdf phi(lo, n, 0.f);
+  phi.values = signedDistanceOfMask(own, n);
+  const float band = 3.f;
+  for (float& v : phi.values) v = std::clamp(v, -band, band);
+
+  // --- evolution ---
+  DenseSdf next = phi;
+  auto at = [&](const std::vector<float>& f, int i, int j, int k) {
+    return f[std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))];
+  };
+  for (int step = 0; step < options.evolutionSteps; ++step) {
+    for (int k = 1; k + 1 < n.z(); ++k)
+      for (int j = 1; j + 1 < n.y(); ++j)
+        for (int i = 1; i + 1 < n.x(); ++i) {
+          const int I = lo.x() + i, J = lo.y() + j, K = lo.z() + k;
+          const float c = phi.at(I, J, K);
+          if (std::abs(c) >= band) continue;
+          const float F = at(speed, i, j, k);
+          double g2 = 0.0;
+          const float minus[3] = {c - phi.at(I - 1, J, K), c - phi.at(I, J - 1, K), c - phi.at(I, J, K - 1)};
+          const float plus[3] = {phi.at(I + 1, J, K) - c, phi.at(I, J + 1, K) - c, phi.at(I, J, K + 1) - c};
+          for (int a = 0; a < 3; ++a) {
+            const double m = F > 0 ? std::max(minus[a], 0.f) : std::min(minus[a], 0.f);
+            const double p = F > 0 ? std::min(plus[a], 0.f) : std::max(plus[a], 0.f);
+            g2 += m * m + p * p;
+          }
+          double kappaTerm = 0.0;
+          if (options.curvatureWeight > 0.0) {
+            double gc2 = 0.0;
+            for (int a = 0; a < 3; ++a) gc2 += 0.25 * (minus[a] + plus[a]) * (minus[a] + plus[a]);
+            kappaTerm = options.curvatureWeight * std::clamp(curvature(phi, I, J, K), -1.0, 1.0) * std::sqrt(gc2);
+          }
+          const double updated = c + options.timeStep * (-F * std::sqrt(g2) + kappaTerm);
+          next.at(I, J, K) = float(std::clamp(std::max(updated, double(at(others, i, j, k))), -double(band), double(band)));
+        }
+    std::swap(phi.values, next.values);
+    next.values = phi.values;
+  }
+
+  // --- sub-voxel placement on the mid-grey surface ---
+  DenseSdf out = phi;
+  for (int k = 0; k < n.z(); ++k)
+    for (int j = 0; j < n.y(); ++j)
+      for (int i = 0; i < n.x(); ++i) {
+        const int I = lo.x() + i, J = lo.y() + j, K = lo.z() + k;
+        const float c = phi.at(I, J, K);
+        if (std::abs(c) >= 1.5f || i == 0 || j == 0 || k == 0 || i + 1 == n.x() || j + 1 == n.y() || k + 1 == n.z())
+          continue;
+        double g2 = 0.0;
+        for (int a = 0; a < 3; ++a) {
+          const int d[3] = {a == 0, a == 1, a == 2};
+          const double g = 0.5 * (at(intensity, i + d[0], j + d[1], k + d[2]) - at(intensity, i - d[0], j - d[1], k - d[2]));
+          g2 += g * g;
+        }
+        const double g = std::max(std::sqrt(g2), 0.1 * std::abs(double(contrast)));
+        double d = (mid - at(intensity, i, j, k)) / g * (contrast > 0 ? 1.0 : -1.0);
+        d = std::clamp(d, -1.5, 1.5);
+        // Keep the evolution's side where the image is ambiguous (a touching neighbour is grain too).
+        out.at(I, J, K) = float(d);
+      }
+  if (options.correctBlurBias && phases.edgeBlur_vox > 0.0) {
+    const double shift = 0.5 * phases.edgeBlur_vox * phases.edgeBlur_vox;
+    DenseSdf corrected = out;
+    for (int k = 1; k + 1 < n.z(); ++k)
+      for (int j = 1; j + 1 < n.y(); ++j)
+        for (int i = 1; i + 1 < n.x(); ++i) {
+          const int I = lo.x() + i, J = lo.y() + j, K = lo.z() + k;
+          if (std::abs(out.at(I, J, K)) >= 1.5f) continue;
+          corrected.at(I, J, K) = float(out.at(I, J, K) - shift * std::clamp(curvature(out, I, J, K), -0.5, 0.5));
+        }
+    out = std::move(corrected);
+  }
+  // Outside the own region grown by two voxels nothing belongs to this grain; nothing inside
+  // another grain's region does either.
+  const std::vector<float> ownDistance = signedDistanceOfMask(own, n);
+  for (std::size_t c = 0; c < count; ++c) {
+    const float keepOut = std::max(others[c], ownDistance[c] - 2.f);
+    out.values[c] = std::max(out.values[c], keepOut);
+  }
+  // The box's faces are outside (a grain cut by the image edge is closed there).
+  for (int k = 0; k < n.z(); ++k)
+    for (int j = 0; j < n.y(); ++j)
+      for (int i = 0; i < n.x(); ++i)
+        if (i == 0 || j == 0 || k == 0 || i + 1 == n.x() || j + 1 == n.y() || k + 1 == n.z()) {
+          float& v = out.at(lo.x() + i, lo.y() + j, lo.z() + k);
+          v = std::max(v, 0.5f);
+        }
+  return out;
+}
+
+double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases) {
+  const float contrast = std::abs(phases.grainMean - phases.voidMean);
+  if (contrast <= 0.f) return 0.0;
+  const Volume gradient = gradientMagnitude(image);
+  const float mid = phases.threshold();
+  std::vector<float> g;
+  for (std::size_t s = 0; s < image.values.size(); ++s)
+    if (std::abs(image.values[s] - mid) < 0.1f * contrast) g.push_back(gradient.values[s]);
+  if (g.size() < 16) return 0.0;
+  std::nth_element(g.begin(), g.begin() + std::ptrdiff_t(g.size() / 2), g.end());
+  const double steepest = g[g.size() / 2];
+  if (steepest <= 0.0) return 0.0;
+  return contrast / (steepest * std::sqrt(2.0 * M_PI));
+}
+
+}  // namespace avatar

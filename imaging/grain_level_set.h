@@ -1,0 +1,53 @@
+// One grain's sub-voxel level set from the greyscale image: a level-set evolution from its
+// watershed region to the grain edge, kept out of its neighbours' regions, then placed on the
+// image's mid-grey iso-surface with the blur's curvature bias removed.
+#pragma once
+
+#include "avatar/imaging/volume.h"
+#include "avatar/vdb/dense_sdf.h"
+
+#include <Eigen/Core>
+
+namespace avatar {
+
+/// What the segmentation learnt about the image as a whole.
+struct PhaseModel {
+  float grainMean = 1.f;  ///< mean intensity of the grain phase
+  float voidMean = 0.f;   ///< mean intensity of the void phase
+  /// Standard deviation of the Gaussian the edges are blurred by (point-spread function, partial
+  /// volume and denoising together), voxels: the mid-grey surface of a blurred grain lies
+  /// sigma^2 kappa / 2 inside the true one (kappa: sum of principal curvatures).
+  double edgeBlur_vox = 0.0;
+  float threshold() const { return 0.5f * (grainMean + voidMean); }
+};
+
+struct GrainSurfaceOptions {
+  int margin_vox = 3;          ///< voxels around the watershed region's box
+  int evolutionSteps = 12;     ///< explicit steps of the evolution
+  double timeStep = 0.4;       ///< voxels per step at unit speed (CFL: <= 0.5)
+  double curvatureWeight = 0.1;  ///< weight of the curvature term (smooths noise)
+  bool correctBlurBias = true; ///< remove the sigma^2 kappa / 2 shift of the mid-grey surface
+};
+
+/// The level set of grain `label` (negative inside, voxel units) on a dense box in image index
+/// coordinates: the watershed region's box grown by the margin, clipped to the image.
+///
+/// Evolution (region-based, the two phase means fixed: Chan-Vese with known means):
+///   phi_t = -F |grad phi| + w kappa |grad phi|,  F = clamp((I - mid) / (contrast / 2), -1, 1),
+/// upwind (Godunov) for the speed term, from the signed distance of the watershed region, and
+/// after every step phi = max(phi, s) with s the signed distance to the other grains' regions,
+/// so touching grains cannot leak into each other. Near the final front phi is replaced by the
+/// first-order distance to the mid-grey surface, (mid - I) / |grad I|, less sigma^2 kappa / 2.
+/// The grid is dense because a grain's box at D = 20-40 voxels is at most 64^3 floats, where a
+/// narrow band gains nothing (see shared/research/openvdb-facts.md); the avatar that results is
+/// sparse.
+DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t label,
+                       const Eigen::Vector3i& regionLo, const Eigen::Vector3i& regionHi,
+                       const PhaseModel& phases, const GrainSurfaceOptions& options = {});
+
+/// The blur of the grain edges from the image: for a Gaussian-blurred step of contrast C the
+/// steepest gradient is C / (sigma sqrt(2 pi)); the median gradient over voxels within 10 % of
+/// the mid level (after a light smoothing) gives sigma. Voxels: the image's.
+double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases);
+
+}  // namespace avatar

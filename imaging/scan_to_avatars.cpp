@@ -1,0 +1,108 @@
+#include "avatar/imaging/scan_to_avatars.h"
+
+#include "avatar/imaging/image_filters.h"
+#include "avatar/vdb/atomic_file.h"
+#include "avatar/vdb/float_grid.h"
+#include "avatar/vdb/level_set_mesh.h"
+
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <ostream>
+#include <stdexcept>
+
+namespace avatar {
+
+namespace {
+
+struct RegionBox {
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(1 << 30);
+  Eigen::Vector3i hi = Eigen::Vector3i::Constant(-1);
+};
+
+}  // namespace
+
+ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options) {
+  validateVolume(volume, "scan");
+  if (!(volume.voxelSize_m > 0.0)) throw std::invalid_argument("scan: voxel size unknown (give --voxel-size in metres)");
+  ImagingResult result;
+  Volume filtered = volume;
+  gaussianSmooth(filtered, options.denoiseSigma_vox);
+  result.otsu = otsuThreshold(filtered.values);
+  result.phases.grainMean = result.otsu.brightMean;
+  result.phases.voidMean = result.otsu.darkMean;
+  std::vector<uint8_t> mask(filtered.size());
+  for (std::size_t s = 0; s < mask.size(); ++s) mask[s] = filtered.values[s] > result.otsu.threshold;
+  result.labels = watershedGrains(mask, volume.dims, options.watershed);
+  mask = {};
+  std::vector<RegionBox> boxes;
+  {
+    const Eigen::Vector3i n = volume.dims;
+    for (int k = 0; k < n.z(); ++k)
+      for (int j = 0; j < n.y(); ++j)
+        for (int i = 0; i < n.x(); ++i) {
+          const int32_t l = result.labels.labels[result.labels.linear(i, j, k)];
+          if (l == 0) continue;
+          if (std::size_t(l) > boxes.size()) boxes.resize(std::size_t(l));
+          RegionBox& b = boxes[std::size_t(l) - 1];
+          const Eigen::Vector3i c(i, j, k);
+          b.lo = b.lo.cwiseMin(c);
+          b.hi = b.hi.cwiseMax(c);
+        }
+  }
+  if (boxes.empty()) throw std::invalid_argument("scan: no grain found (the image has no bright phase large enough)");
+  result.phases.edgeBlur_vox = estimateEdgeBlur_vox(filtered, result.phases);
+  if (options.progress)
+    *options.progress << "imaging: " << boxes.size() << " grains, Otsu threshold " << result.otsu.threshold
+                      << ", edge blur " << result.phases.edgeBlur_vox << " voxels\n";
+  AvatarOptions avatarOptions = options.avatar;
+  avatarOptions.material.voxelSize_m = volume.voxelSize_m;
+  std::vector<ImagedGrain> grains(boxes.size());
+  std::vector<uint8_t> found(boxes.size(), 0);
+  std::atomic<std::size_t> done{0};
+  std::mutex progressMutex;
+  tbb::parallel_for(std::size_t(0), boxes.size(), [&](std::size_t g) {
+    const int32_t label = int32_t(g) + 1;
+    const DenseSdf phi = grainLevelSet(filtered, result.labels, label, boxes[g].lo, boxes[g].hi, result.phases, options.surface);
+    const TriangleMesh mesh = zeroLevelSetMesh(*floatGridFromDense(phi, 3.f));
+    if (mesh.triangles.size() >= 8) {
+      FramePose pose;
+      ImagedGrain& out = grains[g];
+      out.label = label;
+      out.shape = shapeStatistics(mesh);
+      out.grain.avatar = makeMeshAvatar(mesh, avatarOptions, &pose);
+      out.grain.position_m = pose.centroid_vox * volume.voxelSize_m;
+      out.grain.orientation = Eigen::Quaterniond(pose.axes);
+      found[g] = 1;
+    }
+    const std::size_t d = ++done;
+    if (options.progress && (d * 10 / boxes.size()) != ((d - 1) * 10 / boxes.size())) {
+      std::lock_guard<std::mutex> lock(progressMutex);
+      *options.progress << "imaging: " << d << " / " << boxes.size() << " grains\n";
+    }
+  });
+  for (std::size_t g = 0; g < grains.size(); ++g)
+    if (found[g]) result.grains.push_back(std::move(grains[g]));
+  if (result.grains.empty()) throw std::invalid_argument("scan: no grain surface found");
+  return result;
+}
+
+void writeGrainTable(const std::string& path, const std::vector<ImagedGrain>& grains, double voxelSize_m) {
+  writeTextAtomically(path, 9, [&](std::ostream& out) {
+    out << "id,x_m,y_m,z_m,qw,qx,qy,qz,volume_m3,equivalent_diameter_m,L_m,I_m,S_m,sphericity,convexity\n";
+    const double v3 = voxelSize_m * voxelSize_m * voxelSize_m;
+    for (const ImagedGrain& g : grains) {
+      const auto& p = g.grain.position_m;
+      const auto& q = g.grain.orientation;
+      const double volume = g.grain.avatar->volume_vox3() * v3;
+      out << g.label << "," << p.x() << "," << p.y() << "," << p.z() << "," << q.w() << "," << q.x() << "," << q.y()
+          << "," << q.z() << "," << volume << "," << std::cbrt(6.0 * volume / M_PI) << "," << g.shape.L * voxelSize_m
+          << "," << g.shape.I * voxelSize_m << "," << g.shape.S * voxelSize_m << "," << g.shape.sphericity << ","
+          << g.shape.convexity << "\n";
+    }
+  });
+}
+
+}  // namespace avatar

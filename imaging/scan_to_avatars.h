@@ -1,0 +1,56 @@
+// The LS-imaging pipeline: a greyscale XRCT volume to one avatar per grain.
+//   1. denoise (Gaussian; see ImagingOptions::denoiseSigma_vox) and the edge map (|grad I|);
+//   2. Otsu threshold (phases), distance transform and marker-controlled watershed (grains);
+//   3. per grain, the level-set evolution of grain_level_set.h on the greyscale image;
+//   4. the zero level set meshed (OpenVDB volumeToMesh) and made an avatar in its principal
+//      frame, placed where it lies; shape statistics of the mesh for the grain table.
+#pragma once
+
+#include "avatar/dem/scene.h"
+#include "avatar/imaging/grain_level_set.h"
+#include "avatar/imaging/otsu_threshold.h"
+#include "avatar/imaging/watershed.h"
+#include "avatar/vdb/avatar_builders.h"
+#include "avatar/vdb/shape/shape_statistics.h"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace avatar {
+
+struct ImagingOptions {
+  /// Gaussian denoising, voxels. Non-local means would cost ~10^4 operations per voxel (too slow
+  /// for a 512^3 scan in minutes on 2 cores); a Gaussian leaves a plane's mid-grey surface in
+  /// place and its bias on curved surfaces (sigma^2 kappa / 2) is removed in step 3.
+  double denoiseSigma_vox = 0.7;
+  WatershedOptions watershed;
+  GrainSurfaceOptions surface;
+  /// Material and node spacing of the avatars; the voxel size is the volume's.
+  AvatarOptions avatar;
+  std::ostream* progress = nullptr;  ///< a line per 10 % of the grains
+};
+
+struct ImagedGrain {
+  int32_t label = 0;
+  /// Position in metres from the centre of voxel (0, 0, 0); orientation: avatar frame -> image axes.
+  PlacedGrain grain;
+  ShapeStatistics shape;  ///< voxel units
+};
+
+struct ImagingResult {
+  std::vector<ImagedGrain> grains;  ///< by label
+  TwoPhaseThreshold otsu;
+  PhaseModel phases;
+  LabelField labels;  ///< the watershed labels, image voxels
+};
+
+/// Throws std::invalid_argument for a volume without a voxel size, a constant image, or one in
+/// which no grain is found (the message says which).
+ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options = {});
+
+/// The grain table: id, centroid (m), orientation quaternion, volume (m^3), equivalent
+/// diameter (m), principal axis lengths L I S (m), sphericity, convexity. Written atomically.
+void writeGrainTable(const std::string& path, const std::vector<ImagedGrain>& grains, double voxelSize_m);
+
+}  // namespace avatar
