@@ -9,8 +9,13 @@ add_library(avatar_imaging
   otsu_threshold.cpp
   distance_transform.cpp
   watershed.cpp
+  grain_cores.cpp
   grain_level_set.cpp
+  edge_profile.cpp
   scan_to_avatars.cpp
+  grain_tracking.cpp
+  image_contacts.cpp
+  accuracy_trials.cpp
   labels_to_avatars.cpp)
 add_library(avatar::imaging ALIAS avatar_imaging)
 target_link_libraries(avatar_imaging PUBLIC avatar_dem avatar_shape avatar_vdb PRIVATE TIFF::TIFF avatar_warnings)

@@ -1,10 +1,12 @@
 #include "avatar/imaging/grain_level_set.h"
 
 #include "avatar/imaging/distance_transform.h"
+#include "avatar/imaging/edge_profile.h"
 #include "avatar/imaging/image_filters.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace avatar {
@@ -33,7 +35,8 @@ double curvature(const DenseSdf& p, int i, int j, int k) {
 }  // namespace
 
 DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t label, const Eigen::Vector3i& regionLo,
-                       const Eigen::Vector3i& regionHi, const PhaseModel& phases, const GrainSurfaceOptions& options) {
+                       const Eigen::Vector3i& regionHi, const PhaseModel& phases, const GrainSurfaceOptions& options,
+                       const std::vector<std::vector<CoreBall>>* cores) {
   const float contrast = phases.grainMean - phases.voidMean;
   if (contrast == 0.f) throw std::invalid_argument("grain level set: grain and void have the same mean intensity");
   const Eigen::Vector3i lo = (regionLo.array() - options.margin_vox).max(0).matrix();
@@ -54,7 +57,49 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
         intensity[c] = image.values[s];
         speed[c] = std::clamp((image.values[s] - mid) / (0.5f * contrast), -1.f, 1.f);
       }
-  const std::vector<float> others = signedDistanceOfMask(allowed, n);  // positive inside other grains
+  // Positive inside other grains: the signed distance to their watershed regions, except near a
+  // contact, where the watershed boundary is a voxel staircase through a neck that the blur has
+  // filled. There the split is the power (radical) surface of the grains' core balls: for two
+  // touching spheres the tangent plane at the contact, whatever the staircase did.
+  std::vector<float> others = signedDistanceOfMask(allowed, n);
+  if (cores && std::size_t(label) <= cores->size()) {
+    std::vector<int32_t> neighbours;
+    for (int k = 0; k < n.z(); ++k)
+      for (int j = 0; j < n.y(); ++j)
+        for (int i = 0; i < n.x(); ++i) {
+          const int32_t l = labels.labels[image.linear(lo.x() + i, lo.y() + j, lo.z() + k)];
+          if (l != 0 && l != label && std::find(neighbours.begin(), neighbours.end(), l) == neighbours.end())
+            neighbours.push_back(l);
+        }
+    const std::vector<CoreBall>& ownBalls = (*cores)[std::size_t(label) - 1];
+    auto bestPower = [](const std::vector<CoreBall>& balls, const Eigen::Vector3f& x, const CoreBall*& best) {
+      float p = -std::numeric_limits<float>::infinity();
+      for (const CoreBall& b : balls) {
+        const float q = b.radius_vox * b.radius_vox - (x - b.centre_vox).squaredNorm();
+        if (q > p) p = q, best = &b;
+      }
+      return p;
+    };
+    for (int k = 0; k < n.z(); ++k)
+      for (int j = 0; j < n.y(); ++j)
+        for (int i = 0; i < n.x(); ++i) {
+          const std::size_t c = std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
+          if (std::abs(others[c]) >= 3.f || ownBalls.empty()) continue;
+          const Eigen::Vector3f x(float(lo.x() + i), float(lo.y() + j), float(lo.z() + k));
+          const CoreBall* ownBall = nullptr;
+          const float pOwn = bestPower(ownBalls, x, ownBall);
+          const CoreBall* other = nullptr;
+          float pOther = -std::numeric_limits<float>::infinity();
+          for (int32_t l : neighbours) {
+            const CoreBall* b = nullptr;
+            const float p = bestPower((*cores)[std::size_t(l) - 1], x, b);
+            if (b && p > pOther) pOther = p, other = b;
+          }
+          if (!ownBall || !other) continue;
+          const float separation = (ownBall->centre_vox - other->centre_vox).norm();
+          if (separation > 0.f) others[c] = (pOther - pOwn) / (2.f * separation);
+        }
+  }
   DenseSdf phi(lo, n, 0.f);
   phi.values = signedDistanceOfMask(own, n);
   const float band = 3.f;
@@ -95,25 +140,29 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
   }
 
   // --- sub-voxel placement on the mid-grey surface ---
+  // Wherever the evolution's band reaches (it decides which edge is this grain's), phi becomes
+  // the image's own distance to the edge: the inverted erf profile (exact for a blurred plane),
+  // or the first-order (mid - I) / |grad I| when the blur is unknown.
   DenseSdf out = phi;
-  for (int k = 0; k < n.z(); ++k)
-    for (int j = 0; j < n.y(); ++j)
-      for (int i = 0; i < n.x(); ++i) {
+  for (int k = 1; k + 1 < n.z(); ++k)
+    for (int j = 1; j + 1 < n.y(); ++j)
+      for (int i = 1; i + 1 < n.x(); ++i) {
         const int I = lo.x() + i, J = lo.y() + j, K = lo.z() + k;
-        const float c = phi.at(I, J, K);
-        if (std::abs(c) >= 1.5f || i == 0 || j == 0 || k == 0 || i + 1 == n.x() || j + 1 == n.y() || k + 1 == n.z())
-          continue;
-        double g2 = 0.0;
-        for (int a = 0; a < 3; ++a) {
-          const int d[3] = {a == 0, a == 1, a == 2};
-          const double g = 0.5 * (at(intensity, i + d[0], j + d[1], k + d[2]) - at(intensity, i - d[0], j - d[1], k - d[2]));
-          g2 += g * g;
+        if (std::abs(phi.at(I, J, K)) >= 0.95f * band) continue;
+        double d;
+        if (phases.edgeBlur_vox > 0.0) {
+          d = edgeDistance_vox(at(intensity, i, j, k), phases);
+        } else {
+          double g2 = 0.0;
+          for (int a = 0; a < 3; ++a) {
+            const int e[3] = {a == 0, a == 1, a == 2};
+            const double g = 0.5 * (at(intensity, i + e[0], j + e[1], k + e[2]) - at(intensity, i - e[0], j - e[1], k - e[2]));
+            g2 += g * g;
+          }
+          const double g = std::max(std::sqrt(g2), 0.1 * std::abs(double(contrast)));
+          d = (mid - at(intensity, i, j, k)) / g * (contrast > 0 ? 1.0 : -1.0);
         }
-        const double g = std::max(std::sqrt(g2), 0.1 * std::abs(double(contrast)));
-        double d = (mid - at(intensity, i, j, k)) / g * (contrast > 0 ? 1.0 : -1.0);
-        d = std::clamp(d, -1.5, 1.5);
-        // Keep the evolution's side where the image is ambiguous (a touching neighbour is grain too).
-        out.at(I, J, K) = float(d);
+        out.at(I, J, K) = float(std::clamp(d, -2.5, 2.5));
       }
   if (options.correctBlurBias && phases.edgeBlur_vox > 0.0) {
     const double shift = 0.5 * phases.edgeBlur_vox * phases.edgeBlur_vox;
@@ -127,11 +176,11 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
         }
     out = std::move(corrected);
   }
-  // Outside the own region grown by two voxels nothing belongs to this grain; nothing inside
+  // Outside the own region grown by three voxels nothing belongs to this grain; nothing inside
   // another grain's region does either.
   const std::vector<float> ownDistance = signedDistanceOfMask(own, n);
   for (std::size_t c = 0; c < count; ++c) {
-    const float keepOut = std::max(others[c], ownDistance[c] - 2.f);
+    const float keepOut = std::max(others[c], ownDistance[c] - 3.f);
     out.values[c] = std::max(out.values[c], keepOut);
   }
   // The box's faces are outside (a grain cut by the image edge is closed there).
@@ -155,9 +204,11 @@ double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases) {
     if (std::abs(image.values[s] - mid) < 0.1f * contrast) g.push_back(gradient.values[s]);
   if (g.size() < 16) return 0.0;
   std::nth_element(g.begin(), g.begin() + std::ptrdiff_t(g.size() / 2), g.end());
-  const double steepest = g[g.size() / 2];
-  if (steepest <= 0.0) return 0.0;
-  return contrast / (steepest * std::sqrt(2.0 * M_PI));
+  const double steepest = g[g.size() / 2] / contrast;
+  if (!(steepest > 0.0)) return 0.0;
+  // A central difference spans two voxels: (Phi(1/sigma) - Phi(-1/sigma)) / 2 = steepest.
+  if (steepest >= 0.49) return 0.3;  // sharper than the stencil resolves
+  return 1.0 / inverseNormalCdf(0.5 + steepest);
 }
 
 }  // namespace avatar

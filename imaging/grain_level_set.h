@@ -3,6 +3,7 @@
 // image's mid-grey iso-surface with the blur's curvature bias removed.
 #pragma once
 
+#include "avatar/imaging/grain_cores.h"
 #include "avatar/imaging/volume.h"
 #include "avatar/vdb/dense_sdf.h"
 
@@ -41,13 +42,16 @@ struct GrainSurfaceOptions {
 /// The grid is dense because a grain's box at D = 20-40 voxels is at most 64^3 floats, where a
 /// narrow band gains nothing (see shared/research/openvdb-facts.md); the avatar that results is
 /// sparse.
+/// cores (by label - 1, optional): each grain's core balls (grain_cores.h), which place the split
+/// between touching grains.
 DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t label,
                        const Eigen::Vector3i& regionLo, const Eigen::Vector3i& regionHi,
-                       const PhaseModel& phases, const GrainSurfaceOptions& options = {});
+                       const PhaseModel& phases, const GrainSurfaceOptions& options = {},
+                       const std::vector<std::vector<CoreBall>>* cores = nullptr);
 
-/// The blur of the grain edges from the image: for a Gaussian-blurred step of contrast C the
-/// steepest gradient is C / (sigma sqrt(2 pi)); the median gradient over voxels within 10 % of
-/// the mid level (after a light smoothing) gives sigma. Voxels: the image's.
+/// The blur of the grain edges from the image: over voxels within 10 % of the mid level the
+/// median central-difference gradient of a Gaussian-blurred step of contrast C is
+/// C (Phi(1/sigma) - Phi(-1/sigma)) / 2, which gives sigma. Voxels: the image's.
 double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases);
 
 }  // namespace avatar

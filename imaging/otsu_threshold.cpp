@@ -36,6 +36,28 @@ TwoPhaseThreshold otsuThreshold(const std::vector<float>& values, int bins) {
       out.brightMean = float(m1);
     }
   }
+  // Modes on a finer histogram, smoothed over 5 bins (noise), one per class.
+  const int fine = 1024;
+  const double fw = (vmax - vmin) / fine;
+  std::vector<double> h(std::size_t(fine), 0.0);
+  for (float v : values) h[std::size_t(std::min(fine - 1, int((v - vmin) / fw)))] += 1.0;
+  std::vector<double> sm(h.size(), 0.0);
+  for (int b = 0; b < fine; ++b)
+    for (int d = -2; d <= 2; ++d) sm[std::size_t(b)] += h[std::size_t(std::clamp(b + d, 0, fine - 1))];
+  const int split = std::clamp(int((out.threshold - vmin) / fw), 1, fine - 1);
+  auto modeIn = [&](int from, int to) {
+    int peak = from;
+    for (int b = from; b < to; ++b)
+      if (sm[std::size_t(b)] > sm[std::size_t(peak)]) peak = b;
+    double offset = 0.0;
+    if (peak > 0 && peak + 1 < fine) {
+      const double l = sm[std::size_t(peak - 1)], c = sm[std::size_t(peak)], r = sm[std::size_t(peak + 1)];
+      if (l - 2 * c + r < 0.0) offset = 0.5 * (l - r) / (l - 2 * c + r);
+    }
+    return float(vmin + (peak + 0.5 + offset) * fw);
+  };
+  out.darkMode = modeIn(0, split);
+  out.brightMode = modeIn(split, fine);
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "avatar/imaging/scan_to_avatars.h"
 
+#include "avatar/imaging/distance_transform.h"
 #include "avatar/imaging/image_filters.h"
 #include "avatar/vdb/atomic_file.h"
 #include "avatar/vdb/float_grid.h"
@@ -31,12 +32,15 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
   Volume filtered = volume;
   gaussianSmooth(filtered, options.denoiseSigma_vox);
   result.otsu = otsuThreshold(filtered.values);
-  result.phases.grainMean = result.otsu.brightMean;
-  result.phases.voidMean = result.otsu.darkMean;
+  result.phases.grainMean = result.otsu.brightMode;
+  result.phases.voidMean = result.otsu.darkMode;
   std::vector<uint8_t> mask(filtered.size());
   for (std::size_t s = 0; s < mask.size(); ++s) mask[s] = filtered.values[s] > result.otsu.threshold;
-  result.labels = watershedGrains(mask, volume.dims, options.watershed);
+  std::vector<float> d2 = squaredDistanceTransform(mask, volume.dims);
+  result.labels = watershedGrains(mask, d2, volume.dims, options.watershed);
   mask = {};
+  std::vector<std::vector<CoreBall>> cores = grainCores(result.labels, d2);
+  d2 = {};
   std::vector<RegionBox> boxes;
   {
     const Eigen::Vector3i n = volume.dims;
@@ -54,6 +58,7 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
   }
   if (boxes.empty()) throw std::invalid_argument("scan: no grain found (the image has no bright phase large enough)");
   result.phases.edgeBlur_vox = estimateEdgeBlur_vox(filtered, result.phases);
+  refineCoreBalls(cores, filtered, result.labels, result.phases.threshold(), result.phases.grainMean - result.phases.voidMean);
   if (options.progress)
     *options.progress << "imaging: " << boxes.size() << " grains, Otsu threshold " << result.otsu.threshold
                       << ", edge blur " << result.phases.edgeBlur_vox << " voxels\n";
@@ -65,14 +70,14 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
   std::mutex progressMutex;
   tbb::parallel_for(std::size_t(0), boxes.size(), [&](std::size_t g) {
     const int32_t label = int32_t(g) + 1;
-    const DenseSdf phi = grainLevelSet(filtered, result.labels, label, boxes[g].lo, boxes[g].hi, result.phases, options.surface);
+    const DenseSdf phi = grainLevelSet(filtered, result.labels, label, boxes[g].lo, boxes[g].hi, result.phases, options.surface, &cores);
     const TriangleMesh mesh = zeroLevelSetMesh(*floatGridFromDense(phi, 3.f));
     if (mesh.triangles.size() >= 8) {
       FramePose pose;
       ImagedGrain& out = grains[g];
       out.label = label;
       out.shape = shapeStatistics(mesh);
-      out.grain.avatar = makeMeshAvatar(mesh, avatarOptions, &pose);
+      out.grain.avatar = makeLevelSetAvatar(phi, avatarOptions, &pose);
       out.grain.position_m = pose.centroid_vox * volume.voxelSize_m;
       out.grain.orientation = Eigen::Quaterniond(pose.axes);
       found[g] = 1;
@@ -86,6 +91,7 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
   for (std::size_t g = 0; g < grains.size(); ++g)
     if (found[g]) result.grains.push_back(std::move(grains[g]));
   if (result.grains.empty()) throw std::invalid_argument("scan: no grain surface found");
+  if (options.keepFilteredImage) result.filtered = std::move(filtered);
   return result;
 }
 

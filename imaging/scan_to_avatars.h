@@ -29,6 +29,7 @@ struct ImagingOptions {
   /// Material and node spacing of the avatars; the voxel size is the volume's.
   AvatarOptions avatar;
   std::ostream* progress = nullptr;  ///< a line per 10 % of the grains
+  bool keepFilteredImage = false;    ///< return the denoised image (tracking into this station needs it)
 };
 
 struct ImagedGrain {
@@ -43,6 +44,7 @@ struct ImagingResult {
   TwoPhaseThreshold otsu;
   PhaseModel phases;
   LabelField labels;  ///< the watershed labels, image voxels
+  Volume filtered;    ///< the denoised image, when ImagingOptions::keepFilteredImage
 };
 
 /// Throws std::invalid_argument for a volume without a voxel size, a constant image, or one in

@@ -3,6 +3,7 @@
 #include "avatar/imaging/distance_transform.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <numeric>
 
@@ -27,10 +28,59 @@ struct Basins {
   }
 };
 
+
+// Two parts of one grain meet over a broad interface; two grains touch over a small contact
+// area. Merges basins whose shared faces exceed `ratio` times the smaller one's faces on the
+// void, repeatedly (counts of merged basins add up) until none does.
+void mergeBroadInterfaces(const std::vector<uint8_t>& mask, const Eigen::Vector3i& n, const std::vector<int32_t>& basin,
+                          Basins& basins, double ratio) {
+  if (!(ratio > 0.0)) return;
+  const long long nx = n.x(), ny = n.y(), nz = n.z(), nxy = nx * ny;
+  for (int pass = 0; pass < 8; ++pass) {
+    std::vector<std::size_t> boundary(basins.parent.size(), 0);
+    std::map<std::pair<int32_t, int32_t>, std::size_t> interface;
+    for (long long k = 0; k < nz; ++k)
+      for (long long j = 0; j < ny; ++j)
+        for (long long i = 0; i < nx; ++i) {
+          const std::size_t s = std::size_t(i + nx * j + nxy * k);
+          if (basin[s] < 0) continue;
+          const int32_t r = basins.find(basin[s]);
+          const bool inside[6] = {i > 0, i + 1 < nx, j > 0, j + 1 < ny, k > 0, k + 1 < nz};
+          const long long step[6] = {-1, 1, -nx, nx, -nxy, nxy};
+          for (int f = 0; f < 6; ++f) {
+            if (!inside[f]) continue;
+            const std::size_t t = std::size_t((long long)(s) + step[f]);
+            if (!mask[t]) {
+              ++boundary[std::size_t(r)];
+            } else if ((f & 1) && basin[t] >= 0) {
+              const int32_t q = basins.find(basin[t]);
+              if (q != r) ++interface[{std::min(r, q), std::max(r, q)}];
+            }
+          }
+        }
+    bool merged = false;
+    for (const auto& [pair, faces] : interface) {
+      const std::size_t smaller = std::min(boundary[std::size_t(pair.first)], boundary[std::size_t(pair.second)]);
+      if (double(faces) <= ratio * double(smaller)) continue;
+      const int32_t a = basins.find(pair.first), b = basins.find(pair.second);
+      if (a == b) continue;
+      // The deeper basin absorbs the other (its peak stays the basin's peak).
+      if (basins.peak_vox[std::size_t(a)] >= basins.peak_vox[std::size_t(b)]) basins.parent[std::size_t(b)] = a;
+      else basins.parent[std::size_t(a)] = b;
+      merged = true;
+    }
+    if (!merged) return;
+  }
+}
+
 }  // namespace
 
 LabelField watershedGrains(const std::vector<uint8_t>& mask, const Eigen::Vector3i& n, const WatershedOptions& options) {
-  const std::vector<float> d2 = squaredDistanceTransform(mask, n);
+  return watershedGrains(mask, squaredDistanceTransform(mask, n), n, options);
+}
+
+LabelField watershedGrains(const std::vector<uint8_t>& mask, const std::vector<float>& d2, const Eigen::Vector3i& n,
+                           const WatershedOptions& options) {
   // Counting sort of the foreground by squared distance, largest first.
   uint32_t maxKey = 0;
   for (std::size_t s = 0; s < mask.size(); ++s)
@@ -83,6 +133,7 @@ LabelField watershedGrains(const std::vector<uint8_t>& mask, const Eigen::Vector
     }
     basin[s] = basins.find(steepest);
   }
+  mergeBroadInterfaces(mask, n, basin, basins, options.mergeInterfaceRatio);
   // Compact numbering in order of first voxel; small basins become void.
   std::vector<std::size_t> size(basins.parent.size(), 0);
   for (std::size_t s = 0; s < mask.size(); ++s)

@@ -14,7 +14,11 @@ struct WatershedOptions {
   /// elongated grain's distance map is a ridge whose maxima differ by a fraction of a voxel, so
   /// it stays whole; two touching grains meet at a narrow neck, far below both maxima.
   double minimumDynamic_vox = 1.0;
-  double relativeDynamic = 0.4;
+  double relativeDynamic = 0.15;
+  /// Then basins that share more faces than this fraction of the smaller one's faces on the void
+  /// are merged: the halves of one grain share a cross-section, two touching grains a contact
+  /// spot (two spheres of D = 20 touching: ~0.05; a grain split across its middle: ~0.3).
+  double mergeInterfaceRatio = 0.15;
   /// Basins with fewer voxels (noise specks) are dropped to void.
   std::size_t minimumGrainVoxels = 27;
 };
@@ -27,5 +31,8 @@ struct WatershedOptions {
 /// in the order of their first voxel (x fastest): deterministic.
 LabelField watershedGrains(const std::vector<uint8_t>& mask, const Eigen::Vector3i& dims,
                            const WatershedOptions& options = {});
+/// The same from a squared distance transform of the mask already computed.
+LabelField watershedGrains(const std::vector<uint8_t>& mask, const std::vector<float>& squaredDistance,
+                           const Eigen::Vector3i& dims, const WatershedOptions& options = {});
 
 }  // namespace avatar

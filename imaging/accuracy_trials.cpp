@@ -1,0 +1,166 @@
+#include "avatar/imaging/accuracy_trials.h"
+
+#include "avatar/dem/box_deposition.h"
+#include "avatar/imaging/grain_tracking.h"
+#include "avatar/imaging/image_contacts.h"
+#include "avatar/imaging/scan_to_avatars.h"
+#include "avatar/imaging/synthetic_scan.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace avatar {
+
+namespace {
+
+constexpr double kVoxel_m = 1e-5;
+
+Eigen::Vector3d randomUnit(std::mt19937& rng) {
+  std::normal_distribution<double> n;
+  Eigen::Vector3d v(n(rng), n(rng), n(rng));
+  return v.normalized();
+}
+
+ScanOptions scanOptions(const TrialScan& t, uint32_t seed) {
+  ScanOptions o;
+  o.psfSigma_vox = t.psfSigma_vox;
+  o.noiseFraction = t.noiseFraction;
+  o.seed = seed;
+  return o;
+}
+
+ScanGeometry cubeScan(int n) {
+  ScanGeometry g;
+  g.dims = Eigen::Vector3i(n, n, n);
+  g.voxelSize_m = kVoxel_m;
+  return g;
+}
+
+// The segmented grain nearest a point (image voxels).
+const ImagedGrain& nearestGrain(const ImagingResult& r, const Eigen::Vector3d& point_vox) {
+  if (r.grains.empty()) throw std::runtime_error("trial: segmentation found no grain");
+  const ImagedGrain* best = &r.grains[0];
+  for (const ImagedGrain& g : r.grains)
+    if ((g.grain.position_m / kVoxel_m - point_vox).norm() < (best->grain.position_m / kVoxel_m - point_vox).norm())
+      best = &g;
+  return *best;
+}
+
+// Signed distance (a lower bound) of a box of half-sizes h centred at the origin.
+double boxPhi(const Eigen::Vector3d& p, const Eigen::Vector3d& h) {
+  const Eigen::Vector3d q = p.cwiseAbs() - h;
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+}  // namespace
+
+std::string contactTypeName(ContactType type) {
+  switch (type) {
+    case ContactType::ConvexConvex: return "convex-convex";
+    case ContactType::ConvexFlat: return "convex-flat";
+    case ContactType::ConvexConcave: return "convex-concave";
+  }
+  return "convex-convex";
+}
+
+TrackingTrialResult trackingTrial(const TrialScan& t) {
+  std::mt19937 rng(t.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  AvatarOptions ao;
+  ao.material.voxelSize_m = kVoxel_m;
+  const AvatarPtr grain = makeIrregularGrain(t.diameter_vox, t.seed, ao);
+  const int n = int(std::ceil(2.0 * grain->boundingRadius_vox() + 10.0));
+  const Eigen::Vector3d centre = Eigen::Vector3d::Constant(0.5 * (n - 1)) + Eigen::Vector3d(u(rng), u(rng), u(rng)) - Eigen::Vector3d::Constant(0.5);
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(M_PI * u(rng), randomUnit(rng)));
+  const Eigen::Vector3d shift_vox = 2.0 * u(rng) * randomUnit(rng);
+  const Eigen::AngleAxisd turn(5.0 * M_PI / 180.0 * u(rng), randomUnit(rng));
+  const PlacedGrain a{grain, centre * kVoxel_m, q0};
+  const PlacedGrain bMoved{grain, (centre + shift_vox) * kVoxel_m, Eigen::Quaterniond(turn) * q0};
+  const ScanGeometry geometry = cubeScan(n);
+  ImagingOptions io;
+  io.keepFilteredImage = true;
+  const ImagingResult ra = scanToAvatars(renderScan(scanObjects({a}, geometry), geometry, scanOptions(t, t.seed * 2 + 1)), io);
+  const ImagingResult rb = scanToAvatars(renderScan(scanObjects({bMoved}, geometry), geometry, scanOptions(t, t.seed * 2 + 2)), io);
+  const ImagedGrain& ga = nearestGrain(ra, centre);
+  const ImagedGrain& gb = nearestGrain(rb, centre + shift_vox);
+  const auto start = std::chrono::steady_clock::now();
+  const GrainMotion m = trackGrainInImage(ga.grain, ImageLevelSet{&rb.filtered, rb.phases}, gb.grain.position_m - ga.grain.position_m);
+  const auto stop = std::chrono::steady_clock::now();
+  // True motion about the segmented old centroid c': t = T + (R - I)(c' - c).
+  const Eigen::Vector3d cFound = ga.grain.position_m / kVoxel_m;
+  const Eigen::Vector3d tTrue = shift_vox + (turn.toRotationMatrix() - Eigen::Matrix3d::Identity()) * (cFound - centre);
+  TrackingTrialResult r;
+  r.translationError_vox = (m.translation_m / kVoxel_m - tTrue).norm();
+  r.rotationError_deg = Eigen::AngleAxisd(m.rotation.toRotationMatrix() * turn.toRotationMatrix().transpose()).angle() * 180.0 / M_PI;
+  r.trackingTime_ms = std::chrono::duration<double, std::milli>(stop - start).count();
+  r.converged = m.converged;
+  return r;
+}
+
+double contactNormalTrial(const TrialScan& t, ContactType type) {
+  std::mt19937 rng(t.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double d = t.diameter_vox, r = 0.5 * d;
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(M_PI * u(rng), randomUnit(rng)).toRotationMatrix();
+  // Geometry in a local frame (contact normal along -z from the sphere at the top), then rotated.
+  Eigen::Vector3d sphereCentre, otherCentre, normalLocal(0, 0, -1);
+  ScanObject other;
+  double extent;
+  const Eigen::Vector3d jitter = Eigen::Vector3d(u(rng), u(rng), u(rng)) - Eigen::Vector3d::Constant(0.5);
+  if (type == ContactType::ConvexConvex) {
+    sphereCentre = Eigen::Vector3d(0, 0, r);
+    otherCentre = Eigen::Vector3d(0, 0, -r);
+    extent = 2.0 * r;
+  } else if (type == ContactType::ConvexFlat) {
+    const Eigen::Vector3d half(0.7 * d, 0.7 * d, 0.25 * d);
+    sphereCentre = Eigen::Vector3d(0, 0, r);
+    otherCentre = Eigen::Vector3d(0, 0, -half.z());
+    extent = std::max(half.norm(), 2.0 * r);
+  } else {
+    // A box with a spherical cavity of radius 1.5 r opening at its top face (z = 0); the sphere
+    // sits in the cavity touching its wall at the bottom, 30 degrees off the axis at most.
+    const double cup = 1.5 * r;
+    const Eigen::Vector3d half(1.0 * d, 1.0 * d, 0.6 * d);
+    const double tilt = M_PI / 6.0 * u(rng), azimuth = 2.0 * M_PI * u(rng);
+    const Eigen::Vector3d down(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), -std::cos(tilt));
+    const Eigen::Vector3d cavity(0, 0, 0.1 * d);
+    sphereCentre = cavity + (cup - r) * down;
+    normalLocal = down;
+    otherCentre = Eigen::Vector3d(0, 0, -half.z() + 0.1 * d);
+    extent = std::max(half.norm(), 2.0 * r);
+    other.phi_vox = [=](const Eigen::Vector3d& x) {
+      const Eigen::Vector3d p = rot.transpose() * x;
+      return std::max(boxPhi(p - Eigen::Vector3d(0, 0, -half.z() + 0.1 * d), half), cup - (p - cavity).norm());
+    };
+  }
+  if (type == ContactType::ConvexConvex) {
+    other.phi_vox = [=](const Eigen::Vector3d& x) { return (rot.transpose() * x - otherCentre).norm() - r; };
+  } else if (type == ContactType::ConvexFlat) {
+    const Eigen::Vector3d half(0.7 * d, 0.7 * d, 0.25 * d);
+    other.phi_vox = [=](const Eigen::Vector3d& x) { return boxPhi(rot.transpose() * x - otherCentre, half); };
+  }
+  const int n = int(std::ceil(2.0 * extent + 10.0));
+  const Eigen::Vector3d mid = Eigen::Vector3d::Constant(0.5 * (n - 1)) + jitter;
+  // Shift the local frame's origin to the image centre.
+  auto phiOther = other.phi_vox;
+  other.phi_vox = [phiOther, mid](const Eigen::Vector3d& x) { return phiOther(x - mid); };
+  other.bounds_vox = Eigen::AlignedBox3d(mid.array() - extent, mid.array() + extent);
+  const Eigen::Vector3d sphereWorld = mid + rot * sphereCentre;
+  const ScanObject sphere = sphereObject(sphereWorld, r);
+  const ScanGeometry geometry = cubeScan(n);
+  const ImagingResult result = scanToAvatars(renderScan({sphere, other}, geometry, scanOptions(t, t.seed)));
+  const ImagedGrain& gs = nearestGrain(result, sphereWorld);
+  const ImagedGrain& go = nearestGrain(result, mid + rot * otherCentre);
+  if (&gs == &go) throw std::runtime_error("trial: the two grains were segmented as one");
+  ImageContactOptions co;
+  co.touching_vox = 2.0;
+  const auto contact = imageContact(gs.grain, go.grain, co);
+  if (!contact) throw std::runtime_error("trial: no contact found between the touching grains");
+  const Eigen::Vector3d truth = rot * normalLocal;
+  return std::acos(std::min(1.0, std::abs(contact->normal.dot(truth)))) * 180.0 / M_PI;
+}
+
+}  // namespace avatar

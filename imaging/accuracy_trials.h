@@ -1,0 +1,38 @@
+// Synthetic trials with known truth, shared by the tests (a few trials) and bench/imaging_bench
+// (the full sets): each renders XRCT images, runs the imaging pipeline and compares with the
+// truth it rendered.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace avatar {
+
+struct TrialScan {
+  double diameter_vox = 20.0;
+  double noiseFraction = 0.0;  ///< of the grain-void contrast
+  double psfSigma_vox = 0.7;
+  uint32_t seed = 1;
+};
+
+struct TrackingTrialResult {
+  double translationError_vox = 0.0;
+  double rotationError_deg = 0.0;
+  double trackingTime_ms = 0.0;  ///< trackGrain alone (segmentation excluded)
+  bool converged = false;
+};
+
+/// One irregular grain scanned at two stations: moved by up to 2 voxels and rotated by up to 5
+/// degrees about a random axis in between; both scans segmented, the grain tracked.
+TrackingTrialResult trackingTrial(const TrialScan& scan);
+
+enum class ContactType { ConvexConvex, ConvexFlat, ConvexConcave };
+std::string contactTypeName(ContactType type);
+
+/// Two touching grains in a random orientation: two spheres of the diameter (convex-convex), a
+/// sphere on a plate (convex-flat), or a sphere in a spherical cup of 1.5 times its radius
+/// (convex-concave). Returns the angle (degrees) between the contact normal found from the
+/// segmented level sets and the true one.
+double contactNormalTrial(const TrialScan& scan, ContactType type);
+
+}  // namespace avatar

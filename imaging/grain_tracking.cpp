@@ -1,0 +1,213 @@
+#include "avatar/imaging/grain_tracking.h"
+
+#include "avatar/imaging/edge_profile.h"
+
+#include <unsupported/Eigen/NonLinearOptimization>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace avatar {
+
+namespace {
+
+struct ShellPoint {
+  Eigen::Vector3d offset_vox;  ///< x_a - c, image axes, old avatar voxels
+  double phiOld = 0.0;
+};
+
+// R(r) p for the unit quaternion (sqrt(1 - r.r), r), and its derivative along r_i.
+Eigen::Vector3d rotate(const Eigen::Vector3d& r, const Eigen::Vector3d& p) {
+  const double w = std::sqrt(std::max(0.0, 1.0 - r.squaredNorm()));
+  const Eigen::Vector3d rp = r.cross(p);
+  return p + 2.0 * w * rp + 2.0 * r.cross(rp);
+}
+
+/// phi_new (old avatar voxels) and its gradient at a point given in old avatar voxels, world axes.
+using NewLevelSet = std::function<bool(const Eigen::Vector3d& x_vox, double& phi, Eigen::Vector3d& gradient)>;
+
+struct MismatchFunctor {
+  using Scalar = double;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+
+  const std::vector<ShellPoint>* points;
+  NewLevelSet phiNew;
+  Eigen::Vector3d centre_vox;  ///< the old centroid, old avatar voxels, world axes
+
+  int inputs() const { return 6; }
+  int values() const { return int(points->size()); }
+
+  void sample(const Eigen::VectorXd& x, std::size_t a, double& residual, Eigen::Vector3d* gradient) const {
+    const ShellPoint& p = (*points)[a];
+    const Eigen::Vector3d moved = centre_vox + x.head<3>() + rotate(x.tail<3>(), p.offset_vox);
+    double phi = 0.0;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    phiNew(moved, phi, g);
+    residual = phi - p.phiOld;
+    if (gradient) *gradient = g;
+  }
+
+  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
+    for (std::size_t a = 0; a < points->size(); ++a) sample(x, a, f[Eigen::Index(a)], nullptr);
+    return 0;
+  }
+
+  int df(const Eigen::VectorXd& x, Eigen::MatrixXd& jac) const {
+    const Eigen::Vector3d r = x.tail<3>();
+    const double w = std::sqrt(std::max(1e-12, 1.0 - r.squaredNorm()));
+    for (std::size_t a = 0; a < points->size(); ++a) {
+      double residual;
+      Eigen::Vector3d g;
+      sample(x, a, residual, &g);
+      const Eigen::Vector3d& p = (*points)[a].offset_vox;
+      const Eigen::Vector3d rp = r.cross(p);
+      jac.block<1, 3>(Eigen::Index(a), 0) = g.transpose();
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector3d e = Eigen::Vector3d::Unit(i);
+        const Eigen::Vector3d d = 2.0 * (-r[i] / w) * rp + 2.0 * w * e.cross(p) + 2.0 * (e.cross(rp) + r.cross(e.cross(p)));
+        jac(Eigen::Index(a), 3 + i) = g.dot(d);
+      }
+    }
+    return 0;
+  }
+};
+
+// Points of the old grain's shell: lattice points of its frame with phi in [lo, hi] (old voxels).
+std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double hi, double spacing,
+                                    const std::function<bool(const Eigen::Vector3d&)>& usable) {
+  const Avatar& old = *before.avatar;
+  const Eigen::Matrix3d rOld = before.orientation.toRotationMatrix();
+  const Eigen::Vector3d centre = before.position_m / old.voxelSize_m();
+  std::vector<ShellPoint> points;
+  const int n = int(std::ceil((old.boundingRadius_vox() + hi + 1.0) / spacing));
+  for (int k = -n; k <= n; ++k)
+    for (int j = -n; j <= n; ++j)
+      for (int i = -n; i <= n; ++i) {
+        const Eigen::Vector3d m = Eigen::Vector3d(i, j, k) * spacing;
+        const PhiGrad s = old.sampleFrame(float(m.x()), float(m.y()), float(m.z()));
+        if (s.outsideBand || s.phi < lo || s.phi > hi) continue;
+        const Eigen::Vector3d offset = rOld * m;
+        if (usable && !usable(centre + offset)) continue;
+        points.push_back({offset, double(s.phi)});
+      }
+  return points;
+}
+
+GrainMotion fitMotion(const std::vector<ShellPoint>& points, const NewLevelSet& phiNew, const Eigen::Vector3d& centre_vox,
+                      const Eigen::Vector3d& guess_vox, double voxel_m, const TrackingOptions& options) {
+  GrainMotion motion;
+  motion.points = points.size();
+  if (points.size() < 12) return motion;
+  MismatchFunctor functor;
+  functor.points = &points;
+  functor.phiNew = phiNew;
+  functor.centre_vox = centre_vox;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(6);
+  x.head<3>() = guess_vox;
+  Eigen::LevenbergMarquardt<MismatchFunctor> lm(functor);
+  lm.parameters.maxfev = options.maxIterations;
+  lm.parameters.xtol = 1e-10;
+  lm.parameters.ftol = 1e-12;
+  const auto status = lm.minimize(x);
+  motion.iterations = int(lm.iter);
+  using namespace Eigen::LevenbergMarquardtSpace;
+  motion.converged = status == RelativeReductionTooSmall || status == RelativeErrorTooSmall ||
+                     status == RelativeErrorAndReductionTooSmall || status == CosinusTooSmall ||
+                     status == XtolTooSmall || status == FtolTooSmall;
+  Eigen::VectorXd f(points.size());
+  functor(x, f);
+  motion.residual_vox = std::sqrt(f.squaredNorm() / double(points.size()));
+  motion.translation_m = x.head<3>() * voxel_m;
+  const Eigen::Vector3d r = x.tail<3>();
+  const double w = std::sqrt(std::max(0.0, 1.0 - r.squaredNorm()));
+  motion.rotation = Eigen::AngleAxisd(Eigen::Quaterniond(w, r.x(), r.y(), r.z()).normalized());
+  return motion;
+}
+
+}  // namespace
+
+GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after, const TrackingOptions& options) {
+  const double v0 = before.avatar->voxelSize_m(), v1 = after.avatar->voxelSize_m();
+  const std::vector<ShellPoint> points =
+      shellPoints(before, -options.shellInside_vox, options.shellOutside_vox, options.pointSpacing_vox, {});
+  const Eigen::Matrix3d toAfterFrame = after.orientation.conjugate().toRotationMatrix() * (v0 / v1);
+  const Eigen::Vector3d afterCentre = after.position_m / v0;
+  const Avatar* avatar = after.avatar.get();
+  const double scale = v0 / v1;  // new voxels per old voxel
+  const NewLevelSet phiNew = [=](const Eigen::Vector3d& x, double& phi, Eigen::Vector3d& g) {
+    const Eigen::Vector3d m = toAfterFrame * (x - afterCentre);
+    const PhiGrad s = avatar->sampleFrame(float(m.x()), float(m.y()), float(m.z()));
+    phi = double(s.phi) / scale;
+    g = toAfterFrame.transpose() * Eigen::Vector3d(s.grad[0], s.grad[1], s.grad[2]) / scale;
+    return !s.outsideBand;
+  };
+  return fitMotion(points, phiNew, before.position_m / v0, (after.position_m - before.position_m) / v0, v0, options);
+}
+
+GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& after, const Eigen::Vector3d& guess_m,
+                              const std::function<bool(const Eigen::Vector3d&)>& usable, const TrackingOptions& options) {
+  const Volume& image = *after.image;
+  const double v0 = before.avatar->voxelSize_m(), vi = image.voxelSize_m;
+  const double sigma_vox = std::max(0.3, after.phases.edgeBlur_vox);  // image voxels
+  const double band = options.edgeBand * sigma_vox * vi / v0;          // old avatar voxels
+  const std::vector<ShellPoint> points = shellPoints(before, -band, band, options.pointSpacing_vox, usable);
+  const double scale = vi / v0;
+  const PhaseModel phases = after.phases;
+  const NewLevelSet phiNew = [&image, phases, scale](const Eigen::Vector3d& x, double& phi, Eigen::Vector3d& grad) {
+    // Trilinear intensity and gradient (central differences at the corners, interpolated).
+    const Eigen::Vector3d p = x * scale;  // image index coordinates
+    const Eigen::Vector3i base = p.array().floor().cast<int>();
+    const Eigen::Vector3d f = p - base.cast<double>();
+    double I = 0.0;
+    Eigen::Vector3d dI = Eigen::Vector3d::Zero();
+    for (int c = 0; c < 8; ++c) {
+      const int i = std::clamp(base.x() + (c & 1), 1, image.dims.x() - 2);
+      const int j = std::clamp(base.y() + ((c >> 1) & 1), 1, image.dims.y() - 2);
+      const int k = std::clamp(base.z() + ((c >> 2) & 1), 1, image.dims.z() - 2);
+      const double w = ((c & 1) ? f.x() : 1 - f.x()) * (((c >> 1) & 1) ? f.y() : 1 - f.y()) * (((c >> 2) & 1) ? f.z() : 1 - f.z());
+      I += w * image.at(i, j, k);
+      dI += w * 0.5 * Eigen::Vector3d(image.at(i + 1, j, k) - image.at(i - 1, j, k), image.at(i, j + 1, k) - image.at(i, j - 1, k),
+                                      image.at(i, j, k + 1) - image.at(i, j, k - 1));
+    }
+    double slope = 0.0;
+    phi = edgeDistance_vox(I, phases, &slope) / scale;  // old avatar voxels
+    grad = slope * dI;                                  // d phi / d x (the voxel scales cancel)
+    return true;
+  };
+  return fitMotion(points, phiNew, before.position_m / v0, guess_m / v0, v0, options);
+}
+
+std::vector<int> matchGrains(const std::vector<PlacedGrain>& before, const std::vector<PlacedGrain>& after,
+                             double maxDistance_m) {
+  // Candidates from a sweep along x (sorted once): O(N log N + N k) for N grains.
+  std::vector<std::size_t> byX(after.size());
+  for (std::size_t b = 0; b < after.size(); ++b) byX[b] = b;
+  std::sort(byX.begin(), byX.end(), [&](std::size_t p, std::size_t q) {
+    return after[p].position_m.x() < after[q].position_m.x() || (after[p].position_m.x() == after[q].position_m.x() && p < q);
+  });
+  std::vector<double> xs(after.size());
+  for (std::size_t s = 0; s < byX.size(); ++s) xs[s] = after[byX[s]].position_m.x();
+  std::vector<int> match(before.size(), -1);
+  for (std::size_t a = 0; a < before.size(); ++a) {
+    double best = maxDistance_m;
+    const double va = before[a].avatar->volume_m3();
+    const double x = before[a].position_m.x();
+    for (auto it = std::lower_bound(xs.begin(), xs.end(), x - maxDistance_m); it != xs.end() && *it <= x + maxDistance_m; ++it) {
+      const std::size_t b = byX[std::size_t(it - xs.begin())];
+      const double vb = after[b].avatar->volume_m3();
+      if (std::abs(vb - va) > 0.2 * va) continue;
+      const double d = (after[b].position_m - before[a].position_m).norm();
+      if (d < best || (d == best && match[a] >= 0 && int(b) < match[a])) {
+        best = d;
+        match[a] = int(b);
+      }
+    }
+  }
+  return match;
+}
+
+}  // namespace avatar

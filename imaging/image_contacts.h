@@ -1,0 +1,40 @@
+// Contacts from images: where and along which normal two segmented grains touch, from their two
+// level sets alone (Vlahinic et al. 2017, eq. 2.3). With the proximity f = max(phi1, phi2) and
+// weights w = exp(-(f - min f)) on a lattice around the pair,
+//   x_contact = sum w x / sum w,   n_contact = n* / |n*|,  n* = sum w (grad phi1 - grad phi2).
+#pragma once
+
+#include "avatar/dem/scene.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace avatar {
+
+struct ImageContactOptions {
+  double latticeSpacing_vox = 0.5;  ///< lattice of the sums, in the first grain's voxels
+  double touching_vox = 1.0;        ///< a pair touches when min f is below this
+  double weightCutoff = 6.0;        ///< points with f - min f above it are left out (w < 0.25 %)
+};
+
+struct ImageContact {
+  std::size_t first = 0, second = 0;  ///< indices of the grains
+  Eigen::Vector3d centroid_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, from the first grain to the second
+  double minProximity_vox = 0.0;                       ///< min f: < 0 where the level sets overlap
+};
+
+/// The contact of two placed grains, or nothing when they do not touch.
+std::optional<ImageContact> imageContact(const PlacedGrain& first, const PlacedGrain& second,
+                                         const ImageContactOptions& options = {});
+
+/// Every touching pair (bounding spheres overlapping, then min f below the threshold), TBB-
+/// parallel over grains, sorted by (first, second).
+std::vector<ImageContact> imageContacts(const std::vector<PlacedGrain>& grains, const ImageContactOptions& options = {});
+
+/// CSV: first,second (the given ids), centroid x y z (m), normal x y z, min_proximity_vox. Atomic.
+void writeImageContacts(const std::string& path, const std::vector<ImageContact>& contacts,
+                        const std::vector<int32_t>& ids);
+
+}  // namespace avatar

@@ -1,0 +1,44 @@
+#include "avatar/imaging/accuracy_trials.h"
+
+#include <catch2/catch.hpp>
+
+using namespace avatar;
+
+// A few trials of the bench's sets (bench/imaging_bench runs hundreds): the means must already
+// meet the targets (0.05 voxel, 0.2 degree, 0.4 degree).
+TEST_CASE("grain kinematics from two scans: translation and rotation errors below target", "[imaging]") {
+  double translation = 0.0, rotation = 0.0;
+  const int trials = 4;
+  for (int s = 0; s < trials; ++s) {
+    TrialScan t;
+    t.diameter_vox = 20.0;
+    t.noiseFraction = 0.02;
+    t.seed = uint32_t(100 + s);
+    const TrackingTrialResult r = trackingTrial(t);
+    INFO("trial " << s << " translation " << r.translationError_vox << " vox, rotation " << r.rotationError_deg << " deg");
+    CHECK(r.converged);
+    translation += r.translationError_vox / trials;
+    rotation += r.rotationError_deg / trials;
+  }
+  CHECK(translation < 0.05);
+  CHECK(rotation < 0.2);
+}
+
+TEST_CASE("contact normals from two level sets: error below target for each contact type", "[imaging]") {
+  for (ContactType type : {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
+    double mean = 0.0;
+    const int trials = 3;
+    for (int s = 0; s < trials; ++s) {
+      TrialScan t;
+      t.diameter_vox = 20.0;
+      t.noiseFraction = 0.02;
+      t.seed = uint32_t(200 + s);
+      const double e = contactNormalTrial(t, type);
+      INFO(contactTypeName(type) << " trial " << s << ": " << e << " deg");
+      CHECK(e < 1.0);
+      mean += e / trials;
+    }
+    INFO(contactTypeName(type));
+    CHECK(mean < 0.4);
+  }
+}
