@@ -120,20 +120,20 @@ double contactNormalTrial(const TrialScan& t, ContactType type) {
     otherCentre = Eigen::Vector3d(0, 0, -half.z());
     extent = std::max(half.norm(), 2.0 * r);
   } else {
-    // A box with a spherical cavity of radius 1.5 r opening at its top face (z = 0); the sphere
-    // sits in the cavity touching its wall at the bottom, 30 degrees off the axis at most.
-    const double cup = 1.5 * r;
-    const Eigen::Vector3d half(1.0 * d, 1.0 * d, 0.6 * d);
+    // A ball of radius 2.5 r with a spherical dimple of radius 2 r in its top (centre 0.5 r above
+    // the ball's top, so the dimple is 1.5 r deep); the sphere sits in the dimple touching its
+    // wall, up to 30 degrees off the axis.
+    const double cup = 2.0 * r, body = 2.5 * r;
     const double tilt = M_PI / 6.0 * u(rng), azimuth = 2.0 * M_PI * u(rng);
     const Eigen::Vector3d down(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), -std::cos(tilt));
-    const Eigen::Vector3d cavity(0, 0, 0.1 * d);
-    sphereCentre = cavity + (cup - r) * down;
+    const Eigen::Vector3d dimple(0, 0, 0.5 * r), bodyCentre(0, 0, -body);
+    sphereCentre = dimple + (cup - r) * down;
     normalLocal = down;
-    otherCentre = Eigen::Vector3d(0, 0, -half.z() + 0.1 * d);
-    extent = std::max(half.norm(), 2.0 * r);
+    otherCentre = bodyCentre;
+    extent = body + 2.0 * r;
     other.phi_vox = [=](const Eigen::Vector3d& x) {
       const Eigen::Vector3d p = rot.transpose() * x;
-      return std::max(boxPhi(p - Eigen::Vector3d(0, 0, -half.z() + 0.1 * d), half), cup - (p - cavity).norm());
+      return std::max((p - bodyCentre).norm() - body, cup - (p - dimple).norm());
     };
   }
   if (type == ContactType::ConvexConvex) {

@@ -30,8 +30,8 @@ enum class ContactType { ConvexConvex, ConvexFlat, ConvexConcave };
 std::string contactTypeName(ContactType type);
 
 /// Two touching grains in a random orientation: two spheres of the diameter (convex-convex), a
-/// sphere on a plate (convex-flat), or a sphere in a spherical cup of 1.5 times its radius
-/// (convex-concave). Returns the angle (degrees) between the contact normal found from the
+/// sphere on a plate (convex-flat), or a sphere in a spherical dimple of twice its radius
+/// in a larger ball (convex-concave). Returns the angle (degrees) between the contact normal found from the
 /// segmented level sets and the true one.
 double contactNormalTrial(const TrialScan& scan, ContactType type);
 

@@ -1,5 +1,7 @@
 #include "avatar/imaging/grain_level_set.h"
 
+#include "avatar/imaging/contact_splits.h"
+
 #include "avatar/imaging/distance_transform.h"
 #include "avatar/imaging/edge_profile.h"
 #include "avatar/imaging/image_filters.h"
@@ -36,7 +38,7 @@ double curvature(const DenseSdf& p, int i, int j, int k) {
 
 DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t label, const Eigen::Vector3i& regionLo,
                        const Eigen::Vector3i& regionHi, const PhaseModel& phases, const GrainSurfaceOptions& options,
-                       const std::vector<std::vector<CoreBall>>* cores) {
+                       const std::vector<const ContactSplit*>* splits) {
   const float contrast = phases.grainMean - phases.voidMean;
   if (contrast == 0.f) throw std::invalid_argument("grain level set: grain and void have the same mean intensity");
   const Eigen::Vector3i lo = (regionLo.array() - options.margin_vox).max(0).matrix();
@@ -57,47 +59,21 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
         intensity[c] = image.values[s];
         speed[c] = std::clamp((image.values[s] - mid) / (0.5f * contrast), -1.f, 1.f);
       }
-  // Positive inside other grains: the signed distance to their watershed regions, except near a
-  // contact, where the watershed boundary is a voxel staircase through a neck that the blur has
-  // filled. There the split is the power (radical) surface of the grains' core balls: for two
-  // touching spheres the tangent plane at the contact, whatever the staircase did.
+  // Positive inside other grains: the signed distance to their watershed regions, except in the
+  // necks of this grain's contacts, where it is the distance to the contact's split surface
+  // (contact_splits.h) instead of to the watershed staircase.
   std::vector<float> others = signedDistanceOfMask(allowed, n);
-  if (cores && std::size_t(label) <= cores->size()) {
-    std::vector<int32_t> neighbours;
-    for (int k = 0; k < n.z(); ++k)
-      for (int j = 0; j < n.y(); ++j)
-        for (int i = 0; i < n.x(); ++i) {
-          const int32_t l = labels.labels[image.linear(lo.x() + i, lo.y() + j, lo.z() + k)];
-          if (l != 0 && l != label && std::find(neighbours.begin(), neighbours.end(), l) == neighbours.end())
-            neighbours.push_back(l);
-        }
-    const std::vector<CoreBall>& ownBalls = (*cores)[std::size_t(label) - 1];
-    auto bestPower = [](const std::vector<CoreBall>& balls, const Eigen::Vector3f& x, const CoreBall*& best) {
-      float p = -std::numeric_limits<float>::infinity();
-      for (const CoreBall& b : balls) {
-        const float q = b.radius_vox * b.radius_vox - (x - b.centre_vox).squaredNorm();
-        if (q > p) p = q, best = &b;
-      }
-      return p;
-    };
+  if (splits && !splits->empty()) {
     for (int k = 0; k < n.z(); ++k)
       for (int j = 0; j < n.y(); ++j)
         for (int i = 0; i < n.x(); ++i) {
           const std::size_t c = std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
-          if (std::abs(others[c]) >= 3.f || ownBalls.empty()) continue;
-          const Eigen::Vector3f x(float(lo.x() + i), float(lo.y() + j), float(lo.z() + k));
-          const CoreBall* ownBall = nullptr;
-          const float pOwn = bestPower(ownBalls, x, ownBall);
-          const CoreBall* other = nullptr;
-          float pOther = -std::numeric_limits<float>::infinity();
-          for (int32_t l : neighbours) {
-            const CoreBall* b = nullptr;
-            const float p = bestPower((*cores)[std::size_t(l) - 1], x, b);
-            if (b && p > pOther) pOther = p, other = b;
-          }
-          if (!ownBall || !other) continue;
-          const float separation = (ownBall->centre_vox - other->centre_vox).norm();
-          if (separation > 0.f) others[c] = (pOther - pOwn) / (2.f * separation);
+          if (std::abs(others[c]) >= 3.f) continue;
+          const Eigen::Vector3d x(lo.x() + i, lo.y() + j, lo.z() + k);
+          double split = -std::numeric_limits<double>::infinity();
+          for (const ContactSplit* cs : *splits)
+            if ((x - cs->neckCentre_vox).norm() < cs->neckRadius_vox + 4.0) split = std::max(split, cs->splitDistance(label, x));
+          if (std::isfinite(split)) others[c] = float(split);
         }
   }
   DenseSdf phi(lo, n, 0.f);
@@ -194,6 +170,28 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
   return out;
 }
 
+namespace {
+
+// Median over edge orientations (uniform on the sphere) of the central-difference gradient
+// magnitude at the middle of a unit-contrast erf edge of blur sigma: component a spans
+// 2 n_a along the normal, (Phi(n_a / sigma) - Phi(-n_a / sigma)) / 2.
+double medianCentralGradient(double sigma) {
+  constexpr int kDirections = 256;
+  std::vector<double> g(kDirections);
+  for (int d = 0; d < kDirections; ++d) {
+    const double z = 1.0 - 2.0 * (d + 0.5) / kDirections, r = std::sqrt(1.0 - z * z);
+    const double phi = d * M_PI * (3.0 - std::sqrt(5.0));  // Fibonacci sphere
+    const double n[3] = {r * std::cos(phi), r * std::sin(phi), z};
+    double g2 = 0.0;
+    for (double na : n) g2 += std::pow(0.5 * std::erf(std::abs(na) / (sigma * std::sqrt(2.0))), 2);
+    g[std::size_t(d)] = std::sqrt(g2);
+  }
+  std::nth_element(g.begin(), g.begin() + kDirections / 2, g.end());
+  return g[kDirections / 2];
+}
+
+}  // namespace
+
 double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases) {
   const float contrast = std::abs(phases.grainMean - phases.voidMean);
   if (contrast <= 0.f) return 0.0;
@@ -206,9 +204,14 @@ double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases) {
   std::nth_element(g.begin(), g.begin() + std::ptrdiff_t(g.size() / 2), g.end());
   const double steepest = g[g.size() / 2] / contrast;
   if (!(steepest > 0.0)) return 0.0;
-  // A central difference spans two voxels: (Phi(1/sigma) - Phi(-1/sigma)) / 2 = steepest.
-  if (steepest >= 0.49) return 0.3;  // sharper than the stencil resolves
-  return 1.0 / inverseNormalCdf(0.5 + steepest);
+  // Bisection on sigma: the model's median over edge orientations falls as sigma grows.
+  double lo = 0.2, hi = 8.0;
+  if (steepest >= medianCentralGradient(lo)) return lo;  // sharper than the stencil resolves
+  for (int it = 0; it < 40; ++it) {
+    const double m = 0.5 * (lo + hi);
+    (medianCentralGradient(m) > steepest ? lo : hi) = m;
+  }
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace avatar

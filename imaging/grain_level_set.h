@@ -3,13 +3,14 @@
 // image's mid-grey iso-surface with the blur's curvature bias removed.
 #pragma once
 
-#include "avatar/imaging/grain_cores.h"
 #include "avatar/imaging/volume.h"
 #include "avatar/vdb/dense_sdf.h"
 
 #include <Eigen/Core>
 
 namespace avatar {
+
+struct ContactSplit;
 
 /// What the segmentation learnt about the image as a whole.
 struct PhaseModel {
@@ -42,16 +43,17 @@ struct GrainSurfaceOptions {
 /// The grid is dense because a grain's box at D = 20-40 voxels is at most 64^3 floats, where a
 /// narrow band gains nothing (see shared/research/openvdb-facts.md); the avatar that results is
 /// sparse.
-/// cores (by label - 1, optional): each grain's core balls (grain_cores.h), which place the split
-/// between touching grains.
+/// splits (optional): this grain's contacts (contact_splits.h), which place the split between
+/// touching grains in their necks.
 DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t label,
                        const Eigen::Vector3i& regionLo, const Eigen::Vector3i& regionHi,
                        const PhaseModel& phases, const GrainSurfaceOptions& options = {},
-                       const std::vector<std::vector<CoreBall>>* cores = nullptr);
+                       const std::vector<const ContactSplit*>* splits = nullptr);
 
-/// The blur of the grain edges from the image: over voxels within 10 % of the mid level the
-/// median central-difference gradient of a Gaussian-blurred step of contrast C is
-/// C (Phi(1/sigma) - Phi(-1/sigma)) / 2, which gives sigma. Voxels: the image's.
+/// The blur of the grain edges from the image: the median central-difference gradient over
+/// voxels within 10 % of the mid level, matched (bisection) to its value for a Gaussian-blurred
+/// step of the same contrast, taken over edge orientations uniform on the sphere (component a
+/// of an edge with normal n is C (Phi(n_a/sigma) - Phi(-n_a/sigma)) / 2). Voxels: the image's.
 double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases);
 
 }  // namespace avatar

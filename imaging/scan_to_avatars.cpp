@@ -1,5 +1,6 @@
 #include "avatar/imaging/scan_to_avatars.h"
 
+#include "avatar/imaging/contact_splits.h"
 #include "avatar/imaging/distance_transform.h"
 #include "avatar/imaging/image_filters.h"
 #include "avatar/vdb/atomic_file.h"
@@ -39,7 +40,6 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
   std::vector<float> d2 = squaredDistanceTransform(mask, volume.dims);
   result.labels = watershedGrains(mask, d2, volume.dims, options.watershed);
   mask = {};
-  std::vector<std::vector<CoreBall>> cores = grainCores(result.labels, d2);
   d2 = {};
   std::vector<RegionBox> boxes;
   {
@@ -57,8 +57,14 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
         }
   }
   if (boxes.empty()) throw std::invalid_argument("scan: no grain found (the image has no bright phase large enough)");
-  result.phases.edgeBlur_vox = estimateEdgeBlur_vox(filtered, result.phases);
-  refineCoreBalls(cores, filtered, result.labels, result.phases.threshold(), result.phases.grainMean - result.phases.voidMean);
+  result.phases.edgeBlur_vox =
+      options.edgeBlur_vox > 0.0 ? options.edgeBlur_vox : estimateEdgeBlur_vox(filtered, result.phases);
+  const std::vector<ContactSplit> splits = contactSplits(filtered, result.labels, result.phases);
+  std::vector<std::vector<const ContactSplit*>> splitsOf(boxes.size());
+  for (const ContactSplit& c : splits) {
+    splitsOf[std::size_t(c.first) - 1].push_back(&c);
+    splitsOf[std::size_t(c.second) - 1].push_back(&c);
+  }
   if (options.progress)
     *options.progress << "imaging: " << boxes.size() << " grains, Otsu threshold " << result.otsu.threshold
                       << ", edge blur " << result.phases.edgeBlur_vox << " voxels\n";
@@ -70,14 +76,14 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
   std::mutex progressMutex;
   tbb::parallel_for(std::size_t(0), boxes.size(), [&](std::size_t g) {
     const int32_t label = int32_t(g) + 1;
-    const DenseSdf phi = grainLevelSet(filtered, result.labels, label, boxes[g].lo, boxes[g].hi, result.phases, options.surface, &cores);
+    const DenseSdf phi = grainLevelSet(filtered, result.labels, label, boxes[g].lo, boxes[g].hi, result.phases, options.surface, &splitsOf[g]);
     const TriangleMesh mesh = zeroLevelSetMesh(*floatGridFromDense(phi, 3.f));
     if (mesh.triangles.size() >= 8) {
       FramePose pose;
       ImagedGrain& out = grains[g];
       out.label = label;
       out.shape = shapeStatistics(mesh);
-      out.grain.avatar = makeLevelSetAvatar(phi, avatarOptions, &pose);
+      out.grain.avatar = makeMeshAvatar(mesh, avatarOptions, &pose);
       out.grain.position_m = pose.centroid_vox * volume.voxelSize_m;
       out.grain.orientation = Eigen::Quaterniond(pose.axes);
       found[g] = 1;

@@ -24,6 +24,9 @@ struct ImagingOptions {
   /// for a 512^3 scan in minutes on 2 cores); a Gaussian leaves a plane's mid-grey surface in
   /// place and its bias on curved surfaces (sigma^2 kappa / 2) is removed in step 3.
   double denoiseSigma_vox = 0.7;
+  /// Blur of the grain edges (PSF, partial volume and denoising together), voxels; 0 = estimate it
+  /// from the image (estimateEdgeBlur_vox).
+  double edgeBlur_vox = 0.0;
   WatershedOptions watershed;
   GrainSurfaceOptions surface;
   /// Material and node spacing of the avatars; the voxel size is the volume's.

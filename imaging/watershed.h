@@ -18,7 +18,7 @@ struct WatershedOptions {
   /// Then basins that share more faces than this fraction of the smaller one's faces on the void
   /// are merged: the halves of one grain share a cross-section, two touching grains a contact
   /// spot (two spheres of D = 20 touching: ~0.05; a grain split across its middle: ~0.3).
-  double mergeInterfaceRatio = 0.15;
+  double mergeInterfaceRatio = 0.25;
   /// Basins with fewer voxels (noise specks) are dropped to void.
   std::size_t minimumGrainVoxels = 27;
 };

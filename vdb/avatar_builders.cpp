@@ -4,12 +4,6 @@
 #include "avatar/vdb/level_set_mesh.h"
 #include "avatar/vdb/surface_nodes.h"
 
-#include "avatar/vdb/mass_properties.h"
-
-#include <openvdb/tools/FastSweeping.h>
-#include <openvdb/tools/Interpolation.h>
-
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -113,38 +107,6 @@ AvatarPtr makeMeshAvatar(const TriangleMesh& mesh_vox, const AvatarOptions& opti
   for (Eigen::Vector3d& v : principal.vertices) v = mp.principalAxes.transpose() * (v - centroid);
   if (pose) *pose = FramePose{centroid, mp.principalAxes};
   return finish(denseFromMesh(principal, options.band), options, {});
-}
-
-AvatarPtr makeLevelSetAvatar(const DenseSdf& levelSet, const AvatarOptions& options, FramePose* pose) {
-  validate(options.material);
-  if (levelSet.values.size() != std::size_t(levelSet.dims.prod()) || levelSet.values.empty())
-    throw std::invalid_argument("level set: the number of values does not match its dimensions");
-  ensureOpenVdbInitialized();
-  const float margin = std::max(options.band.exterior_vox, options.band.interior_vox) + 3.f;
-  const openvdb::FloatGrid::Ptr input = floatGridFromDense(levelSet, margin);
-  const openvdb::FloatGrid::Ptr sdf = openvdb::tools::sdfToSdf(*input, 0.f, 1);
-  const DenseSdf inPlace = denseFromFloatGrid(*sdf, 0);
-  const MassProperties mp = computeMassProperties(inPlace);
-  if (mp.volume_vox3 <= 0.0) throw std::invalid_argument("the level set has no inside (no negative value)");
-  // The principal-frame box: the input's half-diagonal about the centroid bounds every point.
-  double reach = 0.0;
-  for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d corner = levelSet.lo.cast<double>() +
-                                   Eigen::Vector3d((c & 1) ? levelSet.dims.x() : 0, (c & 2) ? levelSet.dims.y() : 0,
-                                                   (c & 4) ? levelSet.dims.z() : 0);
-    reach = std::max(reach, (corner - mp.centroid_vox).norm());
-  }
-  const int half = int(std::ceil(reach));
-  DenseSdf principal(Eigen::Vector3i::Constant(-half), Eigen::Vector3i::Constant(2 * half + 1), margin);
-  const openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::QuadraticSampler> sampler(*sdf);
-  for (int k = -half; k <= half; ++k)
-    for (int j = -half; j <= half; ++j)
-      for (int i = -half; i <= half; ++i) {
-        const Eigen::Vector3d x = mp.centroid_vox + mp.principalAxes * Eigen::Vector3d(i, j, k);
-        principal.at(i, j, k) = sampler.isSample(openvdb::Vec3d(x.x(), x.y(), x.z()));
-      }
-  if (pose) *pose = FramePose{mp.centroid_vox, mp.principalAxes};
-  return finish(principal, options, {});
 }
 
 AvatarPtr makeDenseSdfAvatar(const DenseSdf& sdf, const AvatarOptions& options,

@@ -47,16 +47,6 @@ AvatarPtr makeMeshAvatar(const TriangleMesh& mesh_vox, const AvatarOptions& opti
 AvatarPtr makeDenseSdfAvatar(const DenseSdf& sdf, const AvatarOptions& options = {},
                              const std::vector<Eigen::Vector3f>& nodesFrame_vox = {});
 
-/// A level set in voxel units in any position and orientation (index coordinates: a dense box,
-/// e.g. one grain's level set evolved on an image; any values that change sign across the
-/// surface, accurate near it). It is reinitialised to a signed distance with OpenVDB's fast
-/// sweeping (tools::sdfToSdf keeps the sub-voxel zero crossings), its mass properties taken in
-/// place, then resampled into the principal frame with OpenVDB's triquadratic sampler: no mesh
-/// in between, whose facets would cut inside curved surfaces (0.04 voxel on a D = 20 sphere).
-/// `pose` receives where the avatar frame lies in the input's index coordinates.
-AvatarPtr makeLevelSetAvatar(const DenseSdf& levelSet_vox, const AvatarOptions& options = {},
-                             FramePose* pose = nullptr);
-
 /// Closed-form volume and principal moments (per unit density) of a superquadric (Jaklic et al.
 /// 2000), voxel units: used to check the builders.
 double superquadricVolume(const Eigen::Vector3d& semiAxes, double e1, double e2);

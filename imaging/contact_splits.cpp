@@ -1,0 +1,187 @@
+#include "avatar/imaging/contact_splits.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace avatar {
+
+namespace {
+
+struct Interface {
+  std::size_t faces = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+};
+
+// Sphere (algebraic least squares) or plane (PCA), whichever fits the points better
+// geometrically: a sphere only where the plane misses by more than 0.1 voxel RMS and the
+// sphere halves that.
+LocalSurface fitSurface(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= double(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  LocalSurface plane;
+  plane.sphere = false;
+  plane.point = mean;
+  plane.normal = eig.eigenvectors().col(0);
+  double planeRms = 0.0;
+  for (const auto& p : points) planeRms += std::pow(plane.normal.dot(p - mean), 2);
+  planeRms = std::sqrt(planeRms / double(points.size()));
+  Eigen::MatrixXd A(points.size(), 4);
+  Eigen::VectorXd b(points.size());
+  for (std::size_t q = 0; q < points.size(); ++q) {
+    const Eigen::Vector3d p = points[q] - mean;
+    A.row(Eigen::Index(q)) << 2.0 * p.transpose(), 1.0;
+    b[Eigen::Index(q)] = p.squaredNorm();
+  }
+  const Eigen::Vector4d x = A.colPivHouseholderQr().solve(b);
+  const double r2 = x[3] + x.head<3>().squaredNorm();
+  if (r2 > 0.0 && std::isfinite(r2)) {
+    LocalSurface sphere;
+    sphere.point = mean + x.head<3>();
+    sphere.radius = std::sqrt(r2);
+    double rms = 0.0;
+    for (const auto& p : points) rms += std::pow((p - sphere.point).norm() - sphere.radius, 2);
+    rms = std::sqrt(rms / double(points.size()));
+    // Points on a ring of a plane lie on a sphere through the ring as well: a sphere only where
+    // the plane clearly fails.
+    if (planeRms > 0.1 && rms < 0.5 * planeRms) return sphere;
+  }
+  return plane;
+}
+
+}  // namespace
+
+std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& labels, const PhaseModel& phases) {
+  const Eigen::Vector3i n = labels.dims;
+  std::map<std::pair<int32_t, int32_t>, Interface> interfaces;
+  for (int k = 0; k < n.z(); ++k)
+    for (int j = 0; j < n.y(); ++j)
+      for (int i = 0; i < n.x(); ++i) {
+        const int32_t a = labels.labels[labels.linear(i, j, k)];
+        if (a == 0) continue;
+        const int step[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+        for (const auto& s : step) {
+          const int I = i + s[0], J = j + s[1], K = k + s[2];
+          if (I >= n.x() || J >= n.y() || K >= n.z()) continue;
+          const int32_t b = labels.labels[labels.linear(I, J, K)];
+          if (b == 0 || b == a) continue;
+          Interface& f = interfaces[{std::min(a, b), std::max(a, b)}];
+          ++f.faces;
+          f.sum += Eigen::Vector3d(i + 0.5 * s[0], j + 0.5 * s[1], k + 0.5 * s[2]);
+        }
+      }
+  std::vector<ContactSplit> pairs;
+  for (const auto& [key, f] : interfaces) {
+    ContactSplit c;
+    c.first = key.first;
+    c.second = key.second;
+    c.neckCentre_vox = f.sum / double(f.faces);
+    c.neckRadius_vox = std::sqrt(double(f.faces) / M_PI);
+    pairs.push_back(c);
+  }
+  const float mid = phases.threshold();
+  const float contrast = std::abs(phases.grainMean - phases.voidMean);
+  std::vector<uint8_t> ok(pairs.size(), 0);
+  tbb::parallel_for(std::size_t(0), pairs.size(), [&](std::size_t p) {
+    ContactSplit& c = pairs[p];
+    // The ring where the gap is open, and (for a grain with too few edge points facing the other
+    // on it: a ball nested in a cup, whose contact spreads over most of its underside) a wider
+    // ball whose whole free surface, in any direction, is fitted instead.
+    const double inner = c.neckRadius_vox + 1.5, outer = c.neckRadius_vox + 6.0, wide = c.neckRadius_vox + 12.0;
+    const int reach = int(std::ceil(wide)) + 1;
+    std::vector<Eigen::Vector3d> points[2], outward[2], anywhere[2];
+    std::vector<Eigen::Vector3d> ownVoxels[2];
+    const Eigen::Vector3i centre = c.neckCentre_vox.array().round().cast<int>();
+    for (int dk = -reach; dk <= reach; ++dk)
+      for (int dj = -reach; dj <= reach; ++dj)
+        for (int di = -reach; di <= reach; ++di) {
+          const int i = centre.x() + di, j = centre.y() + dj, k = centre.z() + dk;
+          if (i < 2 || j < 2 || k < 2 || i + 2 >= n.x() || j + 2 >= n.y() || k + 2 >= n.z()) continue;
+          const Eigen::Vector3d x(i, j, k);
+          const double r = (x - c.neckCentre_vox).norm();
+          if (r > wide) continue;
+          const int32_t l = labels.labels[labels.linear(i, j, k)];
+          for (int side = 0; side < 2; ++side)
+            if (l == (side == 0 ? c.first : c.second) && r <= outer) ownVoxels[side].push_back(x);
+          if (r < inner) continue;
+          const float value = image.at(i, j, k);
+          if (std::abs(value - mid) > 0.3f * contrast) continue;
+          // Which grain this edge voxel belongs to: the label nearest to it (within 3 voxels),
+          // unless the two grains are equally near.
+          int32_t owner = 0;
+          int nearest[2] = {1 << 30, 1 << 30};
+          for (int q = -3; q <= 3; ++q)
+            for (int pp = -3; pp <= 3; ++pp)
+              for (int o = -3; o <= 3; ++o) {
+                const int I = std::clamp(i + o, 0, n.x() - 1), J = std::clamp(j + pp, 0, n.y() - 1), K = std::clamp(k + q, 0, n.z() - 1);
+                const int32_t m = labels.labels[labels.linear(I, J, K)];
+                const int d2 = o * o + pp * pp + q * q;
+                if (m == c.first) nearest[0] = std::min(nearest[0], d2);
+                if (m == c.second) nearest[1] = std::min(nearest[1], d2);
+              }
+          if (nearest[0] < nearest[1]) owner = c.first;
+          else if (nearest[1] < nearest[0]) owner = c.second;
+          if (owner == 0) continue;
+          const Eigen::Vector3d g(0.5 * (image.at(i + 1, j, k) - image.at(i - 1, j, k)),
+                                  0.5 * (image.at(i, j + 1, k) - image.at(i, j - 1, k)),
+                                  0.5 * (image.at(i, j, k + 1) - image.at(i, j, k - 1)));
+          if (g.squaredNorm() < 1e-12) continue;
+          const int side = owner == c.first ? 0 : 1;
+          const Eigen::Vector3d onEdge = x - (double(value) - mid) / g.squaredNorm() * g;
+          anywhere[side].push_back(onEdge);
+          if (r > outer) continue;
+          points[side].push_back(onEdge);
+          outward[side].push_back(-g.normalized() * (phases.grainMean > phases.voidMean ? 1.0 : -1.0));
+        }
+    // Only the faces that look at each other: a plate's far side lies within the ring too.
+    if (ownVoxels[0].empty() || ownVoxels[1].empty()) return;
+    Eigen::Vector3d towards = Eigen::Vector3d::Zero();
+    for (const auto& v : ownVoxels[1]) towards += v / double(ownVoxels[1].size());
+    for (const auto& v : ownVoxels[0]) towards -= v / double(ownVoxels[0].size());
+    towards.normalize();
+    for (int side = 0; side < 2; ++side) {
+      std::vector<Eigen::Vector3d> facing;
+      for (std::size_t q = 0; q < points[side].size(); ++q)
+        if (outward[side][q].dot(side == 0 ? towards : -towards) > 0.3) facing.push_back(points[side][q]);
+      points[side] = facing.size() >= 12 ? std::move(facing) : std::move(anywhere[side]);
+    }
+    if (points[0].size() < 12 || points[1].size() < 12) return;
+    LocalSurface* surface[2] = {&c.firstSurface, &c.secondSurface};
+    for (int side = 0; side < 2; ++side) *surface[side] = fitSurface(points[side]);
+    // The watershed boundary through a neck is rough: some edge points near it carry the wrong
+    // label. Reassign every point to the surface it lies nearer, and refit.
+    std::vector<Eigen::Vector3d> all = points[0];
+    all.insert(all.end(), points[1].begin(), points[1].end());
+    for (int round = 0; round < 3; ++round) {
+      std::vector<Eigen::Vector3d> mine[2];
+      for (const auto& q : all)
+        mine[std::abs(surface[0]->distance(q)) <= std::abs(surface[1]->distance(q)) ? 0 : 1].push_back(q);
+      if (mine[0].size() < 12 || mine[1].size() < 12) break;
+      for (int side = 0; side < 2; ++side) *surface[side] = fitSurface(mine[side]);
+    }
+    for (int side = 0; side < 2; ++side) {
+      // Orient: the grain's own voxels near the neck lie inside its surface.
+      int negative = 0, positive = 0;
+      for (const auto& v : ownVoxels[side]) (surface[side]->distance(v) < 0.0 ? negative : positive)++;
+      if (positive > negative) {
+        if (surface[side]->sphere) surface[side]->orientation = -1.0;
+        else surface[side]->normal = -surface[side]->normal;
+      }
+    }
+    ok[p] = 1;
+  });
+  std::vector<ContactSplit> out;
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+    if (ok[p]) out.push_back(pairs[p]);
+  return out;
+}
+
+}  // namespace avatar
