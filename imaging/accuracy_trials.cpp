@@ -1,6 +1,5 @@
 #include "avatar/imaging/accuracy_trials.h"
 
-#include "avatar/dem/box_deposition.h"
 #include "avatar/imaging/grain_tracking.h"
 #include "avatar/imaging/image_contacts.h"
 #include "avatar/imaging/scan_to_avatars.h"
@@ -55,6 +54,33 @@ double boxPhi(const Eigen::Vector3d& p, const Eigen::Vector3d& h) {
   return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
 }
 
+// A grain with sand-like proportions (semi-axes 1 : 0.78 : 0.6, about the Sand Atlas medians of
+// I/L and S/I) and six random cubic bumps of up to 12 %: rotation is only as observable as the
+// shape is far from a sphere, so a round trial grain would measure its roundness.
+AvatarPtr trialGrain(double diameter_vox, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> amp(-0.12, 0.12);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::Vector3d semi(1.0, 0.78, 0.6);
+  Eigen::Vector3d dirs[6];
+  double amps[6];
+  for (int k = 0; k < 6; ++k) {
+    dirs[k] = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    amps[k] = amp(rng);
+  }
+  const double r0 = 0.5 * diameter_vox / std::cbrt(semi.prod());
+  AvatarOptions o;
+  o.material.voxelSize_m = kVoxel_m;
+  o.seed = seed;
+  return makeStarShapedAvatar(
+      [&](const Eigen::Vector3d& u) {
+        double r = r0 / u.cwiseQuotient(semi).norm();
+        for (int k = 0; k < 6; ++k) r *= 1.0 + amps[k] * std::pow(u.dot(dirs[k]), 3);
+        return r;
+      },
+      o);
+}
+
 }  // namespace
 
 std::string contactTypeName(ContactType type) {
@@ -69,9 +95,7 @@ std::string contactTypeName(ContactType type) {
 TrackingTrialResult trackingTrial(const TrialScan& t) {
   std::mt19937 rng(t.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  AvatarOptions ao;
-  ao.material.voxelSize_m = kVoxel_m;
-  const AvatarPtr grain = makeIrregularGrain(t.diameter_vox, t.seed, ao);
+  const AvatarPtr grain = trialGrain(t.diameter_vox, t.seed);
   const int n = int(std::ceil(2.0 * grain->boundingRadius_vox() + 10.0));
   const Eigen::Vector3d centre = Eigen::Vector3d::Constant(0.5 * (n - 1)) + Eigen::Vector3d(u(rng), u(rng), u(rng)) - Eigen::Vector3d::Constant(0.5);
   const Eigen::Quaterniond q0(Eigen::AngleAxisd(M_PI * u(rng), randomUnit(rng)));

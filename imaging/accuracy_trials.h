@@ -22,7 +22,8 @@ struct TrackingTrialResult {
   bool converged = false;
 };
 
-/// One irregular grain scanned at two stations: moved by up to 2 voxels and rotated by up to 5
+/// One irregular grain of sand-like proportions (semi-axes 1 : 0.78 : 0.6 with random bumps)
+/// scanned at two stations: moved by up to 2 voxels and rotated by up to 5
 /// degrees about a random axis in between; both scans segmented, the grain tracked.
 TrackingTrialResult trackingTrial(const TrialScan& scan);
 

@@ -17,10 +17,7 @@ struct Interface {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
 };
 
-// Sphere (algebraic least squares) or plane (PCA), whichever fits the points better
-// geometrically: a sphere only where the plane misses by more than 0.1 voxel RMS and the
-// sphere halves that.
-LocalSurface fitSurface(const std::vector<Eigen::Vector3d>& points) {
+LocalSurface fitPlane(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : points) mean += p;
   mean /= double(points.size());
@@ -31,9 +28,14 @@ LocalSurface fitSurface(const std::vector<Eigen::Vector3d>& points) {
   plane.sphere = false;
   plane.point = mean;
   plane.normal = eig.eigenvectors().col(0);
-  double planeRms = 0.0;
-  for (const auto& p : points) planeRms += std::pow(plane.normal.dot(p - mean), 2);
-  planeRms = std::sqrt(planeRms / double(points.size()));
+  return plane;
+}
+
+// Algebraic least squares (|p|^2 = 2 c.p + r^2 - |c|^2); a plane when the points are too flat.
+LocalSurface fitSphere(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= double(points.size());
   Eigen::MatrixXd A(points.size(), 4);
   Eigen::VectorXd b(points.size());
   for (std::size_t q = 0; q < points.size(); ++q) {
@@ -43,18 +45,39 @@ LocalSurface fitSurface(const std::vector<Eigen::Vector3d>& points) {
   }
   const Eigen::Vector4d x = A.colPivHouseholderQr().solve(b);
   const double r2 = x[3] + x.head<3>().squaredNorm();
-  if (r2 > 0.0 && std::isfinite(r2)) {
-    LocalSurface sphere;
-    sphere.point = mean + x.head<3>();
-    sphere.radius = std::sqrt(r2);
-    double rms = 0.0;
-    for (const auto& p : points) rms += std::pow((p - sphere.point).norm() - sphere.radius, 2);
-    rms = std::sqrt(rms / double(points.size()));
-    // Points on a ring of a plane lie on a sphere through the ring as well: a sphere only where
-    // the plane clearly fails.
-    if (planeRms > 0.1 && rms < 0.5 * planeRms) return sphere;
+  if (!(r2 > 0.0) || !std::isfinite(r2)) return fitPlane(points);
+  LocalSurface sphere;
+  sphere.point = mean + x.head<3>();
+  sphere.radius = std::sqrt(r2);
+  return sphere;
+}
+
+// A model fitted to its inliers (within kInlier_vox), three rounds from all points: edge points
+// near a neck mix the surface with a rim or the other grain's skin.
+constexpr double kInlier_vox = 0.3;
+LocalSurface fitTrimmed(const std::vector<Eigen::Vector3d>& points, bool sphere, std::size_t& inliers) {
+  std::vector<Eigen::Vector3d> use = points;
+  LocalSurface model;
+  for (int round = 0; round < 4; ++round) {
+    model = sphere ? fitSphere(use) : fitPlane(use);
+    std::vector<Eigen::Vector3d> keep;
+    for (const auto& p : points)
+      if (std::abs(model.distance(p)) < (round < 2 ? 3.0 - round : kInlier_vox)) keep.push_back(p);
+    if (keep.size() < 12) break;
+    use = std::move(keep);
   }
-  return plane;
+  inliers = 0;
+  for (const auto& p : points) inliers += std::abs(model.distance(p)) < kInlier_vox;
+  return model;
+}
+
+// Sphere or plane, whichever explains more edge points (a sphere must explain a fifth more: a
+// ring of a plane also lies on a sphere through it).
+LocalSurface fitSurface(const std::vector<Eigen::Vector3d>& points) {
+  std::size_t planeInliers = 0, sphereInliers = 0;
+  const LocalSurface plane = fitTrimmed(points, false, planeInliers);
+  const LocalSurface sphere = fitTrimmed(points, true, sphereInliers);
+  return (sphere.sphere && double(sphereInliers) > 1.2 * double(planeInliers)) ? sphere : plane;
 }
 
 }  // namespace

@@ -77,8 +77,11 @@ struct MismatchFunctor {
 };
 
 // Points of the old grain's shell: lattice points of its frame with phi in [lo, hi] (old voxels).
+// blurShift_vox2 > 0: phi_old is moved by blurShift kappa, where a blurred image's edge lies
+// (sigma^2 / 2 kappa inside a convex surface), so that it compares with the image's distance.
 std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double hi, double spacing,
-                                    const std::function<bool(const Eigen::Vector3d&)>& usable) {
+                                    const std::function<bool(const Eigen::Vector3d&)>& usable,
+                                    double blurShift_vox2 = 0.0) {
   const Avatar& old = *before.avatar;
   const Eigen::Matrix3d rOld = before.orientation.toRotationMatrix();
   const Eigen::Vector3d centre = before.position_m / old.voxelSize_m();
@@ -92,7 +95,22 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
         if (s.outsideBand || s.phi < lo || s.phi > hi) continue;
         const Eigen::Vector3d offset = rOld * m;
         if (usable && !usable(centre + offset)) continue;
-        points.push_back({offset, double(s.phi)});
+        double shift = 0.0;
+        if (blurShift_vox2 > 0.0) {
+          // kappa = div(grad phi / |grad phi|) by central differences of the sampled gradient.
+          double kappa = 0.0;
+          for (int a = 0; a < 3; ++a) {
+            Eigen::Vector3f e = Eigen::Vector3f::Zero();
+            e[a] = 0.5f;
+            const Eigen::Vector3f mp = m.cast<float>() + e, mm = m.cast<float>() - e;
+            const PhiGrad gp = old.sampleFrame(mp.x(), mp.y(), mp.z()), gm = old.sampleFrame(mm.x(), mm.y(), mm.z());
+            const Eigen::Vector3d np = Eigen::Vector3d(gp.grad[0], gp.grad[1], gp.grad[2]).normalized();
+            const Eigen::Vector3d nm = Eigen::Vector3d(gm.grad[0], gm.grad[1], gm.grad[2]).normalized();
+            kappa += np[a] - nm[a];
+          }
+          shift = blurShift_vox2 * std::clamp(kappa, -0.5, 0.5);
+        }
+        points.push_back({offset, double(s.phi) + shift});
       }
   return points;
 }
@@ -154,27 +172,43 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
   const double v0 = before.avatar->voxelSize_m(), vi = image.voxelSize_m;
   const double sigma_vox = std::max(0.3, after.phases.edgeBlur_vox);  // image voxels
   const double band = options.edgeBand * sigma_vox * vi / v0;          // old avatar voxels
-  const std::vector<ShellPoint> points = shellPoints(before, -band, band, options.pointSpacing_vox, usable);
-  const double scale = vi / v0;
+  const double sigmaOld = sigma_vox * vi / v0;
+  const std::vector<ShellPoint> points =
+      shellPoints(before, -band, band, options.pointSpacing_vox, usable, 0.5 * sigmaOld * sigmaOld);
+  const double scale = vi / v0;  // old avatar voxels per image voxel
   const PhaseModel phases = after.phases;
   const NewLevelSet phiNew = [&image, phases, scale](const Eigen::Vector3d& x, double& phi, Eigen::Vector3d& grad) {
-    // Trilinear intensity and gradient (central differences at the corners, interpolated).
-    const Eigen::Vector3d p = x * scale;  // image index coordinates
+    // Catmull-Rom (C1, exact for quadratics) intensity and its analytic gradient. Trilinear
+    // interpolation of a blurred edge errs by ~0.08 voxel of distance between voxel centres, a
+    // pattern tied to the image grid that pulled fitted rotations back to where the shell points
+    // fall on voxel centres.
+    const Eigen::Vector3d p = x / scale;  // image index coordinates
     const Eigen::Vector3i base = p.array().floor().cast<int>();
     const Eigen::Vector3d f = p - base.cast<double>();
+    double w[3][4], dw[3][4];
+    for (int a = 0; a < 3; ++a) {
+      const double t = f[a], t2 = t * t, t3 = t2 * t;
+      w[a][0] = 0.5 * (-t3 + 2 * t2 - t), w[a][1] = 0.5 * (3 * t3 - 5 * t2 + 2);
+      w[a][2] = 0.5 * (-3 * t3 + 4 * t2 + t), w[a][3] = 0.5 * (t3 - t2);
+      dw[a][0] = 0.5 * (-3 * t2 + 4 * t - 1), dw[a][1] = 0.5 * (9 * t2 - 10 * t);
+      dw[a][2] = 0.5 * (-9 * t2 + 8 * t + 1), dw[a][3] = 0.5 * (3 * t2 - 2 * t);
+    }
     double I = 0.0;
     Eigen::Vector3d dI = Eigen::Vector3d::Zero();
-    for (int c = 0; c < 8; ++c) {
-      const int i = std::clamp(base.x() + (c & 1), 1, image.dims.x() - 2);
-      const int j = std::clamp(base.y() + ((c >> 1) & 1), 1, image.dims.y() - 2);
-      const int k = std::clamp(base.z() + ((c >> 2) & 1), 1, image.dims.z() - 2);
-      const double w = ((c & 1) ? f.x() : 1 - f.x()) * (((c >> 1) & 1) ? f.y() : 1 - f.y()) * (((c >> 2) & 1) ? f.z() : 1 - f.z());
-      I += w * image.at(i, j, k);
-      dI += w * 0.5 * Eigen::Vector3d(image.at(i + 1, j, k) - image.at(i - 1, j, k), image.at(i, j + 1, k) - image.at(i, j - 1, k),
-                                      image.at(i, j, k + 1) - image.at(i, j, k - 1));
+    for (int c = 0; c < 4; ++c) {
+      const int k = std::clamp(base.z() - 1 + c, 0, image.dims.z() - 1);
+      for (int b2 = 0; b2 < 4; ++b2) {
+        const int j = std::clamp(base.y() - 1 + b2, 0, image.dims.y() - 1);
+        for (int a = 0; a < 4; ++a) {
+          const int i = std::clamp(base.x() - 1 + a, 0, image.dims.x() - 1);
+          const double v = image.at(i, j, k);
+          I += w[0][a] * w[1][b2] * w[2][c] * v;
+          dI += v * Eigen::Vector3d(dw[0][a] * w[1][b2] * w[2][c], w[0][a] * dw[1][b2] * w[2][c], w[0][a] * w[1][b2] * dw[2][c]);
+        }
+      }
     }
     double slope = 0.0;
-    phi = edgeDistance_vox(I, phases, &slope) / scale;  // old avatar voxels
+    phi = edgeDistance_vox(I, phases, &slope) * scale;  // image voxels -> old avatar voxels
     grad = slope * dI;                                  // d phi / d x (the voxel scales cancel)
     return true;
   };
