@@ -53,6 +53,14 @@ void usage(std::ostream& out) {
       << "        [--evaluations-per-parameter 15] [--max-axial-strain 0.15] [--d50 M] -o DIR\n"
       << "        what LS-DEM gets wrong against measured tests (KFSDB .dat or CSV), the cause\n"
       << "        among the model extensions and its gain: report.json, summary.txt, PNGs\n"
+      << "  image SCAN [--voxel-size M] [--denoise VOX] [--edge-blur VOX] [--density KG_M3] -o DIR\n"
+      << "        XRCT volume (.tif/.tiff, folder of slices, or raw .hdr) to one avatar per grain:\n"
+      << "        final_state.txt + avatars/grain_ID.vdb, grains.csv, contacts.csv, scene.vdb\n"
+      << "  scan SPECIMEN --voxel-size M [--psf VOX] [--noise F] [--seed N] [--type uint8|uint16|float32]\n"
+      << "        [--margin VOX] [--avatar-voxel-size M] -o VOLUME.tif|.hdr\n"
+      << "        synthetic XRCT of a specimen folder (final_state.txt + avatars/)\n"
+      << "  track STATION_A STATION_B [--voxel-size M] [--max-displacement M] -o DIR\n"
+      << "        grain kinematics between two scans: kinematics.csv, grains_a/b.csv, contacts_a/b.csv\n"
       << "  version                             print the version\n";
 }
 
@@ -78,6 +86,9 @@ int main(int argc, char** argv) {
     if (verb == "triaxial") return avatar::cli::runTriaxial(argc, argv);
     if (verb == "analyze") return avatar::cli::runAnalyze(argc, argv);
     if (verb == "diagnose") return avatar::cli::runDiagnose(argc, argv);
+    if (verb == "image") return avatar::cli::runImage(argc, argv);
+    if (verb == "scan") return avatar::cli::runScan(argc, argv);
+    if (verb == "track") return avatar::cli::runTrack(argc, argv);
     std::cerr << "avatar: unknown verb '" << verb << "'\n";
     usage(std::cerr);
     return 2;

@@ -5,6 +5,7 @@
 
 #include "avatar/dem/periodic_packing.h"
 #include "avatar/dem/resident_memory.h"
+#include "avatar/dem/specimen_folder.h"
 #include "avatar/dem/step_benchmark.h"
 #include "avatar/vdb/morphology_io.h"
 
@@ -87,12 +88,7 @@ int runStepBench(int argc, char** argv) {
   ao.material.voxelSize_m =
       args.number("voxel-size", "metres per voxel of the morphology files", true);
   ao.material.density_kg_m3 = args.number("density", "kg/m3", true, 2650.0);
-  std::map<std::string, AvatarPtr> avatars;
-  for (const auto& entry : std::filesystem::directory_iterator(args.text("avatars")))
-    if (entry.path().extension() == ".txt")
-      avatars[entry.path().stem().string()] = readMorphology(entry.path().string(), ao);
-  if (avatars.empty())
-    throw UsageError("no morphology files (*.txt) in --avatars " + args.text("avatars"));
+  const std::map<std::string, AvatarPtr> avatars = readAvatarFolder(args.text("avatars"), {&ao, "--voxel-size M"});
   const GrainState state = readGrainState(args.text("state"));
   SimulationOptions so;
   so.contact = contactFromFlags(args);

@@ -12,5 +12,8 @@ int runDeposit(int argc, char** argv);
 int runTriaxial(int argc, char** argv);
 int runAnalyze(int argc, char** argv);
 int runDiagnose(int argc, char** argv);
+int runImage(int argc, char** argv);
+int runScan(int argc, char** argv);
+int runTrack(int argc, char** argv);
 
 }  // namespace avatar::cli

@@ -16,6 +16,7 @@ add_library(avatar_dem
   rigid_body_motion.cpp
   rigid_triaxial.cpp
   scene.cpp
+  specimen_folder.cpp
   simulation.cpp
   state_io.cpp
   triaxial_checkpoint.cpp

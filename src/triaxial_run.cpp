@@ -1,6 +1,7 @@
 #include "avatar/dem/triaxial_run.h"
 
 #include "avatar/dem/box_deposition.h"
+#include "avatar/dem/specimen_folder.h"
 #include "avatar/dem/state_io.h"
 #include "avatar/dem/step_benchmark.h"
 #include "avatar/vdb/avatar_builders.h"
@@ -20,26 +21,11 @@ constexpr std::size_t kMaxIsotropicSteps = 400000;
 }  // namespace
 
 std::vector<Body> givenSpecimenGrains(const TriaxialConfig& config) {
-  std::map<std::string, AvatarPtr> avatars;
-  AvatarMaterial material;
-  material.density_kg_m3 = config.density_kg_m3;
-  for (const auto& entry : std::filesystem::directory_iterator(config.avatarsDir)) {
-    const std::string id = entry.path().stem().string(), ext = entry.path().extension().string();
-    if (ext == ".vdb") {
-      avatars[id] = readAvatarVdb(entry.path().string());  // its own voxel size and density
-    } else if (ext == ".txt") {
-      if (!(config.avatarsVoxel_m > 0))
-        throw std::runtime_error(entry.path().string() +
-                                 ": a morphology file needs avatars_voxel_m (m) in the config");
-      AvatarOptions o;
-      o.material = material;
-      o.material.voxelSize_m = config.avatarsVoxel_m;
-      avatars[id] = readMorphology(entry.path().string(), o);
-    }
-  }
-  if (avatars.empty())
-    throw std::runtime_error(config.avatarsDir + ": no avatars (ID.vdb or ID.txt) in the folder");
-  return bodiesFromState(readGrainState(config.stateFile), avatars);
+  AvatarOptions morphology;
+  morphology.material.density_kg_m3 = config.density_kg_m3;
+  morphology.material.voxelSize_m = config.avatarsVoxel_m;
+  const MorphologyUnits units{config.avatarsVoxel_m > 0 ? &morphology : nullptr, "avatars_voxel_m (m) in the config"};
+  return bodiesFromState(readGrainState(config.stateFile), readAvatarFolder(config.avatarsDir, units));
 }
 
 std::vector<AvatarPtr> specimenLibrary(const TriaxialConfig& config) {

@@ -100,5 +100,27 @@ done
 expect_error "checkpoint.txt" triaxial "$dir/r0.006.cfg" -o "$dir/nothing_here" --resume
 printf 'form = membrane\ngrains = 60\ngrains_across = 3\nshape = sphere\n' > "$dir/thin.cfg"
 expect_error "grains_across must be at least 5" triaxial "$dir/thin.cfg" -o "$dir/thin"
+# Imaging verbs: bad scans are named with the fix and leave no output folder; a specimen is
+# scanned, imaged (same grain count) and tracked against a second scan of it (no motion).
+mkdir -p "$dir/spec/avatars"
+"$app" build --sphere 16 --voxel-size 1e-5 -o "$dir/spec/avatars/ball.vdb" > /dev/null || { echo "FAIL: build ball"; fail=1; }
+printf 'ball 0.0001 0.0001 0.0001 1 0 0 0\nball 0.00026 0.0001 0.0001 1 0 0 0\nball 0.00043 0.00011 0.0001 1 0 0 0\n' > "$dir/spec/final_state.txt"
+"$app" scan "$dir/spec" --voxel-size 1e-5 --seed 1 -o "$dir/scans/a.tif" > /dev/null 2>&1 || { echo "FAIL: scan"; fail=1; }
+"$app" scan "$dir/spec" --voxel-size 1e-5 --seed 2 -o "$dir/scans/b.hdr" > /dev/null 2>&1 || { echo "FAIL: scan raw"; fail=1; }
+"$app" image "$dir/scans/a.tif" -o "$dir/img" 2>/dev/null | grep -q "grains=3 " || { echo "FAIL: image found other than 3 grains"; fail=1; }
+[[ -f "$dir/img/final_state.txt" && -f "$dir/img/grains.csv" && -f "$dir/img/scene.vdb" ]] || { echo "FAIL: image outputs"; fail=1; }
+"$app" track "$dir/scans/a.tif" "$dir/scans/b.hdr" -o "$dir/trk" 2>/dev/null | grep -q "tracked=3 " || { echo "FAIL: track"; fail=1; }
+# A still specimen: every tracked translation below 0.1 voxel.
+awk -F, 'NR > 1 { t = sqrt($3*$3 + $4*$4 + $5*$5); if (t > 0.1) bad = 1 } END { exit bad }' "$dir/trk/kinematics.csv" || { echo "FAIL: still grains moved"; fail=1; }
+head -c 3000 "$dir/scans/a.tif" > "$dir/scans/cut.tif"
+expect_error "cut.tif" image "$dir/scans/cut.tif" -o "$dir/bad1"
+printf 'dims = 10 10 10\ntype = uint16\ndata = novox.raw\n' > "$dir/scans/novox.hdr"
+head -c 2000 /dev/urandom > "$dir/scans/novox.raw"
+expect_error "--voxel-size" image "$dir/scans/novox.hdr" -o "$dir/bad2"
+printf 'dims = 8 8 8\ntype = uint8\nvoxel_size_m = 1e-5\ndata = flat.raw\n' > "$dir/scans/flat.hdr"
+head -c 512 /dev/zero > "$dir/scans/flat.raw"
+expect_error "constant" image "$dir/scans/flat.hdr" -o "$dir/bad3"
+expect_error "no such" scan "$dir/nothing" --voxel-size 1e-5 -o "$dir/bad4.tif"
+for d in bad1 bad2 bad3 bad4.tif; do [[ -e "$dir/$d" ]] && { echo "FAIL: $d left behind"; fail=1; }; done
 [[ $fail -eq 0 ]] && echo "cli_errors: all checks passed"
 exit $fail

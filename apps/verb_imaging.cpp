@@ -1,0 +1,182 @@
+// avatar image | scan | track: the LS-imaging verbs (XRCT volume -> avatars, specimen ->
+// synthetic XRCT, two stations -> grain kinematics and contacts).
+#include "cli_args.h"
+#include "verbs.h"
+
+#include "avatar/dem/specimen_folder.h"
+#include "avatar/imaging/grain_tracking.h"
+#include "avatar/imaging/image_contacts.h"
+#include "avatar/imaging/scan_to_avatars.h"
+#include "avatar/imaging/synthetic_scan.h"
+#include "avatar/imaging/volume_io.h"
+#include "avatar/vdb/atomic_file.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace avatar::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+ImagingOptions imagingOptions(const Args& args) {
+  ImagingOptions o;
+  o.denoiseSigma_vox = args.number("denoise", "voxels (Gaussian sigma)", false, o.denoiseSigma_vox);
+  o.edgeBlur_vox = args.number("edge-blur", "voxels (0 = estimate)", false, 0.0);
+  o.avatar.material.density_kg_m3 = args.number("density", "kg/m3", true, 2650.0);
+  o.progress = &std::cerr;
+  return o;
+}
+
+Volume readScan(const Args& args, const std::string& path) {
+  const double voxel = args.has("voxel-size") ? args.number("voxel-size", "metres per voxel", true) : 0.0;
+  return readVolume(path, voxel);
+}
+
+std::vector<std::string> grainIds(const std::vector<ImagedGrain>& grains) {
+  std::vector<std::string> ids;
+  for (const ImagedGrain& g : grains) ids.push_back("grain_" + std::to_string(g.label));
+  return ids;
+}
+
+std::vector<PlacedGrain> placed(const std::vector<ImagedGrain>& grains) {
+  std::vector<PlacedGrain> out;
+  for (const ImagedGrain& g : grains) out.push_back(g.grain);
+  return out;
+}
+
+std::vector<int32_t> labelsOf(const std::vector<ImagedGrain>& grains) {
+  std::vector<int32_t> out;
+  for (const ImagedGrain& g : grains) out.push_back(g.label);
+  return out;
+}
+
+// Everything one station's segmentation yields: the specimen, the grain table, the contacts.
+void writeStation(const std::string& dir, const std::string& suffix, const ImagingResult& r, double voxel_m) {
+  const std::vector<PlacedGrain> grains = placed(r.grains);
+  writeGrainTable(dir + "/grains" + suffix + ".csv", r.grains, voxel_m);
+  writeImageContacts(dir + "/contacts" + suffix + ".csv", imageContacts(grains), labelsOf(r.grains));
+}
+
+}  // namespace
+
+int runImage(int argc, char** argv) {
+  const Args args(argc, argv, 2, {});
+  if (args.positional().size() != 1) throw UsageError("give one scan: a .tif/.tiff file, a folder of slices or a .hdr");
+  const std::string out = args.text("o");
+  const Volume volume = readScan(args, args.positional()[0]);
+  const auto start = std::chrono::steady_clock::now();
+  const ImagingResult r = scanToAvatars(volume, imagingOptions(args));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Only now that everything is in memory does the output folder appear.
+  writeSpecimen(out, placed(r.grains), grainIds(r.grains));
+  writeStation(out, "", r, volume.voxelSize_m);
+  writeSceneVdb(out + "/scene.vdb", placed(r.grains), volume.voxelSize_m);
+  std::printf("IMAGE voxels=%dx%dx%d grains=%zu otsu=%.6g edge_blur_vox=%.3f wall_s=%.2f\n", volume.dims.x(),
+              volume.dims.y(), volume.dims.z(), r.grains.size(), r.otsu.threshold, r.phases.edgeBlur_vox, seconds);
+  return 0;
+}
+
+int runScan(int argc, char** argv) {
+  const Args args(argc, argv, 2, {});
+  if (args.positional().size() != 1) throw UsageError("give one specimen: a folder with final_state.txt and avatars/");
+  const std::string out = args.text("o");
+  AvatarOptions morphology;
+  const bool voxelGiven = args.has("avatar-voxel-size");
+  if (voxelGiven) morphology.material.voxelSize_m = args.number("avatar-voxel-size", "metres per avatar voxel", true);
+  const std::vector<PlacedGrain> grains =
+      readSpecimen(args.positional()[0], {voxelGiven ? &morphology : nullptr, "--avatar-voxel-size M"});
+  ScanGeometry geometry;
+  geometry.voxelSize_m = args.number("voxel-size", "metres per scan voxel", true);
+  const double margin = args.number("margin", "voxels", true, 4.0) * geometry.voxelSize_m;
+  Eigen::AlignedBox3d box;
+  for (const PlacedGrain& g : grains) {
+    box.extend((g.position_m.array() - g.avatar->boundingRadius_m() - margin).matrix());
+    box.extend((g.position_m.array() + g.avatar->boundingRadius_m() + margin).matrix());
+  }
+  geometry.origin_m = box.min();
+  geometry.dims = (box.sizes() / geometry.voxelSize_m).array().ceil().cast<int>() + 1;
+  ScanOptions so;
+  so.psfSigma_vox = args.number("psf", "voxels (Gaussian sigma)", false, 0.7);
+  so.noiseFraction = args.number("noise", "fraction of the grain-void contrast", false, 0.02);
+  so.seed = uint32_t(args.number("seed", "integer", false, 1.0));
+  so.type = sampleTypeFromName(args.text("type", "uint16"));
+  if (so.type == SampleType::UInt8) so.voidIntensity = 40.f, so.grainIntensity = 200.f;
+  else if (so.type == SampleType::UInt16) so.voidIntensity = 10000.f, so.grainIntensity = 40000.f;
+  std::cerr << "scan: " << grains.size() << " grains into " << geometry.dims.transpose() << " voxels\n";
+  const Volume volume = renderScan(scanObjects(grains, geometry), geometry, so);
+  if (fs::path(out).has_parent_path()) fs::create_directories(fs::path(out).parent_path());
+  writeVolume(out, volume);
+  std::printf("SCAN grains=%zu voxels=%dx%dx%d voxel_m=%.6g origin_m=%.9g,%.9g,%.9g\n", grains.size(), geometry.dims.x(),
+              geometry.dims.y(), geometry.dims.z(), geometry.voxelSize_m, geometry.origin_m.x(), geometry.origin_m.y(),
+              geometry.origin_m.z());
+  return 0;
+}
+
+int runTrack(int argc, char** argv) {
+  const Args args(argc, argv, 2, {});
+  if (args.positional().size() != 2) throw UsageError("give two scans: STATION_A STATION_B");
+  const std::string out = args.text("o");
+  const Volume a = readScan(args, args.positional()[0]);
+  const Volume b = readScan(args, args.positional()[1]);
+  if (a.voxelSize_m != b.voxelSize_m) throw UsageError("the two stations have different voxel sizes");
+  ImagingOptions options = imagingOptions(args);
+  const ImagingResult ra = scanToAvatars(a, options);
+  options.keepFilteredImage = true;
+  const ImagingResult rb = scanToAvatars(b, options);
+  std::vector<double> diameters;
+  for (const ImagedGrain& g : ra.grains) diameters.push_back(g.grain.avatar->equivalentDiameter_vox());
+  std::nth_element(diameters.begin(), diameters.begin() + std::ptrdiff_t(diameters.size() / 2), diameters.end());
+  const double maxMove_m = args.number("max-displacement", "m", true, 0.5 * diameters[diameters.size() / 2] * a.voxelSize_m);
+  const std::vector<int> match = matchGrains(placed(ra.grains), placed(rb.grains), maxMove_m);
+  std::vector<GrainMotion> motion(ra.grains.size());
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t tracked = 0;
+  for (std::size_t g = 0; g < ra.grains.size(); ++g) {
+    if (match[g] < 0) continue;
+    const int32_t own = ra.grains[g].label;
+    const LabelField& labels = ra.labels;
+    // Points within two voxels of another grain at station A: not one grain's edge there.
+    const auto usable = [&labels, own](const Eigen::Vector3d& x) {
+      const Eigen::Vector3i c = x.array().round().cast<int>();
+      for (int dk = -2; dk <= 2; ++dk)
+        for (int dj = -2; dj <= 2; ++dj)
+          for (int di = -2; di <= 2; ++di) {
+            const Eigen::Vector3i q = (c + Eigen::Vector3i(di, dj, dk)).cwiseMax(0).cwiseMin(labels.dims - Eigen::Vector3i::Ones());
+            const int32_t l = labels.labels[labels.linear(q.x(), q.y(), q.z())];
+            if (l != 0 && l != own) return false;
+          }
+      return true;
+    };
+    const PlacedGrain& before = ra.grains[g].grain;
+    motion[g] = trackGrainInImage(before, ImageLevelSet{&rb.filtered, rb.phases},
+                                  rb.grains[std::size_t(match[g])].grain.position_m - before.position_m, usable);
+    ++tracked;
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  fs::create_directories(out);
+  writeTextAtomically(out + "/kinematics.csv", 9, [&](std::ostream& o) {
+    o << "id_a,id_b,tx_vox,ty_vox,tz_vox,tx_m,ty_m,tz_m,axis_x,axis_y,axis_z,angle_deg,residual_vox,points,converged\n";
+    for (std::size_t g = 0; g < ra.grains.size(); ++g) {
+      if (match[g] < 0) continue;
+      const GrainMotion& m = motion[g];
+      const Eigen::Vector3d t = m.translation_m / a.voxelSize_m;
+      o << ra.grains[g].label << "," << rb.grains[std::size_t(match[g])].label << "," << t.x() << "," << t.y() << ","
+        << t.z() << "," << m.translation_m.x() << "," << m.translation_m.y() << "," << m.translation_m.z() << ","
+        << m.rotation.axis().x() << "," << m.rotation.axis().y() << "," << m.rotation.axis().z() << ","
+        << m.rotation.angle() * 180.0 / M_PI << "," << m.residual_vox << "," << m.points << "," << (m.converged ? 1 : 0)
+        << "\n";
+    }
+  });
+  writeStation(out, "_a", ra, a.voxelSize_m);
+  writeStation(out, "_b", rb, b.voxelSize_m);
+  std::printf("TRACK grains_a=%zu grains_b=%zu tracked=%zu ms_per_grain=%.2f\n", ra.grains.size(), rb.grains.size(),
+              tracked, tracked ? ms / double(tracked) : 0.0);
+  return 0;
+}
+
+}  // namespace avatar::cli
