@@ -160,16 +160,18 @@ int runTrack(int argc, char** argv) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   fs::create_directories(out);
   writeTextAtomically(out + "/kinematics.csv", 9, [&](std::ostream& o) {
-    o << "id_a,id_b,tx_vox,ty_vox,tz_vox,tx_m,ty_m,tz_m,axis_x,axis_y,axis_z,angle_deg,residual_vox,points,converged\n";
+    // The tracking table `avatar analyze --tracking` reads (id, translation, rotation vector,
+    // converged), with the new station's id, voxels, angle and fit quality beside it.
+    o << "id,id_b,tx_vox,ty_vox,tz_vox,tx_m,ty_m,tz_m,rotx_rad,roty_rad,rotz_rad,angle_deg,residual_vox,points,converged\n";
     for (std::size_t g = 0; g < ra.grains.size(); ++g) {
       if (match[g] < 0) continue;
       const GrainMotion& m = motion[g];
       const Eigen::Vector3d t = m.translation_m / a.voxelSize_m;
       o << ra.grains[g].label << "," << rb.grains[std::size_t(match[g])].label << "," << t.x() << "," << t.y() << ","
         << t.z() << "," << m.translation_m.x() << "," << m.translation_m.y() << "," << m.translation_m.z() << ","
-        << m.rotation.axis().x() << "," << m.rotation.axis().y() << "," << m.rotation.axis().z() << ","
-        << m.rotation.angle() * 180.0 / M_PI << "," << m.residual_vox << "," << m.points << "," << (m.converged ? 1 : 0)
-        << "\n";
+        << m.rotation.angle() * m.rotation.axis().x() << "," << m.rotation.angle() * m.rotation.axis().y() << ","
+        << m.rotation.angle() * m.rotation.axis().z() << "," << m.rotation.angle() * 180.0 / M_PI << "," << m.residual_vox
+        << "," << m.points << "," << (m.converged ? 1 : 0) << "\n";
     }
   });
   writeStation(out, "_a", ra, a.voxelSize_m);

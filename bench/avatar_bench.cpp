@@ -1,6 +1,7 @@
 // avatar-bench SUITE: benchmark programs that print machine-readable `BENCH` lines.
 // Suites: vdb (avatar memory, sampling speed, accuracy, mass properties); analysis [GRAINS]
-// (one station pair of a 53,939-grain specimen, from files to figures).
+// (one station pair of a 53,939-grain specimen, from files to figures); imaging-accuracy,
+// imaging-segmentation, imaging-pipeline (LS-imaging: see imaging_bench.cpp).
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -8,6 +9,9 @@
 namespace avatar::bench {
 void runVdbSuite();
 void runAnalysisSuite(std::size_t grains);
+void runImagingAccuracy(int trials);
+void runImagingSegmentation(std::size_t grains);
+void runImagingPipeline(std::size_t grains, int size);
 }  // namespace avatar::bench
 
 int main(int argc, char** argv) {
@@ -19,6 +23,20 @@ int main(int argc, char** argv) {
     avatar::bench::runAnalysisSuite(argc == 3 ? std::strtoul(argv[2], nullptr, 10) : 53939);
     return 0;
   }
-  std::cerr << "usage: avatar-bench vdb | avatar-bench analysis [GRAINS]\n";
+  if (argc >= 2 && std::strcmp(argv[1], "imaging-accuracy") == 0) {
+    avatar::bench::runImagingAccuracy(argc >= 3 ? std::atoi(argv[2]) : 20);
+    return 0;
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "imaging-segmentation") == 0) {
+    avatar::bench::runImagingSegmentation(argc >= 3 ? std::strtoul(argv[2], nullptr, 10) : 500);
+    return 0;
+  }
+  if (argc >= 2 && std::strcmp(argv[1], "imaging-pipeline") == 0) {
+    avatar::bench::runImagingPipeline(argc >= 3 ? std::strtoul(argv[2], nullptr, 10) : 3000,
+                                      argc >= 4 ? std::atoi(argv[3]) : 512);
+    return 0;
+  }
+  std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] | imaging-segmentation [GRAINS]\n"
+               "       | imaging-pipeline [GRAINS] [SIZE]\n";
   return 2;
 }

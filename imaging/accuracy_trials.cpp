@@ -187,4 +187,47 @@ double contactNormalTrial(const TrialScan& t, ContactType type) {
   return std::acos(std::min(1.0, std::abs(contact->normal.dot(truth)))) * 180.0 / M_PI;
 }
 
+SegmentationScore scoreSegmentation(const std::vector<PlacedGrain>& truth, const std::vector<PlacedGrain>& found,
+                                    double scanVoxel_m) {
+  SegmentationScore score;
+  score.truthGrains = truth.size();
+  score.foundGrains = found.size();
+  auto nearest = [](const std::vector<PlacedGrain>& in, const Eigen::Vector3d& x) {
+    int best = -1;
+    double d = 1e300;
+    for (std::size_t g = 0; g < in.size(); ++g) {
+      const double e = (in[g].position_m - x).norm();
+      if (e < d) d = e, best = int(g);
+    }
+    return best;
+  };
+  std::vector<double> volumeErrors;
+  double sum2 = 0.0;
+  std::size_t nodes = 0;
+  for (std::size_t t = 0; t < truth.size(); ++t) {
+    const int f = nearest(found, truth[t].position_m);
+    if (f < 0 || nearest(truth, found[std::size_t(f)].position_m) != int(t)) continue;
+    const double diameter = std::cbrt(6.0 * truth[t].avatar->volume_m3() / M_PI);
+    if ((found[std::size_t(f)].position_m - truth[t].position_m).norm() > 0.25 * diameter) continue;
+    const double vt = truth[t].avatar->volume_m3(), vf = found[std::size_t(f)].avatar->volume_m3();
+    if (std::abs(vf - vt) > 0.2 * vt) continue;
+    ++score.matched;
+    volumeErrors.push_back(std::abs(vf - vt) / vt);
+    const PlacedGrain& g = found[std::size_t(f)];
+    for (const Eigen::Vector3f& n : g.avatar->nodes()) {
+      const Eigen::Vector3d world = g.position_m + g.orientation * (n.cast<double>() * g.avatar->voxelSize_m());
+      const double phi = phiWorld_m(truth[t], world) / scanVoxel_m;
+      sum2 += phi * phi;
+      ++nodes;
+    }
+  }
+  score.matchedFraction = truth.empty() ? 0.0 : double(score.matched) / double(truth.size());
+  if (!volumeErrors.empty()) {
+    std::nth_element(volumeErrors.begin(), volumeErrors.begin() + std::ptrdiff_t(volumeErrors.size() / 2), volumeErrors.end());
+    score.volumeErrorMedian = volumeErrors[volumeErrors.size() / 2];
+  }
+  score.surfaceRms_vox = nodes ? std::sqrt(sum2 / double(nodes)) : 0.0;
+  return score;
+}
+
 }  // namespace avatar

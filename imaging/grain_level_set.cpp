@@ -4,7 +4,6 @@
 
 #include "avatar/imaging/distance_transform.h"
 #include "avatar/imaging/edge_profile.h"
-#include "avatar/imaging/image_filters.h"
 
 #include <algorithm>
 #include <cmath>
@@ -195,11 +194,19 @@ double medianCentralGradient(double sigma) {
 double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases) {
   const float contrast = std::abs(phases.grainMean - phases.voidMean);
   if (contrast <= 0.f) return 0.0;
-  const Volume gradient = gradientMagnitude(image);
+  // Central differences at the near-mid voxels only (no gradient volume: the scan may be large).
   const float mid = phases.threshold();
+  const Eigen::Vector3i n = image.dims;
   std::vector<float> g;
-  for (std::size_t s = 0; s < image.values.size(); ++s)
-    if (std::abs(image.values[s] - mid) < 0.1f * contrast) g.push_back(gradient.values[s]);
+  for (int k = 1; k + 1 < n.z(); ++k)
+    for (int j = 1; j + 1 < n.y(); ++j)
+      for (int i = 1; i + 1 < n.x(); ++i) {
+        if (std::abs(image.at(i, j, k) - mid) >= 0.1f * contrast) continue;
+        const float gx = 0.5f * (image.at(i + 1, j, k) - image.at(i - 1, j, k));
+        const float gy = 0.5f * (image.at(i, j + 1, k) - image.at(i, j - 1, k));
+        const float gz = 0.5f * (image.at(i, j, k + 1) - image.at(i, j, k - 1));
+        g.push_back(std::sqrt(gx * gx + gy * gy + gz * gz));
+      }
   if (g.size() < 16) return 0.0;
   std::nth_element(g.begin(), g.begin() + std::ptrdiff_t(g.size() / 2), g.end());
   const double steepest = g[g.size() / 2] / contrast;

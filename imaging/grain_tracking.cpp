@@ -115,8 +115,14 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
   return points;
 }
 
-GrainMotion fitMotion(const std::vector<ShellPoint>& points, const NewLevelSet& phiNew, const Eigen::Vector3d& centre_vox,
+GrainMotion fitMotion(std::vector<ShellPoint> points, const NewLevelSet& phiNew, const Eigen::Vector3d& centre_vox,
                       const Eigen::Vector3d& guess_vox, double voxel_m, const TrackingOptions& options) {
+  if (options.maxPoints > 0 && points.size() > options.maxPoints) {
+    const double stride = double(points.size()) / double(options.maxPoints);
+    std::vector<ShellPoint> kept;
+    for (std::size_t k = 0; k < options.maxPoints; ++k) kept.push_back(points[std::size_t(double(k) * stride)]);
+    points = std::move(kept);
+  }
   GrainMotion motion;
   motion.points = points.size();
   if (points.size() < 12) return motion;

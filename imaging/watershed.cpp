@@ -3,7 +3,9 @@
 #include "avatar/imaging/distance_transform.h"
 
 #include <algorithm>
+#include <limits>
 #include <map>
+#include <stdexcept>
 #include <cmath>
 #include <numeric>
 
@@ -89,12 +91,21 @@ LabelField watershedGrains(const std::vector<uint8_t>& mask, const std::vector<f
   for (std::size_t s = 0; s < mask.size(); ++s)
     if (mask[s]) ++start[std::size_t(maxKey - uint32_t(std::lround(d2[s])))  + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::size_t> order(start.back());
+  // 32-bit voxel indices: half the memory of the largest array here (a Hostun-size scan has
+  // 8.4e8 voxels).
+  if (mask.size() > std::size_t(std::numeric_limits<uint32_t>::max()))
+    throw std::invalid_argument("watershed: more than 4.29e9 voxels; split the volume into blocks");
+  std::vector<uint32_t> order(start.back());
   for (std::size_t s = 0; s < mask.size(); ++s)
-    if (mask[s]) order[start[std::size_t(maxKey - uint32_t(std::lround(d2[s])))]++] = s;
+    if (mask[s]) order[start[std::size_t(maxKey - uint32_t(std::lround(d2[s])))]++] = uint32_t(s);
+  start = {};
 
   const long long nx = n.x(), nxy = nx * n.y();
-  std::vector<int32_t> basin(mask.size(), -1);
+  // Basin ids live in the output's label array, renumbered in place at the end.
+  LabelField out;
+  out.dims = n;
+  out.labels.assign(mask.size(), -1);
+  std::vector<int32_t>& basin = out.labels;
   Basins basins;
   for (const std::size_t s : order) {
     const long long i = (long long)(s) % nx, j = ((long long)(s) / nx) % n.y(), k = (long long)(s) / nxy;
@@ -134,21 +145,25 @@ LabelField watershedGrains(const std::vector<uint8_t>& mask, const std::vector<f
     basin[s] = basins.find(steepest);
   }
   mergeBroadInterfaces(mask, n, basin, basins, options.mergeInterfaceRatio);
+  order = {};
   // Compact numbering in order of first voxel; small basins become void.
   std::vector<std::size_t> size(basins.parent.size(), 0);
   for (std::size_t s = 0; s < mask.size(); ++s)
     if (basin[s] >= 0) ++size[std::size_t(basins.find(basin[s]))];
   std::vector<int32_t> label(basins.parent.size(), -1);
-  LabelField out;
-  out.dims = n;
-  out.labels.assign(mask.size(), 0);
   int32_t next = 0;
   for (std::size_t s = 0; s < mask.size(); ++s) {
-    if (basin[s] < 0) continue;
+    if (basin[s] < 0) {
+      basin[s] = 0;
+      continue;
+    }
     const int32_t r = basins.find(basin[s]);
-    if (size[std::size_t(r)] < options.minimumGrainVoxels) continue;
+    if (size[std::size_t(r)] < options.minimumGrainVoxels) {
+      basin[s] = 0;
+      continue;
+    }
     if (label[std::size_t(r)] < 0) label[std::size_t(r)] = ++next;
-    out.labels[s] = label[std::size_t(r)];
+    basin[s] = label[std::size_t(r)];
   }
   return out;
 }

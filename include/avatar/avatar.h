@@ -12,4 +12,9 @@
 
 #include "avatar/dem/analysis/sequence_analysis.h"
 #include "avatar/dem/scene.h"
+#include "avatar/imaging/grain_tracking.h"
+#include "avatar/imaging/image_contacts.h"
 #include "avatar/imaging/labels_to_avatars.h"
+#include "avatar/imaging/scan_to_avatars.h"
+#include "avatar/imaging/synthetic_scan.h"
+#include "avatar/imaging/volume_io.h"

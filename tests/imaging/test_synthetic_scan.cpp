@@ -53,3 +53,16 @@ TEST_CASE("a placed avatar renders to its own volume and noise has the asked dev
   CHECK(std::abs(m) < 5 * 0.05 / std::sqrt(double(flat.size())));
   CHECK(sd == Approx(0.05).epsilon(0.01));  // 262,144 samples: the deviation is known to 0.2 %
 }
+
+TEST_CASE("the edge map of a linear ramp is its slope, and smoothing keeps the ramp", "[imaging]") {
+  Volume ramp(Eigen::Vector3i(12, 10, 8), 1e-5);
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 12; ++i) ramp.at(i, j, k) = float(0.3 * i - 0.4 * j);
+  const Volume g = gradientMagnitude(ramp);
+  CHECK(g.at(5, 5, 4) == Approx(0.5).epsilon(1e-5));  // |(0.3, -0.4, 0)|, exact for central differences
+  CHECK(g.at(0, 0, 0) == Approx(0.5).epsilon(1e-5));  // one-sided at the faces, still exact
+  Volume smooth = ramp;
+  gaussianSmooth(smooth, 1.0);
+  CHECK(smooth.at(6, 5, 4) == Approx(ramp.at(6, 5, 4)).margin(1e-4));  // a symmetric kernel keeps linear fields
+}

@@ -1,0 +1,207 @@
+// LS-imaging benchmarks (issue: LS-imaging):
+//   imaging-accuracy [TRIALS]  tracking and contact-normal errors on synthetic scans, D = 20, 30,
+//                              40 voxels, noise 0, 2.5 and 5 % of the contrast (histograms: CSV
+//                              files in ./imaging-bench/);
+//   imaging-segmentation [N]   a deposited specimen of N irregular grains, scanned and segmented;
+//   imaging-pipeline [N] [SIZE] the whole pipeline on a SIZE^3 scan of about N grains, timed,
+//                              with peak memory and the projection to a Hostun-size scan.
+#include "avatar/dem/box_deposition.h"
+#include "avatar/dem/dem_output.h"
+#include "avatar/imaging/accuracy_trials.h"
+#include "avatar/imaging/scan_to_avatars.h"
+#include "avatar/imaging/synthetic_scan.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace avatar::bench {
+
+namespace {
+
+double peakRssMb() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key)
+    if (key == "VmHWM:") {
+      double kb = 0.0;
+      status >> kb;
+      return kb / 1024.0;
+    }
+  return 0.0;
+}
+
+void writeHistogram(const std::string& name, const std::vector<double>& values, double binWidth) {
+  std::filesystem::create_directories("imaging-bench");
+  std::ofstream out("imaging-bench/" + name + ".csv");
+  out << "bin_lo,bin_hi,count\n";
+  const double top = values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+  for (int b = 0; b * binWidth <= top; ++b) {
+    const auto n = std::count_if(values.begin(), values.end(), [&](double v) { return v >= b * binWidth && v < (b + 1) * binWidth; });
+    out << b * binWidth << "," << (b + 1) * binWidth << "," << n << "\n";
+  }
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / double(v.size());
+}
+
+// Irregular grains deposited in a box under gravity: a packed specimen of touching grains.
+std::vector<PlacedGrain> depositedSpecimen(std::size_t grains, double diameter_m) {
+  AvatarOptions ao;
+  ao.material.voxelSize_m = diameter_m / 16.0;
+  std::vector<AvatarPtr> library;
+  for (uint32_t s = 1; s <= 12; ++s) library.push_back(makeIrregularGrain(16.0, s, ao));
+  BoxDepositionOptions o;
+  o.grains = grains;
+  o.grainsAcross = std::size_t(std::ceil(std::sqrt(double(grains) / 6.0)));
+  o.contact.normalStiffness_N_m = 20.0;
+  o.contact.shearStiffness_N_m = 15.0;
+  o.contact.friction = 0.5;
+  Simulation sim = makeBoxDeposition(library, o);
+  Simulation::RunOptions ro;
+  ro.steps = 15000;
+  sim.run(ro);
+  return placedGrains(sim);
+}
+
+ScanGeometry geometryAround(const std::vector<PlacedGrain>& grains, double voxel_m) {
+  Eigen::AlignedBox3d box;
+  for (const PlacedGrain& g : grains) {
+    box.extend((g.position_m.array() - g.avatar->boundingRadius_m() - 3 * voxel_m).matrix());
+    box.extend((g.position_m.array() + g.avatar->boundingRadius_m() + 3 * voxel_m).matrix());
+  }
+  ScanGeometry geometry;
+  geometry.voxelSize_m = voxel_m;
+  geometry.origin_m = box.min();
+  geometry.dims = (box.sizes() / voxel_m).array().ceil().cast<int>() + 1;
+  return geometry;
+}
+
+// Grains moved into the scan's frame (origin at the centre of voxel 0), as the pipeline reports.
+std::vector<PlacedGrain> inScanFrame(std::vector<PlacedGrain> grains, const ScanGeometry& geometry) {
+  for (PlacedGrain& g : grains) g.position_m -= geometry.origin_m;
+  return grains;
+}
+
+}  // namespace
+
+void runImagingAccuracy(int trials) {
+  for (double d : {20.0, 30.0, 40.0})
+    for (double noise : {0.0, 0.025, 0.05}) {
+      std::vector<double> translation, rotation, ms;
+      int converged = 0;
+      for (int s = 0; s < trials; ++s) {
+        TrialScan t;
+        t.diameter_vox = d;
+        t.noiseFraction = noise;
+        t.seed = uint32_t(1000 + s);
+        const TrackingTrialResult r = trackingTrial(t);
+        translation.push_back(r.translationError_vox);
+        rotation.push_back(r.rotationError_deg);
+        ms.push_back(r.trackingTime_ms);
+        converged += r.converged;
+      }
+      char name[96];
+      std::snprintf(name, sizeof(name), "tracking_d%.0f_noise%.3f", d, noise);
+      writeHistogram(std::string(name) + "_translation_vox", translation, 0.01);
+      writeHistogram(std::string(name) + "_rotation_deg", rotation, 0.05);
+      std::printf("BENCH tracking diameter_vox=%.0f noise=%.3f trials=%d translation_mean_vox=%.4f rotation_mean_deg=%.4f "
+                  "ms_per_grain=%.2f converged=%d\n",
+                  d, noise, trials, mean(translation), mean(rotation), mean(ms), converged);
+      std::fflush(stdout);
+      for (ContactType type : {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
+        std::vector<double> errors;
+        int failed = 0;
+        for (int s = 0; s < trials; ++s) {
+          TrialScan t;
+          t.diameter_vox = d;
+          t.noiseFraction = noise;
+          t.seed = uint32_t(2000 + s);
+          try {
+            errors.push_back(contactNormalTrial(t, type));
+          } catch (const std::exception&) {
+            ++failed;  // the pair was not separated, or no contact found: counted, not averaged
+          }
+        }
+        std::snprintf(name, sizeof(name), "contact_%s_d%.0f_noise%.3f", contactTypeName(type).c_str(), d, noise);
+        writeHistogram(name, errors, 0.05);
+        std::printf("BENCH contact_normal diameter_vox=%.0f noise=%.3f type=%s trials=%d mean_deg=%.4f failed=%d\n", d, noise,
+                    contactTypeName(type).c_str(), trials, mean(errors), failed);
+        std::fflush(stdout);
+      }
+    }
+}
+
+void runImagingSegmentation(std::size_t grains) {
+  const double diameter_m = 1.2e-3, voxel_m = diameter_m / 20.0;
+  std::cerr << "depositing " << grains << " grains ...\n";
+  const std::vector<PlacedGrain> truth = depositedSpecimen(grains, diameter_m);
+  const ScanGeometry geometry = geometryAround(truth, voxel_m);
+  ScanOptions so;
+  so.psfSigma_vox = 0.7;
+  so.noiseFraction = 0.02;
+  std::cerr << "scanning into " << geometry.dims.transpose() << " voxels ...\n";
+  const Volume scan = renderScan(scanObjects(truth, geometry), geometry, so);
+  ImagingOptions io;
+  io.progress = &std::cerr;
+  const ImagingResult r = scanToAvatars(scan, io);
+  std::vector<PlacedGrain> found;
+  for (const ImagedGrain& g : r.grains) found.push_back(g.grain);
+  const SegmentationScore s = scoreSegmentation(inScanFrame(truth, geometry), found, voxel_m);
+  std::printf("BENCH segmentation grains=%zu found=%zu matched_frac=%.4f volume_err_median=%.4f surface_rms_vox=%.4f\n",
+              s.truthGrains, s.foundGrains, s.matchedFraction, s.volumeErrorMedian, s.surfaceRms_vox);
+}
+
+void runImagingPipeline(std::size_t grains, int size) {
+  // Grains on a jittered lattice (random orientations, neighbours a few percent apart or
+  // touching): the same work as a packed scan without a long deposition.
+  const double d_vox = std::cbrt(0.6 * double(size) * size * size / double(grains) * 6.0 / M_PI);
+  const double voxel_m = 1e-5;
+  AvatarOptions ao;
+  ao.material.voxelSize_m = voxel_m;
+  std::vector<AvatarPtr> library;
+  for (uint32_t s = 1; s <= 12; ++s) library.push_back(makeIrregularGrain(d_vox, s, ao));
+  const int across = int(std::round(std::cbrt(double(grains))));
+  const double spacing = double(size) / across;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> n;
+  std::vector<PlacedGrain> specimen;
+  for (int k = 0; k < across; ++k)
+    for (int j = 0; j < across; ++j)
+      for (int i = 0; i < across; ++i) {
+        const Eigen::Vector3d centre = (Eigen::Vector3d(i, j, k).array() + 0.5).matrix() * spacing +
+                                       0.04 * spacing * Eigen::Vector3d(u(rng), u(rng), u(rng));
+        const Eigen::Quaterniond q = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized();
+        specimen.push_back({library[specimen.size() % library.size()], centre * voxel_m, q});
+      }
+  ScanGeometry geometry;
+  geometry.dims = Eigen::Vector3i::Constant(size);
+  geometry.voxelSize_m = voxel_m;
+  ScanOptions so;
+  so.psfSigma_vox = 0.7;
+  so.noiseFraction = 0.02;
+  std::cerr << "scanning " << specimen.size() << " grains (D = " << d_vox << " voxels) into " << size << "^3 ...\n";
+  const Volume scan = renderScan(scanObjects(specimen, geometry), geometry, so);
+  ImagingOptions io;
+  io.progress = &std::cerr;
+  const auto start = std::chrono::steady_clock::now();
+  const ImagingResult r = scanToAvatars(scan, io);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double hostun = 750.0 * 750.0 * 1500.0 / (double(size) * size * size);
+  std::printf("BENCH pipeline size=%d grains=%zu found=%zu wall_s=%.1f peak_rss_mb=%.0f hostun_projected_s=%.0f "
+              "hostun_projected_rss_mb=%.0f\n",
+              size, specimen.size(), r.grains.size(), wall, peakRssMb(), wall * hostun, peakRssMb() * hostun);
+}
+
+}  // namespace avatar::bench
