@@ -5,11 +5,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <string>
 
 namespace avatar::bench {
 void runVdbSuite();
 void runAnalysisSuite(std::size_t grains);
-void runImagingAccuracy(int trials);
+void runImagingAccuracy(int trials, const std::string& only);
 void runImagingSegmentation(std::size_t grains);
 void runImagingPipeline(std::size_t grains, int size);
 }  // namespace avatar::bench
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-accuracy") == 0) {
-    avatar::bench::runImagingAccuracy(argc >= 3 ? std::atoi(argv[2]) : 20);
+    avatar::bench::runImagingAccuracy(argc >= 3 ? std::atoi(argv[2]) : 20, argc >= 4 ? argv[3] : "");
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-segmentation") == 0) {
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
                                       argc >= 4 ? std::atoi(argv[3]) : 512);
     return 0;
   }
-  std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] | imaging-segmentation [GRAINS]\n"
+  std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] [tracking|contacts] | imaging-segmentation [GRAINS]\n"
                "       | imaging-pipeline [GRAINS] [SIZE]\n";
   return 2;
 }

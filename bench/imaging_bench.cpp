@@ -1,5 +1,5 @@
 // LS-imaging benchmarks (issue: LS-imaging):
-//   imaging-accuracy [TRIALS]  tracking and contact-normal errors on synthetic scans, D = 20, 30,
+//   imaging-accuracy [TRIALS] [tracking|contacts]  tracking and contact-normal errors on synthetic scans, D = 20, 30,
 //                              40 voxels, noise 0, 2.5 and 5 % of the contrast (histograms: CSV
 //                              files in ./imaging-bench/);
 //   imaging-segmentation [N]   a deposited specimen of N irregular grains, scanned and segmented;
@@ -95,12 +95,12 @@ std::vector<PlacedGrain> inScanFrame(std::vector<PlacedGrain> grains, const Scan
 
 }  // namespace
 
-void runImagingAccuracy(int trials) {
+void runImagingAccuracy(int trials, const std::string& only) {
   for (double d : {20.0, 30.0, 40.0})
     for (double noise : {0.0, 0.025, 0.05}) {
       std::vector<double> translation, rotation, ms;
       int converged = 0;
-      for (int s = 0; s < trials; ++s) {
+      for (int s = 0; s < trials && only != "contacts"; ++s) {
         TrialScan t;
         t.diameter_vox = d;
         t.noiseFraction = noise;
@@ -115,11 +115,13 @@ void runImagingAccuracy(int trials) {
       std::snprintf(name, sizeof(name), "tracking_d%.0f_noise%.3f", d, noise);
       writeHistogram(std::string(name) + "_translation_vox", translation, 0.01);
       writeHistogram(std::string(name) + "_rotation_deg", rotation, 0.05);
-      std::printf("BENCH tracking diameter_vox=%.0f noise=%.3f trials=%d translation_mean_vox=%.4f rotation_mean_deg=%.4f "
+      if (only != "contacts")
+        std::printf("BENCH tracking diameter_vox=%.0f noise=%.3f trials=%d translation_mean_vox=%.4f rotation_mean_deg=%.4f "
                   "ms_per_grain=%.2f converged=%d\n",
                   d, noise, trials, mean(translation), mean(rotation), mean(ms), converged);
       std::fflush(stdout);
       for (ContactType type : {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
+        if (only == "tracking") break;
         std::vector<double> errors;
         int failed = 0;
         for (int s = 0; s < trials; ++s) {

@@ -7,8 +7,8 @@
 
 namespace avatar {
 
-/// The standard normal quantile Phi^-1(u), for 0.005 <= u <= 0.995 (Newton from the
-/// linearisation about 0.5; 1e-12).
+/// The standard normal quantile Phi^-1(u), 0 < u < 1 (Acklam's approximation and a Halley
+/// step: ~1e-15).
 double inverseNormalCdf(double u);
 
 /// Signed distance (voxels) from the edge for an intensity, with u = (I - v) / (g - v) clamped

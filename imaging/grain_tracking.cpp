@@ -79,50 +79,63 @@ struct MismatchFunctor {
 // Points of the old grain's shell: lattice points of its frame with phi in [lo, hi] (old voxels).
 // blurShift_vox2 > 0: phi_old is moved by blurShift kappa, where a blurred image's edge lies
 // (sigma^2 / 2 kappa inside a convex surface), so that it compares with the image's distance.
-std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double hi, double spacing,
+std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double hi, double spacing, std::size_t maxPoints,
                                     const std::function<bool(const Eigen::Vector3d&)>& usable,
                                     double blurShift_vox2 = 0.0) {
   const Avatar& old = *before.avatar;
   const Eigen::Matrix3d rOld = before.orientation.toRotationMatrix();
   const Eigen::Vector3d centre = before.position_m / old.voxelSize_m();
-  std::vector<ShellPoint> points;
-  const int n = int(std::ceil((old.boundingRadius_vox() + hi + 1.0) / spacing));
-  for (int k = -n; k <= n; ++k)
-    for (int j = -n; j <= n; ++j)
-      for (int i = -n; i <= n; ++i) {
-        const Eigen::Vector3d m = Eigen::Vector3d(i, j, k) * spacing;
-        const PhiGrad s = old.sampleFrame(float(m.x()), float(m.y()), float(m.z()));
-        if (s.outsideBand || s.phi < lo || s.phi > hi) continue;
-        const Eigen::Vector3d offset = rOld * m;
-        if (usable && !usable(centre + offset)) continue;
-        double shift = 0.0;
-        if (blurShift_vox2 > 0.0) {
-          // kappa = div(grad phi / |grad phi|) by central differences of the sampled gradient.
-          double kappa = 0.0;
-          for (int a = 0; a < 3; ++a) {
-            Eigen::Vector3f e = Eigen::Vector3f::Zero();
-            e[a] = 0.5f;
-            const Eigen::Vector3f mp = m.cast<float>() + e, mm = m.cast<float>() - e;
-            const PhiGrad gp = old.sampleFrame(mp.x(), mp.y(), mp.z()), gm = old.sampleFrame(mm.x(), mm.y(), mm.z());
-            const Eigen::Vector3d np = Eigen::Vector3d(gp.grad[0], gp.grad[1], gp.grad[2]).normalized();
-            const Eigen::Vector3d nm = Eigen::Vector3d(gm.grad[0], gm.grad[1], gm.grad[2]).normalized();
-            kappa += np[a] - nm[a];
-          }
-          shift = blurShift_vox2 * std::clamp(kappa, -0.5, 0.5);
-        }
-        points.push_back({offset, double(s.phi) + shift});
+  // A lattice over the grain's box, visited only in coarse cells (4 x 4 x 4 points) whose centre
+  // is near enough to the surface: D^2, not D^3, samples.
+  std::vector<std::pair<Eigen::Vector3d, double>> band;  // frame point, phi
+  constexpr int kCell = 4;
+  const int n = int(std::ceil((old.boundingRadius_vox() + hi + 1.0) / (spacing * kCell))) * kCell;
+  const double reach = std::max(std::abs(lo), std::abs(hi)) + 0.5 * std::sqrt(3.0) * kCell * spacing;
+  for (int K = -n; K < n; K += kCell)
+    for (int J = -n; J < n; J += kCell)
+      for (int I = -n; I < n; I += kCell) {
+        const Eigen::Vector3d c = (Eigen::Vector3d(I, J, K).array() + 0.5 * (kCell - 1)).matrix() * spacing;
+        const PhiGrad sc = old.sampleFrame(float(c.x()), float(c.y()), float(c.z()));
+        if (std::abs(sc.phi) > reach) continue;  // beyond the band a sample is a bound on |phi|: safe
+        for (int k = K; k < K + kCell; ++k)
+          for (int j = J; j < J + kCell; ++j)
+            for (int i = I; i < I + kCell; ++i) {
+              const Eigen::Vector3d m = Eigen::Vector3d(i, j, k) * spacing;
+              const PhiGrad s = old.sampleFrame(float(m.x()), float(m.y()), float(m.z()));
+              if (s.outsideBand || s.phi < lo || s.phi > hi) continue;
+              band.emplace_back(m, double(s.phi));
+            }
       }
+  // Every k-th point (lattice order spreads them over the whole surface) before the costlier
+  // per-point work below.
+  const double stride = (maxPoints > 0 && band.size() > maxPoints) ? double(band.size()) / double(maxPoints) : 1.0;
+  std::vector<ShellPoint> points;
+  for (double q = 0.0; std::size_t(q) < band.size(); q += stride) {
+    const auto& [m, phi] = band[std::size_t(q)];
+    const Eigen::Vector3d offset = rOld * m;
+    if (usable && !usable(centre + offset)) continue;
+    double shift = 0.0;
+    if (blurShift_vox2 > 0.0) {
+      // kappa = div(grad phi / |grad phi|) by central differences of the sampled gradient.
+      double kappa = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        Eigen::Vector3f e = Eigen::Vector3f::Zero();
+        e[a] = 0.5f;
+        const Eigen::Vector3f mp = m.cast<float>() + e, mm = m.cast<float>() - e;
+        const PhiGrad gp = old.sampleFrame(mp.x(), mp.y(), mp.z()), gm = old.sampleFrame(mm.x(), mm.y(), mm.z());
+        const Eigen::Vector3d np = Eigen::Vector3d(gp.grad[0], gp.grad[1], gp.grad[2]).normalized();
+        const Eigen::Vector3d nm = Eigen::Vector3d(gm.grad[0], gm.grad[1], gm.grad[2]).normalized();
+        kappa += np[a] - nm[a];
+      }
+      shift = blurShift_vox2 * std::clamp(kappa, -0.5, 0.5);
+    }
+    points.push_back({offset, phi + shift});
+  }
   return points;
 }
 
-GrainMotion fitMotion(std::vector<ShellPoint> points, const NewLevelSet& phiNew, const Eigen::Vector3d& centre_vox,
+GrainMotion fitMotion(const std::vector<ShellPoint>& points, const NewLevelSet& phiNew, const Eigen::Vector3d& centre_vox,
                       const Eigen::Vector3d& guess_vox, double voxel_m, const TrackingOptions& options) {
-  if (options.maxPoints > 0 && points.size() > options.maxPoints) {
-    const double stride = double(points.size()) / double(options.maxPoints);
-    std::vector<ShellPoint> kept;
-    for (std::size_t k = 0; k < options.maxPoints; ++k) kept.push_back(points[std::size_t(double(k) * stride)]);
-    points = std::move(kept);
-  }
   GrainMotion motion;
   motion.points = points.size();
   if (points.size() < 12) return motion;
@@ -157,7 +170,7 @@ GrainMotion fitMotion(std::vector<ShellPoint> points, const NewLevelSet& phiNew,
 GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after, const TrackingOptions& options) {
   const double v0 = before.avatar->voxelSize_m(), v1 = after.avatar->voxelSize_m();
   const std::vector<ShellPoint> points =
-      shellPoints(before, -options.shellInside_vox, options.shellOutside_vox, options.pointSpacing_vox, {});
+      shellPoints(before, -options.shellInside_vox, options.shellOutside_vox, options.pointSpacing_vox, options.maxPoints, {});
   const Eigen::Matrix3d toAfterFrame = after.orientation.conjugate().toRotationMatrix() * (v0 / v1);
   const Eigen::Vector3d afterCentre = after.position_m / v0;
   const Avatar* avatar = after.avatar.get();
@@ -180,7 +193,7 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
   const double band = options.edgeBand * sigma_vox * vi / v0;          // old avatar voxels
   const double sigmaOld = sigma_vox * vi / v0;
   const std::vector<ShellPoint> points =
-      shellPoints(before, -band, band, options.pointSpacing_vox, usable, 0.5 * sigmaOld * sigmaOld);
+      shellPoints(before, -band, band, options.pointSpacing_vox, options.maxPoints, usable, 0.5 * sigmaOld * sigmaOld);
   const double scale = vi / v0;  // old avatar voxels per image voxel
   const PhaseModel phases = after.phases;
   const NewLevelSet phiNew = [&image, phases, scale](const Eigen::Vector3d& x, double& phi, Eigen::Vector3d& grad) {

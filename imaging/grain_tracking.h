@@ -30,9 +30,9 @@ struct TrackingOptions {
   /// image tracking: points with |phi_old| <= edgeBand * sigma (where the erf profile inverts well)
   double edgeBand = 1.3;
   double pointSpacing_vox = 1.0;  ///< lattice spacing of the points in the old avatar frame
-  /// At most this many points, every k-th of the lattice's (the fit's cost is linear in them;
-  /// a D = 40 grain's band holds ~15,000, and 2,000 determine six parameters well).
-  std::size_t maxPoints = 2000;
+  /// At most this many points, every k-th (the fit's cost is linear in them; 1,500 determine
+  /// six parameters well).
+  std::size_t maxPoints = 1500;
   int maxIterations = 60;
 };
 
