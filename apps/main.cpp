@@ -53,14 +53,18 @@ void usage(std::ostream& out) {
       << "        [--evaluations-per-parameter 15] [--max-axial-strain 0.15] [--d50 M] -o DIR\n"
       << "        what LS-DEM gets wrong against measured tests (KFSDB .dat or CSV), the cause\n"
       << "        among the model extensions and its gain: report.json, summary.txt, PNGs\n"
-      << "  image SCAN [--voxel-size M] [--denoise VOX] [--edge-blur VOX] [--density KG_M3] -o DIR\n"
-      << "        XRCT volume (.tif/.tiff, folder of slices, or raw .hdr) to one avatar per grain:\n"
+      << "  image SCAN [--voxel-size M] [--denoise VOX] [--edge-blur VOX] [--density KG_M3] -o "
+         "DIR\n"
+      << "        XRCT volume (.tif/.tiff, folder of slices, or raw .hdr) to one avatar per "
+         "grain:\n"
       << "        final_state.txt + avatars/grain_ID.vdb, grains.csv, contacts.csv, scene.vdb\n"
-      << "  scan SPECIMEN --voxel-size M [--psf VOX] [--noise F] [--seed N] [--type uint8|uint16|float32]\n"
+      << "  scan SPECIMEN --voxel-size M [--psf VOX] [--noise F] [--seed N] [--type "
+         "uint8|uint16|float32]\n"
       << "        [--margin VOX] [--avatar-voxel-size M] -o VOLUME.tif|.hdr\n"
       << "        synthetic XRCT of a specimen folder (final_state.txt + avatars/)\n"
       << "  track STATION_A STATION_B [--voxel-size M] [--max-displacement M] -o DIR\n"
-      << "        grain kinematics between two scans: kinematics.csv, grains_a/b.csv, contacts_a/b.csv\n"
+      << "        grain kinematics between two scans: kinematics.csv, grains_a/b.csv, "
+         "contacts_a/b.csv\n"
       << "  version                             print the version\n";
 }
 

@@ -88,7 +88,8 @@ int runStepBench(int argc, char** argv) {
   ao.material.voxelSize_m =
       args.number("voxel-size", "metres per voxel of the morphology files", true);
   ao.material.density_kg_m3 = args.number("density", "kg/m3", true, 2650.0);
-  const std::map<std::string, AvatarPtr> avatars = readAvatarFolder(args.text("avatars"), {&ao, "--voxel-size M"});
+  const std::map<std::string, AvatarPtr> avatars =
+      readAvatarFolder(args.text("avatars"), {&ao, "--voxel-size M"});
   const GrainState state = readGrainState(args.text("state"));
   SimulationOptions so;
   so.contact = contactFromFlags(args);

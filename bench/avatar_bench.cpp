@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-accuracy") == 0) {
-    avatar::bench::runImagingAccuracy(argc >= 3 ? std::atoi(argv[2]) : 20, argc >= 4 ? argv[3] : "");
+    avatar::bench::runImagingAccuracy(argc >= 3 ? std::atoi(argv[2]) : 20,
+                                      argc >= 4 ? argv[3] : "");
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-segmentation") == 0) {
@@ -37,7 +38,8 @@ int main(int argc, char** argv) {
                                       argc >= 4 ? std::atoi(argv[3]) : 512);
     return 0;
   }
-  std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] [tracking|contacts] | imaging-segmentation [GRAINS]\n"
+  std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
+               "[tracking|contacts] | imaging-segmentation [GRAINS]\n"
                "       | imaging-pipeline [GRAINS] [SIZE]\n";
   return 2;
 }

@@ -1,5 +1,6 @@
 // LS-imaging benchmarks (issue: LS-imaging):
-//   imaging-accuracy [TRIALS] [tracking|contacts]  tracking and contact-normal errors on synthetic scans, D = 20, 30,
+//   imaging-accuracy [TRIALS] [tracking|contacts]  tracking and contact-normal errors on synthetic
+//   scans, D = 20, 30,
 //                              40 voxels, noise 0, 2.5 and 5 % of the contrast (histograms: CSV
 //                              files in ./imaging-bench/);
 //   imaging-segmentation [N]   a deposited specimen of N irregular grains, scanned and segmented;
@@ -44,7 +45,9 @@ void writeHistogram(const std::string& name, const std::vector<double>& values, 
   out << "bin_lo,bin_hi,count\n";
   const double top = values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
   for (int b = 0; b * binWidth <= top; ++b) {
-    const auto n = std::count_if(values.begin(), values.end(), [&](double v) { return v >= b * binWidth && v < (b + 1) * binWidth; });
+    const auto n = std::count_if(values.begin(), values.end(), [&](double v) {
+      return v >= b * binWidth && v < (b + 1) * binWidth;
+    });
     out << b * binWidth << "," << (b + 1) * binWidth << "," << n << "\n";
   }
 }
@@ -88,7 +91,8 @@ ScanGeometry geometryAround(const std::vector<PlacedGrain>& grains, double voxel
 }
 
 // Grains moved into the scan's frame (origin at the centre of voxel 0), as the pipeline reports.
-std::vector<PlacedGrain> inScanFrame(std::vector<PlacedGrain> grains, const ScanGeometry& geometry) {
+std::vector<PlacedGrain> inScanFrame(std::vector<PlacedGrain> grains,
+                                     const ScanGeometry& geometry) {
   for (PlacedGrain& g : grains) g.position_m -= geometry.origin_m;
   return grains;
 }
@@ -116,11 +120,14 @@ void runImagingAccuracy(int trials, const std::string& only) {
       writeHistogram(std::string(name) + "_translation_vox", translation, 0.01);
       writeHistogram(std::string(name) + "_rotation_deg", rotation, 0.05);
       if (only != "contacts")
-        std::printf("BENCH tracking diameter_vox=%.0f noise=%.3f trials=%d translation_mean_vox=%.4f rotation_mean_deg=%.4f "
-                  "ms_per_grain=%.2f converged=%d\n",
-                  d, noise, trials, mean(translation), mean(rotation), mean(ms), converged);
+        std::printf(
+            "BENCH tracking diameter_vox=%.0f noise=%.3f trials=%d translation_mean_vox=%.4f "
+            "rotation_mean_deg=%.4f "
+            "ms_per_grain=%.2f converged=%d\n",
+            d, noise, trials, mean(translation), mean(rotation), mean(ms), converged);
       std::fflush(stdout);
-      for (ContactType type : {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
+      for (ContactType type :
+           {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
         if (only == "tracking") break;
         std::vector<double> errors;
         int failed = 0;
@@ -135,10 +142,13 @@ void runImagingAccuracy(int trials, const std::string& only) {
             ++failed;  // the pair was not separated, or no contact found: counted, not averaged
           }
         }
-        std::snprintf(name, sizeof(name), "contact_%s_d%.0f_noise%.3f", contactTypeName(type).c_str(), d, noise);
+        std::snprintf(name, sizeof(name), "contact_%s_d%.0f_noise%.3f",
+                      contactTypeName(type).c_str(), d, noise);
         writeHistogram(name, errors, 0.05);
-        std::printf("BENCH contact_normal diameter_vox=%.0f noise=%.3f type=%s trials=%d mean_deg=%.4f failed=%d\n", d, noise,
-                    contactTypeName(type).c_str(), trials, mean(errors), failed);
+        std::printf(
+            "BENCH contact_normal diameter_vox=%.0f noise=%.3f type=%s trials=%d mean_deg=%.4f "
+            "failed=%d\n",
+            d, noise, contactTypeName(type).c_str(), trials, mean(errors), failed);
         std::fflush(stdout);
       }
     }
@@ -160,8 +170,10 @@ void runImagingSegmentation(std::size_t grains) {
   std::vector<PlacedGrain> found;
   for (const ImagedGrain& g : r.grains) found.push_back(g.grain);
   const SegmentationScore s = scoreSegmentation(inScanFrame(truth, geometry), found, voxel_m);
-  std::printf("BENCH segmentation grains=%zu found=%zu matched_frac=%.4f volume_err_median=%.4f surface_rms_vox=%.4f\n",
-              s.truthGrains, s.foundGrains, s.matchedFraction, s.volumeErrorMedian, s.surfaceRms_vox);
+  std::printf(
+      "BENCH segmentation grains=%zu found=%zu matched_frac=%.4f volume_err_median=%.4f "
+      "surface_rms_vox=%.4f\n",
+      s.truthGrains, s.foundGrains, s.matchedFraction, s.volumeErrorMedian, s.surfaceRms_vox);
 }
 
 void runImagingPipeline(std::size_t grains, int size) {
@@ -184,7 +196,8 @@ void runImagingPipeline(std::size_t grains, int size) {
       for (int i = 0; i < across; ++i) {
         const Eigen::Vector3d centre = (Eigen::Vector3d(i, j, k).array() + 0.5).matrix() * spacing +
                                        0.04 * spacing * Eigen::Vector3d(u(rng), u(rng), u(rng));
-        const Eigen::Quaterniond q = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized();
+        const Eigen::Quaterniond q =
+            Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized();
         specimen.push_back({library[specimen.size() % library.size()], centre * voxel_m, q});
       }
   ScanGeometry geometry;
@@ -193,17 +206,22 @@ void runImagingPipeline(std::size_t grains, int size) {
   ScanOptions so;
   so.psfSigma_vox = 0.7;
   so.noiseFraction = 0.02;
-  std::cerr << "scanning " << specimen.size() << " grains (D = " << d_vox << " voxels) into " << size << "^3 ...\n";
+  std::cerr << "scanning " << specimen.size() << " grains (D = " << d_vox << " voxels) into "
+            << size << "^3 ...\n";
   const Volume scan = renderScan(scanObjects(specimen, geometry), geometry, so);
   ImagingOptions io;
   io.progress = &std::cerr;
   const auto start = std::chrono::steady_clock::now();
   const ImagingResult r = scanToAvatars(scan, io);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double hostun = 750.0 * 750.0 * 1500.0 / (double(size) * size * size);
-  std::printf("BENCH pipeline size=%d grains=%zu found=%zu wall_s=%.1f peak_rss_mb=%.0f hostun_projected_s=%.0f "
-              "hostun_projected_rss_mb=%.0f\n",
-              size, specimen.size(), r.grains.size(), wall, peakRssMb(), wall * hostun, peakRssMb() * hostun);
+  std::printf(
+      "BENCH pipeline size=%d grains=%zu found=%zu wall_s=%.1f peak_rss_mb=%.0f "
+      "hostun_projected_s=%.0f "
+      "hostun_projected_rss_mb=%.0f\n",
+      size, specimen.size(), r.grains.size(), wall, peakRssMb(), wall * hostun,
+      peakRssMb() * hostun);
 }
 
 }  // namespace avatar::bench

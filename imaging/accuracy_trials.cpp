@@ -43,7 +43,8 @@ const ImagedGrain& nearestGrain(const ImagingResult& r, const Eigen::Vector3d& p
   if (r.grains.empty()) throw std::runtime_error("trial: segmentation found no grain");
   const ImagedGrain* best = &r.grains[0];
   for (const ImagedGrain& g : r.grains)
-    if ((g.grain.position_m / kVoxel_m - point_vox).norm() < (best->grain.position_m / kVoxel_m - point_vox).norm())
+    if ((g.grain.position_m / kVoxel_m - point_vox).norm() <
+        (best->grain.position_m / kVoxel_m - point_vox).norm())
       best = &g;
   return *best;
 }
@@ -85,9 +86,12 @@ AvatarPtr trialGrain(double diameter_vox, uint32_t seed) {
 
 std::string contactTypeName(ContactType type) {
   switch (type) {
-    case ContactType::ConvexConvex: return "convex-convex";
-    case ContactType::ConvexFlat: return "convex-flat";
-    case ContactType::ConvexConcave: return "convex-concave";
+    case ContactType::ConvexConvex:
+      return "convex-convex";
+    case ContactType::ConvexFlat:
+      return "convex-flat";
+    case ContactType::ConvexConcave:
+      return "convex-concave";
   }
   return "convex-convex";
 }
@@ -97,7 +101,9 @@ TrackingTrialResult trackingTrial(const TrialScan& t) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const AvatarPtr grain = trialGrain(t.diameter_vox, t.seed);
   const int n = int(std::ceil(2.0 * grain->boundingRadius_vox() + 10.0));
-  const Eigen::Vector3d centre = Eigen::Vector3d::Constant(0.5 * (n - 1)) + Eigen::Vector3d(u(rng), u(rng), u(rng)) - Eigen::Vector3d::Constant(0.5);
+  const Eigen::Vector3d centre = Eigen::Vector3d::Constant(0.5 * (n - 1)) +
+                                 Eigen::Vector3d(u(rng), u(rng), u(rng)) -
+                                 Eigen::Vector3d::Constant(0.5);
   const Eigen::Quaterniond q0(Eigen::AngleAxisd(M_PI * u(rng), randomUnit(rng)));
   const Eigen::Vector3d shift_vox = 2.0 * u(rng) * randomUnit(rng);
   const Eigen::AngleAxisd turn(5.0 * M_PI / 180.0 * u(rng), randomUnit(rng));
@@ -106,19 +112,26 @@ TrackingTrialResult trackingTrial(const TrialScan& t) {
   const ScanGeometry geometry = cubeScan(n);
   ImagingOptions io;
   io.keepFilteredImage = true;
-  const ImagingResult ra = scanToAvatars(renderScan(scanObjects({a}, geometry), geometry, scanOptions(t, t.seed * 2 + 1)), io);
-  const ImagingResult rb = scanToAvatars(renderScan(scanObjects({bMoved}, geometry), geometry, scanOptions(t, t.seed * 2 + 2)), io);
+  const ImagingResult ra = scanToAvatars(
+      renderScan(scanObjects({a}, geometry), geometry, scanOptions(t, t.seed * 2 + 1)), io);
+  const ImagingResult rb = scanToAvatars(
+      renderScan(scanObjects({bMoved}, geometry), geometry, scanOptions(t, t.seed * 2 + 2)), io);
   const ImagedGrain& ga = nearestGrain(ra, centre);
   const ImagedGrain& gb = nearestGrain(rb, centre + shift_vox);
   const auto start = std::chrono::steady_clock::now();
-  const GrainMotion m = trackGrainInImage(ga.grain, ImageLevelSet{&rb.filtered, rb.phases}, gb.grain.position_m - ga.grain.position_m);
+  const GrainMotion m = trackGrainInImage(ga.grain, ImageLevelSet{&rb.filtered, rb.phases},
+                                          gb.grain.position_m - ga.grain.position_m);
   const auto stop = std::chrono::steady_clock::now();
   // True motion about the segmented old centroid c': t = T + (R - I)(c' - c).
   const Eigen::Vector3d cFound = ga.grain.position_m / kVoxel_m;
-  const Eigen::Vector3d tTrue = shift_vox + (turn.toRotationMatrix() - Eigen::Matrix3d::Identity()) * (cFound - centre);
+  const Eigen::Vector3d tTrue =
+      shift_vox + (turn.toRotationMatrix() - Eigen::Matrix3d::Identity()) * (cFound - centre);
   TrackingTrialResult r;
   r.translationError_vox = (m.translation_m / kVoxel_m - tTrue).norm();
-  r.rotationError_deg = Eigen::AngleAxisd(m.rotation.toRotationMatrix() * turn.toRotationMatrix().transpose()).angle() * 180.0 / M_PI;
+  r.rotationError_deg =
+      Eigen::AngleAxisd(m.rotation.toRotationMatrix() * turn.toRotationMatrix().transpose())
+          .angle() *
+      180.0 / M_PI;
   r.trackingTime_ms = std::chrono::duration<double, std::milli>(stop - start).count();
   r.converged = m.converged;
   return r;
@@ -133,7 +146,8 @@ double contactNormalTrial(const TrialScan& t, ContactType type) {
   Eigen::Vector3d sphereCentre, otherCentre, normalLocal(0, 0, -1);
   ScanObject other;
   double extent;
-  const Eigen::Vector3d jitter = Eigen::Vector3d(u(rng), u(rng), u(rng)) - Eigen::Vector3d::Constant(0.5);
+  const Eigen::Vector3d jitter =
+      Eigen::Vector3d(u(rng), u(rng), u(rng)) - Eigen::Vector3d::Constant(0.5);
   if (type == ContactType::ConvexConvex) {
     sphereCentre = Eigen::Vector3d(0, 0, r);
     otherCentre = Eigen::Vector3d(0, 0, -r);
@@ -149,7 +163,8 @@ double contactNormalTrial(const TrialScan& t, ContactType type) {
     // wall, up to 30 degrees off the axis.
     const double cup = 2.0 * r, body = 2.5 * r;
     const double tilt = M_PI / 6.0 * u(rng), azimuth = 2.0 * M_PI * u(rng);
-    const Eigen::Vector3d down(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), -std::cos(tilt));
+    const Eigen::Vector3d down(std::sin(tilt) * std::cos(azimuth),
+                               std::sin(tilt) * std::sin(azimuth), -std::cos(tilt));
     const Eigen::Vector3d dimple(0, 0, 0.5 * r), bodyCentre(0, 0, -body);
     sphereCentre = dimple + (cup - r) * down;
     normalLocal = down;
@@ -161,10 +176,14 @@ double contactNormalTrial(const TrialScan& t, ContactType type) {
     };
   }
   if (type == ContactType::ConvexConvex) {
-    other.phi_vox = [=](const Eigen::Vector3d& x) { return (rot.transpose() * x - otherCentre).norm() - r; };
+    other.phi_vox = [=](const Eigen::Vector3d& x) {
+      return (rot.transpose() * x - otherCentre).norm() - r;
+    };
   } else if (type == ContactType::ConvexFlat) {
     const Eigen::Vector3d half(0.7 * d, 0.7 * d, 0.25 * d);
-    other.phi_vox = [=](const Eigen::Vector3d& x) { return boxPhi(rot.transpose() * x - otherCentre, half); };
+    other.phi_vox = [=](const Eigen::Vector3d& x) {
+      return boxPhi(rot.transpose() * x - otherCentre, half);
+    };
   }
   const int n = int(std::ceil(2.0 * extent + 10.0));
   const Eigen::Vector3d mid = Eigen::Vector3d::Constant(0.5 * (n - 1)) + jitter;
@@ -175,7 +194,8 @@ double contactNormalTrial(const TrialScan& t, ContactType type) {
   const Eigen::Vector3d sphereWorld = mid + rot * sphereCentre;
   const ScanObject sphere = sphereObject(sphereWorld, r);
   const ScanGeometry geometry = cubeScan(n);
-  const ImagingResult result = scanToAvatars(renderScan({sphere, other}, geometry, scanOptions(t, t.seed)));
+  const ImagingResult result =
+      scanToAvatars(renderScan({sphere, other}, geometry, scanOptions(t, t.seed)));
   const ImagedGrain& gs = nearestGrain(result, sphereWorld);
   const ImagedGrain& go = nearestGrain(result, mid + rot * otherCentre);
   if (&gs == &go) throw std::runtime_error("trial: the two grains were segmented as one");
@@ -187,8 +207,8 @@ double contactNormalTrial(const TrialScan& t, ContactType type) {
   return std::acos(std::min(1.0, std::abs(contact->normal.dot(truth)))) * 180.0 / M_PI;
 }
 
-SegmentationScore scoreSegmentation(const std::vector<PlacedGrain>& truth, const std::vector<PlacedGrain>& found,
-                                    double scanVoxel_m) {
+SegmentationScore scoreSegmentation(const std::vector<PlacedGrain>& truth,
+                                    const std::vector<PlacedGrain>& found, double scanVoxel_m) {
   SegmentationScore score;
   score.truthGrains = truth.size();
   score.foundGrains = found.size();
@@ -215,7 +235,8 @@ SegmentationScore scoreSegmentation(const std::vector<PlacedGrain>& truth, const
     volumeErrors.push_back(std::abs(vf - vt) / vt);
     const PlacedGrain& g = found[std::size_t(f)];
     for (const Eigen::Vector3f& n : g.avatar->nodes()) {
-      const Eigen::Vector3d world = g.position_m + g.orientation * (n.cast<double>() * g.avatar->voxelSize_m());
+      const Eigen::Vector3d world =
+          g.position_m + g.orientation * (n.cast<double>() * g.avatar->voxelSize_m());
       const double phi = phiWorld_m(truth[t], world) / scanVoxel_m;
       sum2 += phi * phi;
       ++nodes;
@@ -223,7 +244,9 @@ SegmentationScore scoreSegmentation(const std::vector<PlacedGrain>& truth, const
   }
   score.matchedFraction = truth.empty() ? 0.0 : double(score.matched) / double(truth.size());
   if (!volumeErrors.empty()) {
-    std::nth_element(volumeErrors.begin(), volumeErrors.begin() + std::ptrdiff_t(volumeErrors.size() / 2), volumeErrors.end());
+    std::nth_element(volumeErrors.begin(),
+                     volumeErrors.begin() + std::ptrdiff_t(volumeErrors.size() / 2),
+                     volumeErrors.end());
     score.volumeErrorMedian = volumeErrors[volumeErrors.size() / 2];
   }
   score.surfaceRms_vox = nodes ? std::sqrt(sum2 / double(nodes)) : 0.0;

@@ -35,22 +35,22 @@ std::string contactTypeName(ContactType type);
 
 /// Two touching grains in a random orientation: two spheres of the diameter (convex-convex), a
 /// sphere on a plate (convex-flat), or a sphere in a spherical dimple of twice its radius
-/// in a larger ball (convex-concave). Returns the angle (degrees) between the contact normal found from the
-/// segmented level sets and the true one.
+/// in a larger ball (convex-concave). Returns the angle (degrees) between the contact normal found
+/// from the segmented level sets and the true one.
 double contactNormalTrial(const TrialScan& scan, ContactType type);
 
 struct SegmentationScore {
   std::size_t truthGrains = 0, foundGrains = 0, matched = 0;
-  double matchedFraction = 0.0;       ///< truth grains matched one to one
-  double volumeErrorMedian = 0.0;     ///< median |V_found - V_true| / V_true over matched grains
-  double surfaceRms_vox = 0.0;        ///< RMS of the true level set at the found surface nodes
+  double matchedFraction = 0.0;    ///< truth grains matched one to one
+  double volumeErrorMedian = 0.0;  ///< median |V_found - V_true| / V_true over matched grains
+  double surfaceRms_vox = 0.0;     ///< RMS of the true level set at the found surface nodes
 };
 
 /// Compares a segmentation with the grains it was rendered from (both in the same frame, metres;
 /// truth from ScanGeometry::origin_m-shifted positions). A truth grain and a found one match when
 /// each is the other's nearest within a quarter of the truth's equivalent diameter and their
 /// volumes agree within 20 %.
-SegmentationScore scoreSegmentation(const std::vector<PlacedGrain>& truth, const std::vector<PlacedGrain>& found,
-                                    double scanVoxel_m);
+SegmentationScore scoreSegmentation(const std::vector<PlacedGrain>& truth,
+                                    const std::vector<PlacedGrain>& found, double scanVoxel_m);
 
 }  // namespace avatar

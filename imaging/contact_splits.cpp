@@ -1,8 +1,8 @@
 #include "avatar/imaging/contact_splits.h"
 
+#include <tbb/parallel_for.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -55,7 +55,8 @@ LocalSurface fitSphere(const std::vector<Eigen::Vector3d>& points) {
 // A model fitted to its inliers (within kInlier_vox), three rounds from all points: edge points
 // near a neck mix the surface with a rim or the other grain's skin.
 constexpr double kInlier_vox = 0.3;
-LocalSurface fitTrimmed(const std::vector<Eigen::Vector3d>& points, bool sphere, std::size_t& inliers) {
+LocalSurface fitTrimmed(const std::vector<Eigen::Vector3d>& points, bool sphere,
+                        std::size_t& inliers) {
   std::vector<Eigen::Vector3d> use = points;
   LocalSurface model;
   for (int round = 0; round < 4; ++round) {
@@ -82,7 +83,8 @@ LocalSurface fitSurface(const std::vector<Eigen::Vector3d>& points) {
 
 }  // namespace
 
-std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& labels, const PhaseModel& phases) {
+std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& labels,
+                                        const PhaseModel& phases) {
   const Eigen::Vector3i n = labels.dims;
   std::map<std::pair<int32_t, int32_t>, Interface> interfaces;
   for (int k = 0; k < n.z(); ++k)
@@ -118,7 +120,8 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
     // The ring where the gap is open, and (for a grain with too few edge points facing the other
     // on it: a ball nested in a cup, whose contact spreads over most of its underside) a wider
     // ball whose whole free surface, in any direction, is fitted instead.
-    const double inner = c.neckRadius_vox + 1.5, outer = c.neckRadius_vox + 6.0, wide = c.neckRadius_vox + 12.0;
+    const double inner = c.neckRadius_vox + 1.5, outer = c.neckRadius_vox + 6.0,
+                 wide = c.neckRadius_vox + 12.0;
     const int reach = int(std::ceil(wide)) + 1;
     std::vector<Eigen::Vector3d> points[2], outward[2], anywhere[2];
     std::vector<Eigen::Vector3d> ownVoxels[2];
@@ -127,7 +130,8 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
       for (int dj = -reach; dj <= reach; ++dj)
         for (int di = -reach; di <= reach; ++di) {
           const int i = centre.x() + di, j = centre.y() + dj, k = centre.z() + dk;
-          if (i < 2 || j < 2 || k < 2 || i + 2 >= n.x() || j + 2 >= n.y() || k + 2 >= n.z()) continue;
+          if (i < 2 || j < 2 || k < 2 || i + 2 >= n.x() || j + 2 >= n.y() || k + 2 >= n.z())
+            continue;
           const Eigen::Vector3d x(i, j, k);
           const double r = (x - c.neckCentre_vox).norm();
           if (r > wide) continue;
@@ -144,14 +148,17 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
           for (int q = -3; q <= 3; ++q)
             for (int pp = -3; pp <= 3; ++pp)
               for (int o = -3; o <= 3; ++o) {
-                const int I = std::clamp(i + o, 0, n.x() - 1), J = std::clamp(j + pp, 0, n.y() - 1), K = std::clamp(k + q, 0, n.z() - 1);
+                const int I = std::clamp(i + o, 0, n.x() - 1), J = std::clamp(j + pp, 0, n.y() - 1),
+                          K = std::clamp(k + q, 0, n.z() - 1);
                 const int32_t m = labels.labels[labels.linear(I, J, K)];
                 const int d2 = o * o + pp * pp + q * q;
                 if (m == c.first) nearest[0] = std::min(nearest[0], d2);
                 if (m == c.second) nearest[1] = std::min(nearest[1], d2);
               }
-          if (nearest[0] < nearest[1]) owner = c.first;
-          else if (nearest[1] < nearest[0]) owner = c.second;
+          if (nearest[0] < nearest[1])
+            owner = c.first;
+          else if (nearest[1] < nearest[0])
+            owner = c.second;
           if (owner == 0) continue;
           const Eigen::Vector3d g(0.5 * (image.at(i + 1, j, k) - image.at(i - 1, j, k)),
                                   0.5 * (image.at(i, j + 1, k) - image.at(i, j - 1, k)),
@@ -162,7 +169,8 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
           anywhere[side].push_back(onEdge);
           if (r > outer) continue;
           points[side].push_back(onEdge);
-          outward[side].push_back(-g.normalized() * (phases.grainMean > phases.voidMean ? 1.0 : -1.0));
+          outward[side].push_back(-g.normalized() *
+                                  (phases.grainMean > phases.voidMean ? 1.0 : -1.0));
         }
     // Only the faces that look at each other: a plate's far side lies within the ring too.
     if (ownVoxels[0].empty() || ownVoxels[1].empty()) return;
@@ -173,7 +181,8 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
     for (int side = 0; side < 2; ++side) {
       std::vector<Eigen::Vector3d> facing;
       for (std::size_t q = 0; q < points[side].size(); ++q)
-        if (outward[side][q].dot(side == 0 ? towards : -towards) > 0.3) facing.push_back(points[side][q]);
+        if (outward[side][q].dot(side == 0 ? towards : -towards) > 0.3)
+          facing.push_back(points[side][q]);
       points[side] = facing.size() >= 12 ? std::move(facing) : std::move(anywhere[side]);
     }
     if (points[0].size() < 12 || points[1].size() < 12) return;
@@ -186,17 +195,21 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
     for (int round = 0; round < 3; ++round) {
       std::vector<Eigen::Vector3d> mine[2];
       for (const auto& q : all)
-        mine[std::abs(surface[0]->distance(q)) <= std::abs(surface[1]->distance(q)) ? 0 : 1].push_back(q);
+        mine[std::abs(surface[0]->distance(q)) <= std::abs(surface[1]->distance(q)) ? 0 : 1]
+            .push_back(q);
       if (mine[0].size() < 12 || mine[1].size() < 12) break;
       for (int side = 0; side < 2; ++side) *surface[side] = fitSurface(mine[side]);
     }
     for (int side = 0; side < 2; ++side) {
       // Orient: the grain's own voxels near the neck lie inside its surface.
       int negative = 0, positive = 0;
-      for (const auto& v : ownVoxels[side]) (surface[side]->distance(v) < 0.0 ? negative : positive)++;
+      for (const auto& v : ownVoxels[side])
+        (surface[side]->distance(v) < 0.0 ? negative : positive)++;
       if (positive > negative) {
-        if (surface[side]->sphere) surface[side]->orientation = -1.0;
-        else surface[side]->normal = -surface[side]->normal;
+        if (surface[side]->sphere)
+          surface[side]->orientation = -1.0;
+        else
+          surface[side]->normal = -surface[side]->normal;
       }
     }
     ok[p] = 1;

@@ -19,8 +19,8 @@ namespace avatar {
 /// A fitted local surface: signed distance, negative inside the grain (sphere or plane).
 struct LocalSurface {
   bool sphere = true;
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< sphere centre, or a point of the plane
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< plane normal (outwards)
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< sphere centre, or a point of the plane
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< plane normal (outwards)
   double radius = 0.0;
   double orientation = 1.0;  ///< -1 where the grain lies outside the sphere (a cup)
   double distance(const Eigen::Vector3d& x) const {
@@ -31,7 +31,7 @@ struct LocalSurface {
 struct ContactSplit {
   int32_t first = 0, second = 0;  ///< labels, first < second
   Eigen::Vector3d neckCentre_vox = Eigen::Vector3d::Zero();
-  double neckRadius_vox = 0.0;    ///< of the watershed interface (equal-area disc)
+  double neckRadius_vox = 0.0;  ///< of the watershed interface (equal-area disc)
   LocalSurface firstSurface, secondSurface;
   /// Signed distance to the split, positive on `other`'s side, for a grain of the pair.
   double splitDistance(int32_t own, const Eigen::Vector3d& x) const {
@@ -46,6 +46,7 @@ struct ContactSplit {
 /// surface within 12 voxels of the neck), from the denoised image and its phases.
 /// TBB-parallel over pairs. Conforming contacts (a ball in a cup) fit poorly: the cup's ring
 /// points come out nearer a plane than its sphere.
-std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& labels, const PhaseModel& phases);
+std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& labels,
+                                        const PhaseModel& phases);
 
 }  // namespace avatar

@@ -13,7 +13,8 @@ constexpr float kFar = 1e20f;
 
 // 1-D squared distance transform of f (Felzenszwalb & Huttenlocher 2012), in place. Only
 // finite sites enter the lower envelope (far values would swamp the float arithmetic).
-void transformLine(std::vector<float>& f, std::vector<float>& d, std::vector<int>& v, std::vector<float>& z) {
+void transformLine(std::vector<float>& f, std::vector<float>& d, std::vector<int>& v,
+                   std::vector<float>& z) {
   const int n = int(f.size());
   int k = -1;
   for (int q = 0; q < n; ++q) {
@@ -23,8 +24,10 @@ void transformLine(std::vector<float>& f, std::vector<float>& d, std::vector<int
     while (k >= 0) {
       const int p = v[std::size_t(k)];
       s = (fq - (f[std::size_t(p)] + float(p) * float(p))) / (2.f * float(q - p));
-      if (s <= z[std::size_t(k)]) --k;
-      else break;
+      if (s <= z[std::size_t(k)])
+        --k;
+      else
+        break;
     }
     if (k < 0) s = -std::numeric_limits<float>::infinity();
     ++k;
@@ -44,7 +47,8 @@ void transformLine(std::vector<float>& f, std::vector<float>& d, std::vector<int
 
 }  // namespace
 
-std::vector<float> squaredDistanceTransform(const std::vector<uint8_t>& mask, const Eigen::Vector3i& n) {
+std::vector<float> squaredDistanceTransform(const std::vector<uint8_t>& mask,
+                                            const Eigen::Vector3i& n) {
   std::vector<float> out(mask.size());
   for (std::size_t s = 0; s < mask.size(); ++s) out[s] = mask[s] ? kFar : 0.f;
   const std::size_t stride[3] = {1, std::size_t(n.x()), std::size_t(n.x()) * std::size_t(n.y())};
@@ -52,7 +56,8 @@ std::vector<float> squaredDistanceTransform(const std::vector<uint8_t>& mask, co
     const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     const int len = n[axis];
     tbb::parallel_for(0, n[a2], [&](int p2) {
-      std::vector<float> f(static_cast<std::size_t>(len)), d(static_cast<std::size_t>(len)), z(static_cast<std::size_t>(len) + 1);
+      std::vector<float> f(static_cast<std::size_t>(len)), d(static_cast<std::size_t>(len)),
+          z(static_cast<std::size_t>(len) + 1);
       std::vector<int> v(static_cast<std::size_t>(len));
       for (int p1 = 0; p1 < n[a1]; ++p1) {
         const std::size_t base = std::size_t(p1) * stride[a1] + std::size_t(p2) * stride[a2];
@@ -65,7 +70,8 @@ std::vector<float> squaredDistanceTransform(const std::vector<uint8_t>& mask, co
   return out;
 }
 
-std::vector<float> signedDistanceOfMask(const std::vector<uint8_t>& mask, const Eigen::Vector3i& dims) {
+std::vector<float> signedDistanceOfMask(const std::vector<uint8_t>& mask,
+                                        const Eigen::Vector3i& dims) {
   std::vector<uint8_t> outside(mask.size());
   for (std::size_t s = 0; s < mask.size(); ++s) outside[s] = mask[s] ? 0 : 1;
   const std::vector<float> in2 = squaredDistanceTransform(mask, dims);

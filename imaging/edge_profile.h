@@ -13,6 +13,7 @@ double inverseNormalCdf(double u);
 
 /// Signed distance (voxels) from the edge for an intensity, with u = (I - v) / (g - v) clamped
 /// to [0.01, 0.99] (|d| <= 2.33 sigma); dDistance_dIntensity receives the slope.
-double edgeDistance_vox(double intensity, const PhaseModel& phases, double* dDistance_dIntensity = nullptr);
+double edgeDistance_vox(double intensity, const PhaseModel& phases,
+                        double* dDistance_dIntensity = nullptr);
 
 }  // namespace avatar

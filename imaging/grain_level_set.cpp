@@ -23,25 +23,32 @@ double curvature(const DenseSdf& p, int i, int j, int k) {
   const double pxx = p.at(i + 1, j, k) - 2 * c + p.at(i - 1, j, k);
   const double pyy = p.at(i, j + 1, k) - 2 * c + p.at(i, j - 1, k);
   const double pzz = p.at(i, j, k + 1) - 2 * c + p.at(i, j, k - 1);
-  const double pxy = 0.25 * (p.at(i + 1, j + 1, k) - p.at(i + 1, j - 1, k) - p.at(i - 1, j + 1, k) + p.at(i - 1, j - 1, k));
-  const double pxz = 0.25 * (p.at(i + 1, j, k + 1) - p.at(i + 1, j, k - 1) - p.at(i - 1, j, k + 1) + p.at(i - 1, j, k - 1));
-  const double pyz = 0.25 * (p.at(i, j + 1, k + 1) - p.at(i, j + 1, k - 1) - p.at(i, j - 1, k + 1) + p.at(i, j - 1, k - 1));
+  const double pxy = 0.25 * (p.at(i + 1, j + 1, k) - p.at(i + 1, j - 1, k) - p.at(i - 1, j + 1, k) +
+                             p.at(i - 1, j - 1, k));
+  const double pxz = 0.25 * (p.at(i + 1, j, k + 1) - p.at(i + 1, j, k - 1) - p.at(i - 1, j, k + 1) +
+                             p.at(i - 1, j, k - 1));
+  const double pyz = 0.25 * (p.at(i, j + 1, k + 1) - p.at(i, j + 1, k - 1) - p.at(i, j - 1, k + 1) +
+                             p.at(i, j - 1, k - 1));
   const double g2 = px * px + py * py + pz * pz;
   if (g2 < 1e-12) return 0.0;
-  const double num = pxx * (py * py + pz * pz) + pyy * (px * px + pz * pz) + pzz * (px * px + py * py) -
+  const double num = pxx * (py * py + pz * pz) + pyy * (px * px + pz * pz) +
+                     pzz * (px * px + py * py) -
                      2 * (px * py * pxy + px * pz * pxz + py * pz * pyz);
   return num / std::pow(g2, 1.5);
 }
 
 }  // namespace
 
-DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t label, const Eigen::Vector3i& regionLo,
-                       const Eigen::Vector3i& regionHi, const PhaseModel& phases, const GrainSurfaceOptions& options,
+DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t label,
+                       const Eigen::Vector3i& regionLo, const Eigen::Vector3i& regionHi,
+                       const PhaseModel& phases, const GrainSurfaceOptions& options,
                        const std::vector<const ContactSplit*>* splits) {
   const float contrast = phases.grainMean - phases.voidMean;
-  if (contrast == 0.f) throw std::invalid_argument("grain level set: grain and void have the same mean intensity");
+  if (contrast == 0.f)
+    throw std::invalid_argument("grain level set: grain and void have the same mean intensity");
   const Eigen::Vector3i lo = (regionLo.array() - options.margin_vox).max(0).matrix();
-  const Eigen::Vector3i hi = (regionHi.array() + options.margin_vox).min(image.dims.array() - 1).matrix();
+  const Eigen::Vector3i hi =
+      (regionHi.array() + options.margin_vox).min(image.dims.array() - 1).matrix();
   const Eigen::Vector3i n = hi - lo + Eigen::Vector3i::Ones();
   const std::size_t count = std::size_t(n.prod());
   std::vector<uint8_t> own(count), allowed(count);
@@ -50,7 +57,9 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
   for (int k = 0; k < n.z(); ++k)
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
-        const std::size_t c = std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
+        const std::size_t c =
+            std::size_t(i) +
+            std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
         const std::size_t s = image.linear(lo.x() + i, lo.y() + j, lo.z() + k);
         const int32_t l = labels.labels[s];
         own[c] = l == label;
@@ -66,12 +75,15 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
     for (int k = 0; k < n.z(); ++k)
       for (int j = 0; j < n.y(); ++j)
         for (int i = 0; i < n.x(); ++i) {
-          const std::size_t c = std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
+          const std::size_t c =
+              std::size_t(i) +
+              std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
           if (std::abs(others[c]) >= 3.f) continue;
           const Eigen::Vector3d x(lo.x() + i, lo.y() + j, lo.z() + k);
           double split = -std::numeric_limits<double>::infinity();
           for (const ContactSplit* cs : *splits)
-            if ((x - cs->neckCentre_vox).norm() < cs->neckRadius_vox + 4.0) split = std::max(split, cs->splitDistance(label, x));
+            if ((x - cs->neckCentre_vox).norm() < cs->neckRadius_vox + 4.0)
+              split = std::max(split, cs->splitDistance(label, x));
           if (std::isfinite(split)) others[c] = float(split);
         }
   }
@@ -83,7 +95,8 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
   // --- evolution ---
   DenseSdf next = phi;
   auto at = [&](const std::vector<float>& f, int i, int j, int k) {
-    return f[std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))];
+    return f[std::size_t(i) +
+             std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))];
   };
   for (int step = 0; step < options.evolutionSteps; ++step) {
     for (int k = 1; k + 1 < n.z(); ++k)
@@ -94,8 +107,10 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
           if (std::abs(c) >= band) continue;
           const float F = at(speed, i, j, k);
           double g2 = 0.0;
-          const float minus[3] = {c - phi.at(I - 1, J, K), c - phi.at(I, J - 1, K), c - phi.at(I, J, K - 1)};
-          const float plus[3] = {phi.at(I + 1, J, K) - c, phi.at(I, J + 1, K) - c, phi.at(I, J, K + 1) - c};
+          const float minus[3] = {c - phi.at(I - 1, J, K), c - phi.at(I, J - 1, K),
+                                  c - phi.at(I, J, K - 1)};
+          const float plus[3] = {phi.at(I + 1, J, K) - c, phi.at(I, J + 1, K) - c,
+                                 phi.at(I, J, K + 1) - c};
           for (int a = 0; a < 3; ++a) {
             const double m = F > 0 ? std::max(minus[a], 0.f) : std::min(minus[a], 0.f);
             const double p = F > 0 ? std::min(plus[a], 0.f) : std::max(plus[a], 0.f);
@@ -105,10 +120,12 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
           if (options.curvatureWeight > 0.0) {
             double gc2 = 0.0;
             for (int a = 0; a < 3; ++a) gc2 += 0.25 * (minus[a] + plus[a]) * (minus[a] + plus[a]);
-            kappaTerm = options.curvatureWeight * std::clamp(curvature(phi, I, J, K), -1.0, 1.0) * std::sqrt(gc2);
+            kappaTerm = options.curvatureWeight * std::clamp(curvature(phi, I, J, K), -1.0, 1.0) *
+                        std::sqrt(gc2);
           }
           const double updated = c + options.timeStep * (-F * std::sqrt(g2) + kappaTerm);
-          next.at(I, J, K) = float(std::clamp(std::max(updated, double(at(others, i, j, k))), -double(band), double(band)));
+          next.at(I, J, K) = float(std::clamp(std::max(updated, double(at(others, i, j, k))),
+                                              -double(band), double(band)));
         }
     std::swap(phi.values, next.values);
     next.values = phi.values;
@@ -131,7 +148,8 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
           double g2 = 0.0;
           for (int a = 0; a < 3; ++a) {
             const int e[3] = {a == 0, a == 1, a == 2};
-            const double g = 0.5 * (at(intensity, i + e[0], j + e[1], k + e[2]) - at(intensity, i - e[0], j - e[1], k - e[2]));
+            const double g = 0.5 * (at(intensity, i + e[0], j + e[1], k + e[2]) -
+                                    at(intensity, i - e[0], j - e[1], k - e[2]));
             g2 += g * g;
           }
           const double g = std::max(std::sqrt(g2), 0.1 * std::abs(double(contrast)));
@@ -147,7 +165,8 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
         for (int i = 1; i + 1 < n.x(); ++i) {
           const int I = lo.x() + i, J = lo.y() + j, K = lo.z() + k;
           if (std::abs(out.at(I, J, K)) >= 1.5f) continue;
-          corrected.at(I, J, K) = float(out.at(I, J, K) - shift * std::clamp(curvature(out, I, J, K), -0.5, 0.5));
+          corrected.at(I, J, K) =
+              float(out.at(I, J, K) - shift * std::clamp(curvature(out, I, J, K), -0.5, 0.5));
         }
     out = std::move(corrected);
   }

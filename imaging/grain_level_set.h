@@ -24,11 +24,11 @@ struct PhaseModel {
 };
 
 struct GrainSurfaceOptions {
-  int margin_vox = 3;          ///< voxels around the watershed region's box
-  int evolutionSteps = 12;     ///< explicit steps of the evolution
-  double timeStep = 0.4;       ///< voxels per step at unit speed (CFL: <= 0.5)
+  int margin_vox = 3;            ///< voxels around the watershed region's box
+  int evolutionSteps = 12;       ///< explicit steps of the evolution
+  double timeStep = 0.4;         ///< voxels per step at unit speed (CFL: <= 0.5)
   double curvatureWeight = 0.1;  ///< weight of the curvature term (smooths noise)
-  bool correctBlurBias = true; ///< remove the sigma^2 kappa / 2 shift of the mid-grey surface
+  bool correctBlurBias = true;   ///< remove the sigma^2 kappa / 2 shift of the mid-grey surface
 };
 
 /// The level set of grain `label` (negative inside, voxel units) on a dense box in image index

@@ -25,7 +25,8 @@ Eigen::Vector3d rotate(const Eigen::Vector3d& r, const Eigen::Vector3d& p) {
 }
 
 /// phi_new (old avatar voxels) and its gradient at a point given in old avatar voxels, world axes.
-using NewLevelSet = std::function<bool(const Eigen::Vector3d& x_vox, double& phi, Eigen::Vector3d& gradient)>;
+using NewLevelSet =
+    std::function<bool(const Eigen::Vector3d& x_vox, double& phi, Eigen::Vector3d& gradient)>;
 
 struct MismatchFunctor {
   using Scalar = double;
@@ -41,7 +42,8 @@ struct MismatchFunctor {
   int inputs() const { return 6; }
   int values() const { return int(points->size()); }
 
-  void sample(const Eigen::VectorXd& x, std::size_t a, double& residual, Eigen::Vector3d* gradient) const {
+  void sample(const Eigen::VectorXd& x, std::size_t a, double& residual,
+              Eigen::Vector3d* gradient) const {
     const ShellPoint& p = (*points)[a];
     const Eigen::Vector3d moved = centre_vox + x.head<3>() + rotate(x.tail<3>(), p.offset_vox);
     double phi = 0.0;
@@ -68,7 +70,8 @@ struct MismatchFunctor {
       jac.block<1, 3>(Eigen::Index(a), 0) = g.transpose();
       for (int i = 0; i < 3; ++i) {
         const Eigen::Vector3d e = Eigen::Vector3d::Unit(i);
-        const Eigen::Vector3d d = 2.0 * (-r[i] / w) * rp + 2.0 * w * e.cross(p) + 2.0 * (e.cross(rp) + r.cross(e.cross(p)));
+        const Eigen::Vector3d d = 2.0 * (-r[i] / w) * rp + 2.0 * w * e.cross(p) +
+                                  2.0 * (e.cross(rp) + r.cross(e.cross(p)));
         jac(Eigen::Index(a), 3 + i) = g.dot(d);
       }
     }
@@ -79,7 +82,8 @@ struct MismatchFunctor {
 // Points of the old grain's shell: lattice points of its frame with phi in [lo, hi] (old voxels).
 // blurShift_vox2 > 0: phi_old is moved by blurShift kappa, where a blurred image's edge lies
 // (sigma^2 / 2 kappa inside a convex surface), so that it compares with the image's distance.
-std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double hi, double spacing, std::size_t maxPoints,
+std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double hi, double spacing,
+                                    std::size_t maxPoints,
                                     const std::function<bool(const Eigen::Vector3d&)>& usable,
                                     double blurShift_vox2 = 0.0) {
   const Avatar& old = *before.avatar;
@@ -90,13 +94,16 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
   std::vector<std::pair<Eigen::Vector3d, double>> band;  // frame point, phi
   constexpr int kCell = 4;
   const int n = int(std::ceil((old.boundingRadius_vox() + hi + 1.0) / (spacing * kCell))) * kCell;
-  const double reach = std::max(std::abs(lo), std::abs(hi)) + 0.5 * std::sqrt(3.0) * kCell * spacing;
+  const double reach =
+      std::max(std::abs(lo), std::abs(hi)) + 0.5 * std::sqrt(3.0) * kCell * spacing;
   for (int K = -n; K < n; K += kCell)
     for (int J = -n; J < n; J += kCell)
       for (int I = -n; I < n; I += kCell) {
-        const Eigen::Vector3d c = (Eigen::Vector3d(I, J, K).array() + 0.5 * (kCell - 1)).matrix() * spacing;
+        const Eigen::Vector3d c =
+            (Eigen::Vector3d(I, J, K).array() + 0.5 * (kCell - 1)).matrix() * spacing;
         const PhiGrad sc = old.sampleFrame(float(c.x()), float(c.y()), float(c.z()));
-        if (std::abs(sc.phi) > reach) continue;  // beyond the band a sample is a bound on |phi|: safe
+        if (std::abs(sc.phi) > reach)
+          continue;  // beyond the band a sample is a bound on |phi|: safe
         for (int k = K; k < K + kCell; ++k)
           for (int j = J; j < J + kCell; ++j)
             for (int i = I; i < I + kCell; ++i) {
@@ -108,7 +115,8 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
       }
   // Every k-th point (lattice order spreads them over the whole surface) before the costlier
   // per-point work below.
-  const double stride = (maxPoints > 0 && band.size() > maxPoints) ? double(band.size()) / double(maxPoints) : 1.0;
+  const double stride =
+      (maxPoints > 0 && band.size() > maxPoints) ? double(band.size()) / double(maxPoints) : 1.0;
   std::vector<ShellPoint> points;
   for (double q = 0.0; std::size_t(q) < band.size(); q += stride) {
     const auto& [m, phi] = band[std::size_t(q)];
@@ -122,7 +130,8 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
         Eigen::Vector3f e = Eigen::Vector3f::Zero();
         e[a] = 0.5f;
         const Eigen::Vector3f mp = m.cast<float>() + e, mm = m.cast<float>() - e;
-        const PhiGrad gp = old.sampleFrame(mp.x(), mp.y(), mp.z()), gm = old.sampleFrame(mm.x(), mm.y(), mm.z());
+        const PhiGrad gp = old.sampleFrame(mp.x(), mp.y(), mp.z()),
+                      gm = old.sampleFrame(mm.x(), mm.y(), mm.z());
         const Eigen::Vector3d np = Eigen::Vector3d(gp.grad[0], gp.grad[1], gp.grad[2]).normalized();
         const Eigen::Vector3d nm = Eigen::Vector3d(gm.grad[0], gm.grad[1], gm.grad[2]).normalized();
         kappa += np[a] - nm[a];
@@ -134,8 +143,9 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
   return points;
 }
 
-GrainMotion fitMotion(const std::vector<ShellPoint>& points, const NewLevelSet& phiNew, const Eigen::Vector3d& centre_vox,
-                      const Eigen::Vector3d& guess_vox, double voxel_m, const TrackingOptions& options) {
+GrainMotion fitMotion(const std::vector<ShellPoint>& points, const NewLevelSet& phiNew,
+                      const Eigen::Vector3d& centre_vox, const Eigen::Vector3d& guess_vox,
+                      double voxel_m, const TrackingOptions& options) {
   GrainMotion motion;
   motion.points = points.size();
   if (points.size() < 12) return motion;
@@ -167,10 +177,12 @@ GrainMotion fitMotion(const std::vector<ShellPoint>& points, const NewLevelSet& 
 
 }  // namespace
 
-GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after, const TrackingOptions& options) {
+GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after,
+                       const TrackingOptions& options) {
   const double v0 = before.avatar->voxelSize_m(), v1 = after.avatar->voxelSize_m();
   const std::vector<ShellPoint> points =
-      shellPoints(before, -options.shellInside_vox, options.shellOutside_vox, options.pointSpacing_vox, options.maxPoints, {});
+      shellPoints(before, -options.shellInside_vox, options.shellOutside_vox,
+                  options.pointSpacing_vox, options.maxPoints, {});
   const Eigen::Matrix3d toAfterFrame = after.orientation.conjugate().toRotationMatrix() * (v0 / v1);
   const Eigen::Vector3d afterCentre = after.position_m / v0;
   const Avatar* avatar = after.avatar.get();
@@ -182,21 +194,26 @@ GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after, cons
     g = toAfterFrame.transpose() * Eigen::Vector3d(s.grad[0], s.grad[1], s.grad[2]) / scale;
     return !s.outsideBand;
   };
-  return fitMotion(points, phiNew, before.position_m / v0, (after.position_m - before.position_m) / v0, v0, options);
+  return fitMotion(points, phiNew, before.position_m / v0,
+                   (after.position_m - before.position_m) / v0, v0, options);
 }
 
-GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& after, const Eigen::Vector3d& guess_m,
-                              const std::function<bool(const Eigen::Vector3d&)>& usable, const TrackingOptions& options) {
+GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& after,
+                              const Eigen::Vector3d& guess_m,
+                              const std::function<bool(const Eigen::Vector3d&)>& usable,
+                              const TrackingOptions& options) {
   const Volume& image = *after.image;
   const double v0 = before.avatar->voxelSize_m(), vi = image.voxelSize_m;
   const double sigma_vox = std::max(0.3, after.phases.edgeBlur_vox);  // image voxels
-  const double band = options.edgeBand * sigma_vox * vi / v0;          // old avatar voxels
+  const double band = options.edgeBand * sigma_vox * vi / v0;         // old avatar voxels
   const double sigmaOld = sigma_vox * vi / v0;
   const std::vector<ShellPoint> points =
-      shellPoints(before, -band, band, options.pointSpacing_vox, options.maxPoints, usable, 0.5 * sigmaOld * sigmaOld);
+      shellPoints(before, -band, band, options.pointSpacing_vox, options.maxPoints, usable,
+                  0.5 * sigmaOld * sigmaOld);
   const double scale = vi / v0;  // old avatar voxels per image voxel
   const PhaseModel phases = after.phases;
-  const NewLevelSet phiNew = [&image, phases, scale](const Eigen::Vector3d& x, double& phi, Eigen::Vector3d& grad) {
+  const NewLevelSet phiNew = [&image, phases, scale](const Eigen::Vector3d& x, double& phi,
+                                                     Eigen::Vector3d& grad) {
     // Catmull-Rom (C1, exact for quadratics) intensity and its analytic gradient. Trilinear
     // interpolation of a blurred edge errs by ~0.08 voxel of distance between voxel centres, a
     // pattern tied to the image grid that pulled fitted rotations back to where the shell points
@@ -222,7 +239,8 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
           const int i = std::clamp(base.x() - 1 + a, 0, image.dims.x() - 1);
           const double v = image.at(i, j, k);
           I += w[0][a] * w[1][b2] * w[2][c] * v;
-          dI += v * Eigen::Vector3d(dw[0][a] * w[1][b2] * w[2][c], w[0][a] * dw[1][b2] * w[2][c], w[0][a] * w[1][b2] * dw[2][c]);
+          dI += v * Eigen::Vector3d(dw[0][a] * w[1][b2] * w[2][c], w[0][a] * dw[1][b2] * w[2][c],
+                                    w[0][a] * w[1][b2] * dw[2][c]);
         }
       }
     }
@@ -234,13 +252,14 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
   return fitMotion(points, phiNew, before.position_m / v0, guess_m / v0, v0, options);
 }
 
-std::vector<int> matchGrains(const std::vector<PlacedGrain>& before, const std::vector<PlacedGrain>& after,
-                             double maxDistance_m) {
+std::vector<int> matchGrains(const std::vector<PlacedGrain>& before,
+                             const std::vector<PlacedGrain>& after, double maxDistance_m) {
   // Candidates from a sweep along x (sorted once): O(N log N + N k) for N grains.
   std::vector<std::size_t> byX(after.size());
   for (std::size_t b = 0; b < after.size(); ++b) byX[b] = b;
   std::sort(byX.begin(), byX.end(), [&](std::size_t p, std::size_t q) {
-    return after[p].position_m.x() < after[q].position_m.x() || (after[p].position_m.x() == after[q].position_m.x() && p < q);
+    return after[p].position_m.x() < after[q].position_m.x() ||
+           (after[p].position_m.x() == after[q].position_m.x() && p < q);
   });
   std::vector<double> xs(after.size());
   for (std::size_t s = 0; s < byX.size(); ++s) xs[s] = after[byX[s]].position_m.x();
@@ -249,7 +268,8 @@ std::vector<int> matchGrains(const std::vector<PlacedGrain>& before, const std::
     double best = maxDistance_m;
     const double va = before[a].avatar->volume_m3();
     const double x = before[a].position_m.x();
-    for (auto it = std::lower_bound(xs.begin(), xs.end(), x - maxDistance_m); it != xs.end() && *it <= x + maxDistance_m; ++it) {
+    for (auto it = std::lower_bound(xs.begin(), xs.end(), x - maxDistance_m);
+         it != xs.end() && *it <= x + maxDistance_m; ++it) {
       const std::size_t b = byX[std::size_t(it - xs.begin())];
       const double vb = after[b].avatar->volume_m3();
       if (std::abs(vb - va) > 0.2 * va) continue;

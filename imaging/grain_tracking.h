@@ -25,7 +25,8 @@
 namespace avatar {
 
 struct TrackingOptions {
-  double shellInside_vox = 3.0;   ///< avatar tracking: points with -shellInside <= phi_old <= shellOutside
+  double shellInside_vox =
+      3.0;  ///< avatar tracking: points with -shellInside <= phi_old <= shellOutside
   double shellOutside_vox = 1.0;
   /// image tracking: points with |phi_old| <= edgeBand * sigma (where the erf profile inverts well)
   double edgeBand = 1.3;
@@ -39,7 +40,8 @@ struct TrackingOptions {
 struct GrainMotion {
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();  ///< of the centroid
   Eigen::AngleAxisd rotation{0.0, Eigen::Vector3d::UnitZ()};
-  double residual_vox = 0.0;  ///< RMS mismatch of phi at the points after the fit, old avatar voxels
+  double residual_vox =
+      0.0;  ///< RMS mismatch of phi at the points after the fit, old avatar voxels
   std::size_t points = 0;
   int iterations = 0;
   bool converged = false;
@@ -49,7 +51,8 @@ struct GrainMotion {
 /// metres, any frames). The start is the centroid displacement and no rotation, so rotations
 /// must be below ~45 degrees between stations; the principal frames of the two avatars may
 /// differ arbitrarily (axis flips and swaps do not matter).
-GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after, const TrackingOptions& options = {});
+GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after,
+                       const TrackingOptions& options = {});
 
 /// The greyscale image of the new station as a level set (see above).
 struct ImageLevelSet {
@@ -67,7 +70,7 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
 
 /// Index in `after` of the grain each grain of `before` most likely became: the nearest centroid
 /// among grains within 20 % in volume, or -1 when none lies within maxDistance_m.
-std::vector<int> matchGrains(const std::vector<PlacedGrain>& before, const std::vector<PlacedGrain>& after,
-                             double maxDistance_m);
+std::vector<int> matchGrains(const std::vector<PlacedGrain>& before,
+                             const std::vector<PlacedGrain>& after, double maxDistance_m);
 
 }  // namespace avatar

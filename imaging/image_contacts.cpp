@@ -56,7 +56,8 @@ std::optional<ImageContact> imageContact(const PlacedGrain& first, const PlacedG
         if (p1.outsideBand || p1.phi * v1 > options.weightCutoff * v1) continue;
         const PhiGrad p2 = s2.at(x, g2);
         if (p2.outsideBand) continue;
-        const double f = std::max(double(p1.phi) * v1, double(p2.phi) * v2) / v1;  // first grain's voxels
+        const double f =
+            std::max(double(p1.phi) * v1, double(p2.phi) * v2) / v1;  // first grain's voxels
         if (f > options.weightCutoff + options.touching_vox) continue;
         samples.push_back({x, g1 - g2, f});
         f0 = std::min(f0, f);
@@ -79,11 +80,13 @@ std::optional<ImageContact> imageContact(const PlacedGrain& first, const PlacedG
   return c;
 }
 
-std::vector<ImageContact> imageContacts(const std::vector<PlacedGrain>& grains, const ImageContactOptions& options) {
+std::vector<ImageContact> imageContacts(const std::vector<PlacedGrain>& grains,
+                                        const ImageContactOptions& options) {
   std::vector<std::size_t> byX(grains.size());
   for (std::size_t g = 0; g < grains.size(); ++g) byX[g] = g;
   std::sort(byX.begin(), byX.end(), [&](std::size_t a, std::size_t b) {
-    return grains[a].position_m.x() < grains[b].position_m.x() || (grains[a].position_m.x() == grains[b].position_m.x() && a < b);
+    return grains[a].position_m.x() < grains[b].position_m.x() ||
+           (grains[a].position_m.x() == grains[b].position_m.x() && a < b);
   });
   double rMax = 0.0;
   for (const PlacedGrain& g : grains) rMax = std::max(rMax, g.avatar->boundingRadius_m());
@@ -114,9 +117,9 @@ void writeImageContacts(const std::string& path, const std::vector<ImageContact>
   writeTextAtomically(path, 9, [&](std::ostream& out) {
     out << "first,second,x_m,y_m,z_m,nx,ny,nz,min_proximity_vox\n";
     for (const ImageContact& c : contacts)
-      out << ids[c.first] << "," << ids[c.second] << "," << c.centroid_m.x() << "," << c.centroid_m.y() << ","
-          << c.centroid_m.z() << "," << c.normal.x() << "," << c.normal.y() << "," << c.normal.z() << ","
-          << c.minProximity_vox << "\n";
+      out << ids[c.first] << "," << ids[c.second] << "," << c.centroid_m.x() << ","
+          << c.centroid_m.y() << "," << c.centroid_m.z() << "," << c.normal.x() << ","
+          << c.normal.y() << "," << c.normal.z() << "," << c.minProximity_vox << "\n";
   });
 }
 

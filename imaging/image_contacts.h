@@ -22,7 +22,7 @@ struct ImageContact {
   std::size_t first = 0, second = 0;  ///< indices of the grains
   Eigen::Vector3d centroid_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, from the first grain to the second
-  double minProximity_vox = 0.0;                       ///< min f: < 0 where the level sets overlap
+  double minProximity_vox = 0.0;                      ///< min f: < 0 where the level sets overlap
 };
 
 /// The contact of two placed grains, or nothing when they do not touch.
@@ -31,7 +31,8 @@ std::optional<ImageContact> imageContact(const PlacedGrain& first, const PlacedG
 
 /// Every touching pair (bounding spheres overlapping, then min f below the threshold), TBB-
 /// parallel over grains, sorted by (first, second).
-std::vector<ImageContact> imageContacts(const std::vector<PlacedGrain>& grains, const ImageContactOptions& options = {});
+std::vector<ImageContact> imageContacts(const std::vector<PlacedGrain>& grains,
+                                        const ImageContactOptions& options = {});
 
 /// CSV: first,second (the given ids), centroid x y z (m), normal x y z, min_proximity_vox. Atomic.
 void writeImageContacts(const std::string& path, const std::vector<ImageContact>& contacts,

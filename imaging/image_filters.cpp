@@ -12,7 +12,9 @@ void gaussianSmooth(Volume& volume, double sigma_vox) {
   const int radius = std::max(1, int(std::ceil(3.0 * sigma_vox)));
   std::vector<float> kernel(std::size_t(2 * radius + 1));
   double sum = 0.0;
-  for (int d = -radius; d <= radius; ++d) sum += kernel[std::size_t(d + radius)] = float(std::exp(-0.5 * d * d / (sigma_vox * sigma_vox)));
+  for (int d = -radius; d <= radius; ++d)
+    sum += kernel[std::size_t(d + radius)] =
+        float(std::exp(-0.5 * d * d / (sigma_vox * sigma_vox)));
   for (float& w : kernel) w = float(w / sum);
   const Eigen::Vector3i n = volume.dims;
   const std::size_t stride[3] = {1, std::size_t(n.x()), std::size_t(n.x()) * std::size_t(n.y())};
@@ -23,11 +25,13 @@ void gaussianSmooth(Volume& volume, double sigma_vox) {
       std::vector<float> line(static_cast<std::size_t>(len));
       for (int p1 = 0; p1 < n[a1]; ++p1) {
         const std::size_t base = std::size_t(p1) * stride[a1] + std::size_t(p2) * stride[a2];
-        for (int t = 0; t < len; ++t) line[std::size_t(t)] = volume.values[base + std::size_t(t) * stride[axis]];
+        for (int t = 0; t < len; ++t)
+          line[std::size_t(t)] = volume.values[base + std::size_t(t) * stride[axis]];
         for (int t = 0; t < len; ++t) {
           float acc = 0.f;
           for (int d = -radius; d <= radius; ++d)
-            acc += kernel[std::size_t(d + radius)] * line[std::size_t(std::clamp(t + d, 0, len - 1))];
+            acc +=
+                kernel[std::size_t(d + radius)] * line[std::size_t(std::clamp(t + d, 0, len - 1))];
           volume.values[base + std::size_t(t) * stride[axis]] = acc;
         }
       }
@@ -48,7 +52,8 @@ Volume gradientMagnitude(const Volume& volume) {
           lo[a] = std::max(0, c[a] - 1);
           hi[a] = std::min(n[a] - 1, c[a] + 1);
           if (hi[a] == lo[a]) continue;
-          const double d = (volume.at(hi[0], hi[1], hi[2]) - volume.at(lo[0], lo[1], lo[2])) / double(hi[a] - lo[a]);
+          const double d = (volume.at(hi[0], hi[1], hi[2]) - volume.at(lo[0], lo[1], lo[2])) /
+                           double(hi[a] - lo[a]);
           g2 += d * d;
         }
         out.at(i, j, k) = float(std::sqrt(g2));

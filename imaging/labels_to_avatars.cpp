@@ -19,7 +19,9 @@ std::vector<LabelledGrain> avatarsFromLabels(const LabelVolume& volume, AvatarOp
   for (int k = 0; k < volume.dims.z(); ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        const int32_t label = volume.labels[std::size_t(i) + std::size_t(nx) * (std::size_t(j) + std::size_t(ny) * std::size_t(k))];
+        const int32_t label =
+            volume.labels[std::size_t(i) +
+                          std::size_t(nx) * (std::size_t(j) + std::size_t(ny) * std::size_t(k))];
         if (label == 0) continue;
         auto& grid = indicator[label];
         if (!grid) grid = openvdb::FloatGrid::create(0.5f);
@@ -33,7 +35,8 @@ std::vector<LabelledGrain> avatarsFromLabels(const LabelVolume& volume, AvatarOp
             }
         acc.setValueOn(openvdb::Coord(i, j, k), -0.5f);
       }
-  if (indicator.empty()) throw std::invalid_argument("label volume holds no grain (every label is 0)");
+  if (indicator.empty())
+    throw std::invalid_argument("label volume holds no grain (every label is 0)");
   std::vector<LabelledGrain> out;
   for (const auto& [label, grid] : indicator) {
     grid->setGridClass(openvdb::GRID_LEVEL_SET);

@@ -9,7 +9,8 @@ TwoPhaseThreshold otsuThreshold(const std::vector<float>& values, int bins) {
   if (values.empty()) throw std::invalid_argument("Otsu threshold: the image is empty");
   const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
   const double vmin = *lo, vmax = *hi;
-  if (!(vmax > vmin)) throw std::invalid_argument("Otsu threshold: the image is constant (no grains to separate)");
+  if (!(vmax > vmin))
+    throw std::invalid_argument("Otsu threshold: the image is constant (no grains to separate)");
   const double width = (vmax - vmin) / bins;
   std::vector<double> count(std::size_t(bins), 0.0), sum(std::size_t(bins), 0.0);
   for (float v : values) {
@@ -43,7 +44,8 @@ TwoPhaseThreshold otsuThreshold(const std::vector<float>& values, int bins) {
   for (float v : values) h[std::size_t(std::min(fine - 1, int((v - vmin) / fw)))] += 1.0;
   std::vector<double> sm(h.size(), 0.0);
   for (int b = 0; b < fine; ++b)
-    for (int d = -2; d <= 2; ++d) sm[std::size_t(b)] += h[std::size_t(std::clamp(b + d, 0, fine - 1))];
+    for (int d = -2; d <= 2; ++d)
+      sm[std::size_t(b)] += h[std::size_t(std::clamp(b + d, 0, fine - 1))];
   const int split = std::clamp(int((out.threshold - vmin) / fw), 1, fine - 1);
   auto modeIn = [&](int from, int to) {
     int peak = from;
@@ -51,7 +53,8 @@ TwoPhaseThreshold otsuThreshold(const std::vector<float>& values, int bins) {
       if (sm[std::size_t(b)] > sm[std::size_t(peak)]) peak = b;
     double offset = 0.0;
     if (peak > 0 && peak + 1 < fine) {
-      const double l = sm[std::size_t(peak - 1)], c = sm[std::size_t(peak)], r = sm[std::size_t(peak + 1)];
+      const double l = sm[std::size_t(peak - 1)], c = sm[std::size_t(peak)],
+                   r = sm[std::size_t(peak + 1)];
       if (l - 2 * c + r < 0.0) offset = 0.5 * (l - r) / (l - 2 * c + r);
     }
     return float(vmin + (peak + 0.5 + offset) * fw);

@@ -16,8 +16,8 @@ struct TwoPhaseThreshold {
   float brightMode = 0.f;
 };
 
-/// Otsu over a `bins`-bin histogram (1024 bins for the modes) between the smallest and largest value. Throws
-/// std::invalid_argument for an empty or constant image (nothing to separate).
+/// Otsu over a `bins`-bin histogram (1024 bins for the modes) between the smallest and largest
+/// value. Throws std::invalid_argument for an empty or constant image (nothing to separate).
 TwoPhaseThreshold otsuThreshold(const std::vector<float>& values, int bins = 256);
 
 }  // namespace avatar

@@ -27,16 +27,23 @@ struct RegionBox {
 }  // namespace
 
 ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options) {
-  validateVolume(volume, "scan");
-  if (!(volume.voxelSize_m > 0.0)) throw std::invalid_argument("scan: voxel size unknown (give --voxel-size in metres)");
+  return scanToAvatars(Volume(volume), options);
+}
+
+ImagingResult scanToAvatars(Volume&& scan, const ImagingOptions& options) {
+  validateVolume(scan, "scan");
+  if (!(scan.voxelSize_m > 0.0))
+    throw std::invalid_argument("scan: voxel size unknown (give --voxel-size in metres)");
   ImagingResult result;
-  Volume filtered = volume;
+  Volume filtered = std::move(scan);  // denoised in place: one full copy fewer
+  const Volume& volume = filtered;    // dimensions and voxel size
   gaussianSmooth(filtered, options.denoiseSigma_vox);
   result.otsu = otsuThreshold(filtered.values);
   result.phases.grainMean = result.otsu.brightMode;
   result.phases.voidMean = result.otsu.darkMode;
   std::vector<uint8_t> mask(filtered.size());
-  for (std::size_t s = 0; s < mask.size(); ++s) mask[s] = filtered.values[s] > result.otsu.threshold;
+  for (std::size_t s = 0; s < mask.size(); ++s)
+    mask[s] = filtered.values[s] > result.otsu.threshold;
   std::vector<float> d2 = squaredDistanceTransform(mask, volume.dims);
   result.labels = watershedGrains(mask, d2, volume.dims, options.watershed);
   mask = {};
@@ -56,9 +63,12 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
           b.hi = b.hi.cwiseMax(c);
         }
   }
-  if (boxes.empty()) throw std::invalid_argument("scan: no grain found (the image has no bright phase large enough)");
-  result.phases.edgeBlur_vox =
-      options.edgeBlur_vox > 0.0 ? options.edgeBlur_vox : estimateEdgeBlur_vox(filtered, result.phases);
+  if (boxes.empty())
+    throw std::invalid_argument(
+        "scan: no grain found (the image has no bright phase large enough)");
+  result.phases.edgeBlur_vox = options.edgeBlur_vox > 0.0
+                                   ? options.edgeBlur_vox
+                                   : estimateEdgeBlur_vox(filtered, result.phases);
   const std::vector<ContactSplit> splits = contactSplits(filtered, result.labels, result.phases);
   std::vector<std::vector<const ContactSplit*>> splitsOf(boxes.size());
   for (const ContactSplit& c : splits) {
@@ -66,8 +76,9 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
     splitsOf[std::size_t(c.second) - 1].push_back(&c);
   }
   if (options.progress)
-    *options.progress << "imaging: " << boxes.size() << " grains, Otsu threshold " << result.otsu.threshold
-                      << ", edge blur " << result.phases.edgeBlur_vox << " voxels\n";
+    *options.progress << "imaging: " << boxes.size() << " grains, Otsu threshold "
+                      << result.otsu.threshold << ", edge blur " << result.phases.edgeBlur_vox
+                      << " voxels\n";
   AvatarOptions avatarOptions = options.avatar;
   avatarOptions.material.voxelSize_m = volume.voxelSize_m;
   std::vector<ImagedGrain> grains(boxes.size());
@@ -76,7 +87,8 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
   std::mutex progressMutex;
   tbb::parallel_for(std::size_t(0), boxes.size(), [&](std::size_t g) {
     const int32_t label = int32_t(g) + 1;
-    const DenseSdf phi = grainLevelSet(filtered, result.labels, label, boxes[g].lo, boxes[g].hi, result.phases, options.surface, &splitsOf[g]);
+    const DenseSdf phi = grainLevelSet(filtered, result.labels, label, boxes[g].lo, boxes[g].hi,
+                                       result.phases, options.surface, &splitsOf[g]);
     const TriangleMesh mesh = zeroLevelSetMesh(*floatGridFromDense(phi, 3.f));
     if (mesh.triangles.size() >= 8) {
       FramePose pose;
@@ -101,18 +113,21 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options)
   return result;
 }
 
-void writeGrainTable(const std::string& path, const std::vector<ImagedGrain>& grains, double voxelSize_m) {
+void writeGrainTable(const std::string& path, const std::vector<ImagedGrain>& grains,
+                     double voxelSize_m) {
   writeTextAtomically(path, 9, [&](std::ostream& out) {
-    out << "id,x_m,y_m,z_m,qw,qx,qy,qz,volume_m3,equivalent_diameter_m,L_m,I_m,S_m,sphericity,convexity\n";
+    out << "id,x_m,y_m,z_m,qw,qx,qy,qz,volume_m3,equivalent_diameter_m,L_m,I_m,S_m,sphericity,"
+           "convexity\n";
     const double v3 = voxelSize_m * voxelSize_m * voxelSize_m;
     for (const ImagedGrain& g : grains) {
       const auto& p = g.grain.position_m;
       const auto& q = g.grain.orientation;
       const double volume = g.grain.avatar->volume_vox3() * v3;
-      out << g.label << "," << p.x() << "," << p.y() << "," << p.z() << "," << q.w() << "," << q.x() << "," << q.y()
-          << "," << q.z() << "," << volume << "," << std::cbrt(6.0 * volume / M_PI) << "," << g.shape.L * voxelSize_m
-          << "," << g.shape.I * voxelSize_m << "," << g.shape.S * voxelSize_m << "," << g.shape.sphericity << ","
-          << g.shape.convexity << "\n";
+      out << g.label << "," << p.x() << "," << p.y() << "," << p.z() << "," << q.w() << "," << q.x()
+          << "," << q.y() << "," << q.z() << "," << volume << "," << std::cbrt(6.0 * volume / M_PI)
+          << "," << g.shape.L * voxelSize_m << "," << g.shape.I * voxelSize_m << ","
+          << g.shape.S * voxelSize_m << "," << g.shape.sphericity << "," << g.shape.convexity
+          << "\n";
     }
   });
 }

@@ -32,12 +32,14 @@ struct ImagingOptions {
   /// Material and node spacing of the avatars; the voxel size is the volume's.
   AvatarOptions avatar;
   std::ostream* progress = nullptr;  ///< a line per 10 % of the grains
-  bool keepFilteredImage = false;    ///< return the denoised image (tracking into this station needs it)
+  bool keepFilteredImage =
+      false;  ///< return the denoised image (tracking into this station needs it)
 };
 
 struct ImagedGrain {
   int32_t label = 0;
-  /// Position in metres from the centre of voxel (0, 0, 0); orientation: avatar frame -> image axes.
+  /// Position in metres from the centre of voxel (0, 0, 0); orientation: avatar frame -> image
+  /// axes.
   PlacedGrain grain;
   ShapeStatistics shape;  ///< voxel units
 };
@@ -53,9 +55,12 @@ struct ImagingResult {
 /// Throws std::invalid_argument for a volume without a voxel size, a constant image, or one in
 /// which no grain is found (the message says which).
 ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options = {});
+/// The same, denoising the given volume in place (a Hostun-size scan is 3.4 GB as float).
+ImagingResult scanToAvatars(Volume&& volume, const ImagingOptions& options = {});
 
 /// The grain table: id, centroid (m), orientation quaternion, volume (m^3), equivalent
 /// diameter (m), principal axis lengths L I S (m), sphericity, convexity. Written atomically.
-void writeGrainTable(const std::string& path, const std::vector<ImagedGrain>& grains, double voxelSize_m);
+void writeGrainTable(const std::string& path, const std::vector<ImagedGrain>& grains,
+                     double voxelSize_m);
 
 }  // namespace avatar

@@ -14,17 +14,19 @@ namespace {
 
 constexpr double kHalfDiagonal = 0.8660254037844386;  // sqrt(3) / 2
 
-double coverageOfCell(const std::function<double(const Eigen::Vector3d&)>& phi, const Eigen::Vector3d& centre,
-                      double edge, int levels) {
+double coverageOfCell(const std::function<double(const Eigen::Vector3d&)>& phi,
+                      const Eigen::Vector3d& centre, double edge, int levels) {
   const double p = phi(centre);
   if (p >= kHalfDiagonal * edge) return 0.0;
   if (p <= -kHalfDiagonal * edge) return 1.0;
-  if (levels == 0) return std::clamp(0.5 - p / edge, 0.0, 1.0);  // plane through the centre, normal along an axis
+  if (levels == 0)
+    return std::clamp(0.5 - p / edge, 0.0, 1.0);  // plane through the centre, normal along an axis
   double sum = 0.0;
   const double q = 0.25 * edge;
   for (int c = 0; c < 8; ++c)
-    sum += coverageOfCell(phi, centre + Eigen::Vector3d((c & 1) ? q : -q, (c & 2) ? q : -q, (c & 4) ? q : -q),
-                          0.5 * edge, levels - 1);
+    sum += coverageOfCell(
+        phi, centre + Eigen::Vector3d((c & 1) ? q : -q, (c & 2) ? q : -q, (c & 4) ? q : -q),
+        0.5 * edge, levels - 1);
   return sum / 8.0;
 }
 
@@ -37,14 +39,17 @@ uint64_t splitMix64(uint64_t x) {
 
 }  // namespace
 
-double voxelCoverage(const std::function<double(const Eigen::Vector3d&)>& phi_vox, const Eigen::Vector3d& centre,
-                     int subdivisions) {
+double voxelCoverage(const std::function<double(const Eigen::Vector3d&)>& phi_vox,
+                     const Eigen::Vector3d& centre, int subdivisions) {
   return coverageOfCell(phi_vox, centre, 1.0, std::max(0, subdivisions));
 }
 
-Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& geometry, const ScanOptions& options) {
-  if (geometry.dims.minCoeff() <= 0) throw std::invalid_argument("scan geometry: dimensions must be positive");
-  if (!(geometry.voxelSize_m > 0.0)) throw std::invalid_argument("scan geometry: voxel_size_m must be positive");
+Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& geometry,
+                  const ScanOptions& options) {
+  if (geometry.dims.minCoeff() <= 0)
+    throw std::invalid_argument("scan geometry: dimensions must be positive");
+  if (!(geometry.voxelSize_m > 0.0))
+    throw std::invalid_argument("scan geometry: voxel_size_m must be positive");
   Volume fraction(geometry.dims, geometry.voxelSize_m, 0.f);
   const Eigen::Vector3i n = geometry.dims;
   // Objects one after the other, voxels of one object in parallel (slabs along z do not overlap).
@@ -58,7 +63,8 @@ Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& ge
     tbb::parallel_for(lo.z(), hi.z() + 1, [&](int k) {
       for (int j = lo.y(); j <= hi.y(); ++j)
         for (int i = lo.x(); i <= hi.x(); ++i) {
-          const double c = voxelCoverage(object.phi_vox, Eigen::Vector3d(i, j, k), options.subdivisions);
+          const double c =
+              voxelCoverage(object.phi_vox, Eigen::Vector3d(i, j, k), options.subdivisions);
           if (c > 0.0) {
             float& f = fraction.at(i, j, k);
             f = std::min(1.f, f + float(c));
@@ -69,12 +75,14 @@ Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& ge
   gaussianSmooth(fraction, options.psfSigma_vox);
   const float contrast = options.grainIntensity - options.voidIntensity;
   for (float& v : fraction.values) v = options.voidIntensity + contrast * v;
-  if (options.noiseFraction > 0.0) addGaussianNoise(fraction, options.noiseFraction * std::abs(contrast), options.seed);
+  if (options.noiseFraction > 0.0)
+    addGaussianNoise(fraction, options.noiseFraction * std::abs(contrast), options.seed);
   fraction.type = options.type;
   return fraction;
 }
 
-std::vector<ScanObject> scanObjects(const std::vector<PlacedGrain>& grains, const ScanGeometry& geometry) {
+std::vector<ScanObject> scanObjects(const std::vector<PlacedGrain>& grains,
+                                    const ScanGeometry& geometry) {
   std::vector<ScanObject> objects;
   objects.reserve(grains.size());
   const double vs = geometry.voxelSize_m;
@@ -97,22 +105,27 @@ std::vector<ScanObject> scanObjects(const std::vector<PlacedGrain>& grains, cons
 
 ScanObject sphereObject(const Eigen::Vector3d& centre_vox, double radius_vox) {
   ScanObject o;
-  o.phi_vox = [centre_vox, radius_vox](const Eigen::Vector3d& x) { return (x - centre_vox).norm() - radius_vox; };
-  o.bounds_vox = Eigen::AlignedBox3d(centre_vox.array() - radius_vox, centre_vox.array() + radius_vox);
+  o.phi_vox = [centre_vox, radius_vox](const Eigen::Vector3d& x) {
+    return (x - centre_vox).norm() - radius_vox;
+  };
+  o.bounds_vox =
+      Eigen::AlignedBox3d(centre_vox.array() - radius_vox, centre_vox.array() + radius_vox);
   return o;
 }
 
 void addGaussianNoise(Volume& volume, double sigma, uint32_t seed) {
   const uint64_t key = splitMix64(uint64_t(seed) << 32 | 0x5eedu);
-  tbb::parallel_for(std::size_t(0), volume.values.size(), std::size_t(1) << 16, [&](std::size_t start) {
-    const std::size_t end = std::min(volume.values.size(), start + (std::size_t(1) << 16));
-    for (std::size_t s = start; s < end; ++s) {
-      const uint64_t h = splitMix64(key ^ s);
-      const double u1 = (double(h >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-      const double u2 = double(splitMix64(h) >> 11) * (1.0 / 9007199254740992.0);
-      volume.values[s] += float(sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2));
-    }
-  });
+  tbb::parallel_for(
+      std::size_t(0), volume.values.size(), std::size_t(1) << 16, [&](std::size_t start) {
+        const std::size_t end = std::min(volume.values.size(), start + (std::size_t(1) << 16));
+        for (std::size_t s = start; s < end; ++s) {
+          const uint64_t h = splitMix64(key ^ s);
+          const double u1 = (double(h >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+          const double u2 = double(splitMix64(h) >> 11) * (1.0 / 9007199254740992.0);
+          volume.values[s] +=
+              float(sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2));
+        }
+      });
 }
 
 }  // namespace avatar

@@ -13,7 +13,8 @@
 
 namespace avatar {
 
-/// Where the image sits in the world: voxel (i, j, k) has its centre at origin_m + (i, j, k) * voxelSize_m.
+/// Where the image sits in the world: voxel (i, j, k) has its centre at origin_m + (i, j, k) *
+/// voxelSize_m.
 struct ScanGeometry {
   Eigen::Vector3i dims = Eigen::Vector3i::Zero();
   double voxelSize_m = 0.0;
@@ -25,7 +26,7 @@ struct ScanOptions {
   float voidIntensity = 0.f;
   double psfSigma_vox = 0.0;   ///< standard deviation of the Gaussian point-spread function, voxels
   double noiseFraction = 0.0;  ///< noise standard deviation as a fraction of |grain - void|
-  uint32_t seed = 1;           ///< seeds the noise (the same seed gives the same image on any thread count)
+  uint32_t seed = 1;  ///< seeds the noise (the same seed gives the same image on any thread count)
   /// Voxels cut by a surface are split in 8 this many times; the finest cells use the plane
   /// through their centre. 3 levels: the volume of a D = 20 sphere is exact to ~1e-5.
   int subdivisions = 3;
@@ -48,7 +49,8 @@ Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& ge
                   const ScanOptions& options);
 
 /// Placed grains (world metres, any avatar voxel size) as scan objects in `geometry`'s voxels.
-std::vector<ScanObject> scanObjects(const std::vector<PlacedGrain>& grains, const ScanGeometry& geometry);
+std::vector<ScanObject> scanObjects(const std::vector<PlacedGrain>& grains,
+                                    const ScanGeometry& geometry);
 
 /// A sphere of radius radius_vox centred at centre_vox (image voxel coordinates).
 ScanObject sphereObject(const Eigen::Vector3d& centre_vox, double radius_vox);

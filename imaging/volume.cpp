@@ -7,9 +7,12 @@ namespace avatar {
 
 std::string sampleTypeName(SampleType type) {
   switch (type) {
-    case SampleType::UInt8: return "uint8";
-    case SampleType::UInt16: return "uint16";
-    case SampleType::Float32: return "float32";
+    case SampleType::UInt8:
+      return "uint8";
+    case SampleType::UInt16:
+      return "uint16";
+    case SampleType::Float32:
+      return "float32";
   }
   return "float32";
 }
@@ -28,7 +31,8 @@ std::size_t sampleBytes(SampleType type) {
 void validateVolume(const Volume& volume, const std::string& what) {
   if (volume.dims.minCoeff() <= 0)
     throw std::invalid_argument(what + ": dimensions must be positive");
-  if (volume.values.size() != std::size_t(volume.dims.x()) * std::size_t(volume.dims.y()) * std::size_t(volume.dims.z()))
+  if (volume.values.size() !=
+      std::size_t(volume.dims.x()) * std::size_t(volume.dims.y()) * std::size_t(volume.dims.z()))
     throw std::invalid_argument(what + ": the number of values does not match the dimensions");
   for (float v : volume.values)
     if (!std::isfinite(v)) throw std::invalid_argument(what + ": holds a value that is not finite");

@@ -32,7 +32,8 @@ struct Volume {
 
   std::size_t size() const { return values.size(); }
   std::size_t linear(int i, int j, int k) const {
-    return std::size_t(i) + std::size_t(dims.x()) * (std::size_t(j) + std::size_t(dims.y()) * std::size_t(k));
+    return std::size_t(i) +
+           std::size_t(dims.x()) * (std::size_t(j) + std::size_t(dims.y()) * std::size_t(k));
   }
   bool contains(int i, int j, int k) const {
     return i >= 0 && j >= 0 && k >= 0 && i < dims.x() && j < dims.y() && k < dims.z();
@@ -46,7 +47,8 @@ struct LabelField {
   Eigen::Vector3i dims = Eigen::Vector3i::Zero();
   std::vector<int32_t> labels;
   std::size_t linear(int i, int j, int k) const {
-    return std::size_t(i) + std::size_t(dims.x()) * (std::size_t(j) + std::size_t(dims.y()) * std::size_t(k));
+    return std::size_t(i) +
+           std::size_t(dims.x()) * (std::size_t(j) + std::size_t(dims.y()) * std::size_t(k));
   }
 };
 

@@ -5,9 +5,9 @@
 #include <tiffio.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 
 bool hasExtension(const std::string& path, std::initializer_list<const char*> extensions) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   for (const char* e : extensions)
     if (ext == e) return true;
   return false;
@@ -82,13 +83,18 @@ void appendTiffPages(const std::string& path, Volume& volume, bool& first) {
     TIFFGetFieldDefaulted(file.tif, TIFFTAG_SAMPLEFORMAT, &format);
     TIFFGetFieldDefaulted(file.tif, TIFFTAG_PLANARCONFIG, &planar);
     if (samples != 1)
-      throwFileError(path, "has " + std::to_string(samples) + " samples per pixel; a greyscale scan has 1");
+      throwFileError(
+          path, "has " + std::to_string(samples) + " samples per pixel; a greyscale scan has 1");
     SampleType type;
-    if (bits == 8 && format == SAMPLEFORMAT_UINT) type = SampleType::UInt8;
-    else if (bits == 16 && format == SAMPLEFORMAT_UINT) type = SampleType::UInt16;
-    else if (bits == 32 && format == SAMPLEFORMAT_IEEEFP) type = SampleType::Float32;
+    if (bits == 8 && format == SAMPLEFORMAT_UINT)
+      type = SampleType::UInt8;
+    else if (bits == 16 && format == SAMPLEFORMAT_UINT)
+      type = SampleType::UInt16;
+    else if (bits == 32 && format == SAMPLEFORMAT_IEEEFP)
+      type = SampleType::Float32;
     else
-      throwFileError(path, "has " + std::to_string(bits) + "-bit samples of format " + std::to_string(format) +
+      throwFileError(path, "has " + std::to_string(bits) + "-bit samples of format " +
+                               std::to_string(format) +
                                "; supported: 8-bit and 16-bit unsigned, 32-bit float");
     if (first) {
       volume.dims = Eigen::Vector3i(int(width), int(height), 0);
@@ -96,23 +102,28 @@ void appendTiffPages(const std::string& path, Volume& volume, bool& first) {
       volume.voxelSize_m = voxelSizeFromDescription(file.tif);
       first = false;
     } else if (int(width) != volume.dims.x() || int(height) != volume.dims.y()) {
-      throwFileError(path, "slice " + std::to_string(volume.dims.z()) + " is " + std::to_string(width) + " x " +
-                               std::to_string(height) + ", the first slice " + std::to_string(volume.dims.x()) +
-                               " x " + std::to_string(volume.dims.y()) + ": mixed slice sizes");
+      throwFileError(path, "slice " + std::to_string(volume.dims.z()) + " is " +
+                               std::to_string(width) + " x " + std::to_string(height) +
+                               ", the first slice " + std::to_string(volume.dims.x()) + " x " +
+                               std::to_string(volume.dims.y()) + ": mixed slice sizes");
     } else if (type != volume.type) {
-      throwFileError(path, "slice " + std::to_string(volume.dims.z()) + " has a different sample type");
+      throwFileError(path,
+                     "slice " + std::to_string(volume.dims.z()) + " has a different sample type");
     }
     const std::size_t rowBytes = std::size_t(width) * sampleBytes(type);
-    std::vector<unsigned char> row(std::max<std::size_t>(rowBytes, std::size_t(TIFFScanlineSize(file.tif))));
+    std::vector<unsigned char> row(
+        std::max<std::size_t>(rowBytes, std::size_t(TIFFScanlineSize(file.tif))));
     const std::size_t base = volume.values.size();
     volume.values.resize(base + std::size_t(width) * height);
     for (uint32_t y = 0; y < height; ++y) {
       if (TIFFReadScanline(file.tif, row.data(), y, 0) < 0)
-        throwFileError(path, "slice " + std::to_string(volume.dims.z()) + " row " + std::to_string(y) +
+        throwFileError(path, "slice " + std::to_string(volume.dims.z()) + " row " +
+                                 std::to_string(y) +
                                  " cannot be read (truncated or corrupt: " + tiffMessage + ")");
       float* out = volume.values.data() + base + std::size_t(y) * width;
       for (uint32_t x = 0; x < width; ++x) {
-        if (type == SampleType::UInt8) out[x] = float(row[x]);
+        if (type == SampleType::UInt8)
+          out[x] = float(row[x]);
         else if (type == SampleType::UInt16) {
           uint16_t v;
           std::memcpy(&v, row.data() + 2 * x, 2);
@@ -161,7 +172,8 @@ void writeTiffVolume(const std::string& path, const Volume& volume) {
     TiffCloser file{TIFFOpen(tmp.c_str(), "w8")};  // BigTIFF: Hostun-size scans pass 4 GB
     if (!file.tif) throwFileError(path, "cannot be opened for writing (" + tiffMessage + ")");
     const uint16_t bits = uint16_t(8 * sampleBytes(volume.type));
-    const uint16_t format = volume.type == SampleType::Float32 ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT;
+    const uint16_t format =
+        volume.type == SampleType::Float32 ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT;
     std::ostringstream description;
     description.precision(17);
     description << "avatar volume voxel_size_m=" << volume.voxelSize_m;
@@ -185,7 +197,8 @@ void writeTiffVolume(const std::string& path, const Volume& volume) {
         const float* in = volume.values.data() + volume.linear(0, y, z);
         for (int x = 0; x < nx; ++x) {
           const float v = clampToType(in[x], volume.type);
-          if (volume.type == SampleType::UInt8) row[std::size_t(x)] = static_cast<unsigned char>(v);
+          if (volume.type == SampleType::UInt8)
+            row[std::size_t(x)] = static_cast<unsigned char>(v);
           else if (volume.type == SampleType::UInt16) {
             const uint16_t u = uint16_t(v);
             std::memcpy(row.data() + 2 * x, &u, 2);
@@ -237,22 +250,27 @@ Volume readRawVolume(const std::string& headerPath) {
     throwFileError(headerPath, std::string("type: ") + e.what());
   }
   const std::string order = keys.count("byte_order") ? keys["byte_order"] : "little";
-  if (order != "little" && order != "big") throwFileError(headerPath, "byte_order must be little or big");
+  if (order != "little" && order != "big")
+    throwFileError(headerPath, "byte_order must be little or big");
   if (keys.count("voxel_size_m")) {
     char* end = nullptr;
     volume.voxelSize_m = std::strtod(keys["voxel_size_m"].c_str(), &end);
     if (*end != '\0' || !(volume.voxelSize_m > 0.0) || !std::isfinite(volume.voxelSize_m))
       throwFileError(headerPath, "voxel_size_m must be a positive number of metres");
   }
-  const fs::path data = fs::path(headerPath).parent_path() / readHeaderValue(keys, headerPath, "data");
-  const std::size_t count = std::size_t(volume.dims.x()) * std::size_t(volume.dims.y()) * std::size_t(volume.dims.z());
+  const fs::path data =
+      fs::path(headerPath).parent_path() / readHeaderValue(keys, headerPath, "data");
+  const std::size_t count =
+      std::size_t(volume.dims.x()) * std::size_t(volume.dims.y()) * std::size_t(volume.dims.z());
   const std::size_t bytes = sampleBytes(volume.type);
   std::error_code ec;
   const auto fileSize = fs::file_size(data, ec);
   if (ec) throwFileError(data.string(), "cannot be read (named by " + headerPath + ")");
   if (fileSize != count * bytes)
-    throwFileError(data.string(), "holds " + std::to_string(fileSize) + " bytes; the header's dims and type need " +
-                                      std::to_string(count * bytes) + " (truncated, or the header is wrong)");
+    throwFileError(data.string(), "holds " + std::to_string(fileSize) +
+                                      " bytes; the header's dims and type need " +
+                                      std::to_string(count * bytes) +
+                                      " (truncated, or the header is wrong)");
   std::ifstream raw(data, std::ios::binary);
   volume.values.resize(count);
   const bool swap = (order == "big");
@@ -266,7 +284,8 @@ Volume readRawVolume(const std::string& headerPath) {
       unsigned char* p = buffer.data() + s * bytes;
       if (swap) std::reverse(p, p + bytes);
       float v;
-      if (volume.type == SampleType::UInt8) v = float(p[0]);
+      if (volume.type == SampleType::UInt8)
+        v = float(p[0]);
       else if (volume.type == SampleType::UInt16) {
         uint16_t u;
         std::memcpy(&u, p, 2);
@@ -295,7 +314,8 @@ void writeRawVolume(const std::string& headerPath, const Volume& volume) {
     for (std::size_t s = 0; s < volume.values.size(); ++s) {
       const float v = clampToType(volume.values[s], volume.type);
       unsigned char b[4];
-      if (volume.type == SampleType::UInt8) b[0] = static_cast<unsigned char>(v);
+      if (volume.type == SampleType::UInt8)
+        b[0] = static_cast<unsigned char>(v);
       else if (volume.type == SampleType::UInt16) {
         const uint16_t u = uint16_t(v);
         std::memcpy(b, &u, 2);
@@ -323,22 +343,32 @@ void writeRawVolume(const std::string& headerPath, const Volume& volume) {
 
 Volume readVolume(const std::string& path, double voxelSize_m) {
   Volume volume;
-  if (hasExtension(path, {".hdr"})) volume = readRawVolume(path);
-  else if (hasExtension(path, {".tif", ".tiff"}) || fs::is_directory(path)) volume = readTiffVolume(path);
+  if (hasExtension(path, {".hdr"}))
+    volume = readRawVolume(path);
+  else if (hasExtension(path, {".tif", ".tiff"}) || fs::is_directory(path))
+    volume = readTiffVolume(path);
   else
-    throwFileError(path, "unknown volume format: give a .tif/.tiff file, a folder of TIFF slices or a raw .hdr header");
+    throwFileError(path,
+                   "unknown volume format: give a .tif/.tiff file, a folder of TIFF slices or a "
+                   "raw .hdr header");
   if (voxelSize_m > 0.0) volume.voxelSize_m = voxelSize_m;
   if (!(volume.voxelSize_m > 0.0) || !std::isfinite(volume.voxelSize_m))
-    throwFileError(path, "voxel size unknown: the file does not record it; give it in metres (--voxel-size 14.7e-6)");
+    throwFileError(path,
+                   "voxel size unknown: the file does not record it; give it in metres "
+                   "(--voxel-size 14.7e-6)");
   for (float v : volume.values)
-    if (!std::isfinite(v)) throwFileError(path, "holds a value that is not finite (NaN or infinity)");
+    if (!std::isfinite(v))
+      throwFileError(path, "holds a value that is not finite (NaN or infinity)");
   return volume;
 }
 
 void writeVolume(const std::string& path, const Volume& volume) {
-  if (hasExtension(path, {".hdr"})) writeRawVolume(path, volume);
-  else if (hasExtension(path, {".tif", ".tiff"})) writeTiffVolume(path, volume);
-  else throwFileError(path, "unknown volume format: the name must end in .tif, .tiff or .hdr");
+  if (hasExtension(path, {".hdr"}))
+    writeRawVolume(path, volume);
+  else if (hasExtension(path, {".tif", ".tiff"}))
+    writeTiffVolume(path, volume);
+  else
+    throwFileError(path, "unknown volume format: the name must end in .tif, .tiff or .hdr");
 }
 
 }  // namespace avatar

@@ -3,11 +3,11 @@
 #include "avatar/imaging/distance_transform.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
-#include <stdexcept>
-#include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 namespace avatar {
 
@@ -30,12 +30,11 @@ struct Basins {
   }
 };
 
-
 // Two parts of one grain meet over a broad interface; two grains touch over a small contact
 // area. Merges basins whose shared faces exceed `ratio` times the smaller one's faces on the
 // void, repeatedly (counts of merged basins add up) until none does.
-void mergeBroadInterfaces(const std::vector<uint8_t>& mask, const Eigen::Vector3i& n, const std::vector<int32_t>& basin,
-                          Basins& basins, double ratio) {
+void mergeBroadInterfaces(const std::vector<uint8_t>& mask, const Eigen::Vector3i& n,
+                          const std::vector<int32_t>& basin, Basins& basins, double ratio) {
   if (!(ratio > 0.0)) return;
   const long long nx = n.x(), ny = n.y(), nz = n.z(), nxy = nx * ny;
   for (int pass = 0; pass < 8; ++pass) {
@@ -56,19 +55,23 @@ void mergeBroadInterfaces(const std::vector<uint8_t>& mask, const Eigen::Vector3
               ++boundary[std::size_t(r)];
             } else if ((f & 1) && basin[t] >= 0) {
               const int32_t q = basins.find(basin[t]);
-              if (q != r) ++interface[{std::min(r, q), std::max(r, q)}];
+              if (q != r) ++interface[{
+                  std::min(r, q), std::max(r, q)}];
             }
           }
         }
     bool merged = false;
     for (const auto& [pair, faces] : interface) {
-      const std::size_t smaller = std::min(boundary[std::size_t(pair.first)], boundary[std::size_t(pair.second)]);
+      const std::size_t smaller =
+          std::min(boundary[std::size_t(pair.first)], boundary[std::size_t(pair.second)]);
       if (double(faces) <= ratio * double(smaller)) continue;
       const int32_t a = basins.find(pair.first), b = basins.find(pair.second);
       if (a == b) continue;
       // The deeper basin absorbs the other (its peak stays the basin's peak).
-      if (basins.peak_vox[std::size_t(a)] >= basins.peak_vox[std::size_t(b)]) basins.parent[std::size_t(b)] = a;
-      else basins.parent[std::size_t(a)] = b;
+      if (basins.peak_vox[std::size_t(a)] >= basins.peak_vox[std::size_t(b)])
+        basins.parent[std::size_t(b)] = a;
+      else
+        basins.parent[std::size_t(a)] = b;
       merged = true;
     }
     if (!merged) return;
@@ -77,19 +80,20 @@ void mergeBroadInterfaces(const std::vector<uint8_t>& mask, const Eigen::Vector3
 
 }  // namespace
 
-LabelField watershedGrains(const std::vector<uint8_t>& mask, const Eigen::Vector3i& n, const WatershedOptions& options) {
+LabelField watershedGrains(const std::vector<uint8_t>& mask, const Eigen::Vector3i& n,
+                           const WatershedOptions& options) {
   return watershedGrains(mask, squaredDistanceTransform(mask, n), n, options);
 }
 
-LabelField watershedGrains(const std::vector<uint8_t>& mask, const std::vector<float>& d2, const Eigen::Vector3i& n,
-                           const WatershedOptions& options) {
+LabelField watershedGrains(const std::vector<uint8_t>& mask, const std::vector<float>& d2,
+                           const Eigen::Vector3i& n, const WatershedOptions& options) {
   // Counting sort of the foreground by squared distance, largest first.
   uint32_t maxKey = 0;
   for (std::size_t s = 0; s < mask.size(); ++s)
     if (mask[s]) maxKey = std::max(maxKey, uint32_t(std::lround(std::min(d2[s], 4e9f))));
   std::vector<std::size_t> start(std::size_t(maxKey) + 2, 0);
   for (std::size_t s = 0; s < mask.size(); ++s)
-    if (mask[s]) ++start[std::size_t(maxKey - uint32_t(std::lround(d2[s])))  + 1];
+    if (mask[s]) ++start[std::size_t(maxKey - uint32_t(std::lround(d2[s]))) + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
   // 32-bit voxel indices: half the memory of the largest array here (a Hostun-size scan has
   // 8.4e8 voxels).
@@ -108,10 +112,12 @@ LabelField watershedGrains(const std::vector<uint8_t>& mask, const std::vector<f
   std::vector<int32_t>& basin = out.labels;
   Basins basins;
   for (const std::size_t s : order) {
-    const long long i = (long long)(s) % nx, j = ((long long)(s) / nx) % n.y(), k = (long long)(s) / nxy;
-    const long long neighbours[6] = {i > 0 ? (long long)s - 1 : -1, i + 1 < nx ? (long long)s + 1 : -1,
-                                     j > 0 ? (long long)s - nx : -1, j + 1 < n.y() ? (long long)s + nx : -1,
-                                     k > 0 ? (long long)s - nxy : -1, k + 1 < n.z() ? (long long)s + nxy : -1};
+    const long long i = (long long)(s) % nx, j = ((long long)(s) / nx) % n.y(),
+                    k = (long long)(s) / nxy;
+    const long long neighbours[6] = {
+        i > 0 ? (long long)s - 1 : -1,   i + 1 < nx ? (long long)s + 1 : -1,
+        j > 0 ? (long long)s - nx : -1,  j + 1 < n.y() ? (long long)s + nx : -1,
+        k > 0 ? (long long)s - nxy : -1, k + 1 < n.z() ? (long long)s + nxy : -1};
     const float level = std::sqrt(d2[s]);
     int32_t steepest = -1;
     float steepestD2 = -1.f;
@@ -136,7 +142,8 @@ LabelField watershedGrains(const std::vector<uint8_t>& mask, const std::vector<f
              (basins.peak_vox[std::size_t(a)] == basins.peak_vox[std::size_t(b)] && a < b);
     };
     for (int r = 1; r < rootCount; ++r)  // insertion sort: at most 6 roots
-      for (int q = r; q > 0 && deeper(roots[q], roots[q - 1]); --q) std::swap(roots[q], roots[q - 1]);
+      for (int q = r; q > 0 && deeper(roots[q], roots[q - 1]); --q)
+        std::swap(roots[q], roots[q - 1]);
     for (int r = 1; r < rootCount; ++r) {
       const float lower = basins.peak_vox[std::size_t(roots[r])];
       const double h = std::max(options.minimumDynamic_vox, options.relativeDynamic * lower);

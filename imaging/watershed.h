@@ -32,7 +32,8 @@ struct WatershedOptions {
 LabelField watershedGrains(const std::vector<uint8_t>& mask, const Eigen::Vector3i& dims,
                            const WatershedOptions& options = {});
 /// The same from a squared distance transform of the mask already computed.
-LabelField watershedGrains(const std::vector<uint8_t>& mask, const std::vector<float>& squaredDistance,
-                           const Eigen::Vector3i& dims, const WatershedOptions& options = {});
+LabelField watershedGrains(const std::vector<uint8_t>& mask,
+                           const std::vector<float>& squaredDistance, const Eigen::Vector3i& dims,
+                           const WatershedOptions& options = {});
 
 }  // namespace avatar

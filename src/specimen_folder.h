@@ -21,13 +21,16 @@ struct MorphologyUnits {
 /// Every ID.vdb (its own voxel size and density) and ID.txt (morphology) in a folder. Throws
 /// naming the folder when it holds none, and the file and `units.howToGive` when a morphology
 /// file comes without a voxel size.
-std::map<std::string, AvatarPtr> readAvatarFolder(const std::string& dir, const MorphologyUnits& units);
+std::map<std::string, AvatarPtr> readAvatarFolder(const std::string& dir,
+                                                  const MorphologyUnits& units);
 
 /// The grains of a specimen folder (or of a state file, avatars in `avatars/` beside it).
-std::vector<PlacedGrain> readSpecimen(const std::string& folderOrState, const MorphologyUnits& units);
+std::vector<PlacedGrain> readSpecimen(const std::string& folderOrState,
+                                      const MorphologyUnits& units);
 
 /// Writes avatars/ID.vdb for each distinct avatar (ids[g] names grain g's) and final_state.txt;
 /// each file atomically.
-void writeSpecimen(const std::string& dir, const std::vector<PlacedGrain>& grains, const std::vector<std::string>& ids);
+void writeSpecimen(const std::string& dir, const std::vector<PlacedGrain>& grains,
+                   const std::vector<std::string>& ids);
 
 }  // namespace avatar

@@ -24,8 +24,10 @@ std::vector<Body> givenSpecimenGrains(const TriaxialConfig& config) {
   AvatarOptions morphology;
   morphology.material.density_kg_m3 = config.density_kg_m3;
   morphology.material.voxelSize_m = config.avatarsVoxel_m;
-  const MorphologyUnits units{config.avatarsVoxel_m > 0 ? &morphology : nullptr, "avatars_voxel_m (m) in the config"};
-  return bodiesFromState(readGrainState(config.stateFile), readAvatarFolder(config.avatarsDir, units));
+  const MorphologyUnits units{config.avatarsVoxel_m > 0 ? &morphology : nullptr,
+                              "avatars_voxel_m (m) in the config"};
+  return bodiesFromState(readGrainState(config.stateFile),
+                         readAvatarFolder(config.avatarsDir, units));
 }
 
 std::vector<AvatarPtr> specimenLibrary(const TriaxialConfig& config) {

@@ -25,7 +25,8 @@ TEST_CASE("labelled voxel spheres become avatars at their centres", "[imaging]")
   for (int g = 0; g < 2; ++g) {
     CHECK(grains[std::size_t(g)].label == 7 + g);
     // The 0.5 iso-surface of a voxelised ball encloses about its voxel count.
-    CHECK(grains[std::size_t(g)].grain.avatar->volume_vox3() == Approx(double(count[g])).epsilon(0.03));
+    CHECK(grains[std::size_t(g)].grain.avatar->volume_vox3() ==
+          Approx(double(count[g])).epsilon(0.03));
     CHECK((grains[std::size_t(g)].grain.position_m / vol.voxelSize_m - centre[g]).norm() < 0.2);
     CHECK(grains[std::size_t(g)].grain.avatar->voxelSize_m() == 1e-5);
   }

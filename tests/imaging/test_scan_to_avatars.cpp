@@ -16,7 +16,9 @@ ScanGeometry cube(int n) {
   return g;
 }
 
-double equivalentRadius_vox(const ImagedGrain& g) { return std::cbrt(3.0 * g.grain.avatar->volume_vox3() / (4.0 * M_PI)); }
+double equivalentRadius_vox(const ImagedGrain& g) {
+  return std::cbrt(3.0 * g.grain.avatar->volume_vox3() / (4.0 * M_PI));
+}
 
 }  // namespace
 
@@ -37,7 +39,8 @@ TEST_CASE("the level-set evolution recovers a sphere's radius to 0.1 voxel", "[i
   }
 }
 
-TEST_CASE("touching grains keep their own volumes: volume -> avatars -> volume -> avatars", "[imaging]") {
+TEST_CASE("touching grains keep their own volumes: volume -> avatars -> volume -> avatars",
+          "[imaging]") {
   AvatarOptions ao;
   ao.material.voxelSize_m = 1e-5;
   const AvatarPtr ell = makeEllipsoidAvatar(Eigen::Vector3d(11, 8, 7), ao);
@@ -60,8 +63,10 @@ TEST_CASE("touching grains keep their own volumes: volume -> avatars -> volume -
   if (found[0].position_m.x() > found[1].position_m.x()) std::swap(found[0], found[1]);
   for (int g = 0; g < 2; ++g) {
     INFO("grain " << g);
-    CHECK(found[std::size_t(g)].avatar->volume_vox3() == Approx(truth[std::size_t(g)].avatar->volume_vox3()).epsilon(0.02));
-    CHECK((found[std::size_t(g)].position_m - truth[std::size_t(g)].position_m).norm() / 1e-5 < 0.15);
+    CHECK(found[std::size_t(g)].avatar->volume_vox3() ==
+          Approx(truth[std::size_t(g)].avatar->volume_vox3()).epsilon(0.02));
+    CHECK((found[std::size_t(g)].position_m - truth[std::size_t(g)].position_m).norm() / 1e-5 <
+          0.15);
   }
   const Volume second = renderScan(scanObjects(found, geometry), geometry, o);
   const ImagingResult r2 = scanToAvatars(second);
@@ -70,8 +75,10 @@ TEST_CASE("touching grains keep their own volumes: volume -> avatars -> volume -
   for (const auto& g : r2.grains) again.push_back(g.grain);
   if (again[0].position_m.x() > again[1].position_m.x()) std::swap(again[0], again[1]);
   for (int g = 0; g < 2; ++g) {
-    CHECK(again[std::size_t(g)].avatar->volume_vox3() == Approx(found[std::size_t(g)].avatar->volume_vox3()).epsilon(0.02));
-    CHECK((again[std::size_t(g)].position_m - found[std::size_t(g)].position_m).norm() / 1e-5 < 0.15);
+    CHECK(again[std::size_t(g)].avatar->volume_vox3() ==
+          Approx(found[std::size_t(g)].avatar->volume_vox3()).epsilon(0.02));
+    CHECK((again[std::size_t(g)].position_m - found[std::size_t(g)].position_m).norm() / 1e-5 <
+          0.15);
   }
   // A volume without grains.
   Volume empty(geometry.dims, 1e-5, 0.f);

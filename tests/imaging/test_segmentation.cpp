@@ -33,7 +33,10 @@ TEST_CASE("the distance transform is exact", "[imaging]") {
   const Eigen::Vector3i n(21, 17, 13);
   std::vector<uint8_t> mask(std::size_t(n.prod()), 1);
   const std::vector<Eigen::Vector3i> zeros = {{3, 4, 5}, {15, 2, 9}, {10, 14, 1}};
-  auto at = [&](int i, int j, int k) { return std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k)); };
+  auto at = [&](int i, int j, int k) {
+    return std::size_t(i) +
+           std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
+  };
   for (const auto& z : zeros) mask[at(z.x(), z.y(), z.z())] = 0;
   const std::vector<float> d2 = squaredDistanceTransform(mask, n);
   int wrong = 0;
@@ -41,7 +44,8 @@ TEST_CASE("the distance transform is exact", "[imaging]") {
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
         int best = 1 << 30;
-        for (const auto& z : zeros) best = std::min(best, (Eigen::Vector3i(i, j, k) - z).squaredNorm());
+        for (const auto& z : zeros)
+          best = std::min(best, (Eigen::Vector3i(i, j, k) - z).squaredNorm());
         wrong += d2[at(i, j, k)] != float(best);
       }
   CHECK(wrong == 0);
@@ -65,7 +69,10 @@ TEST_CASE("watershed splits touching spheres and keeps an elongated grain whole"
   std::vector<uint8_t> mask(scan.size());
   for (std::size_t s = 0; s < mask.size(); ++s) mask[s] = scan.values[s] > 0.5f;
   const LabelField labels = watershedGrains(mask, scan.dims);
-  auto labelAt = [&](const Eigen::Vector3d& x) { return labels.labels[labels.linear(int(std::lround(x.x())), int(std::lround(x.y())), int(std::lround(x.z())))]; };
+  auto labelAt = [&](const Eigen::Vector3d& x) {
+    return labels.labels[labels.linear(int(std::lround(x.x())), int(std::lround(x.y())),
+                                       int(std::lround(x.z())))];
+  };
   std::set<int32_t> all(labels.labels.begin(), labels.labels.end());
   all.erase(0);
   CHECK(all.size() == 3);

@@ -15,7 +15,8 @@ TEST_CASE("partial-volume rendering integrates to the exact volume", "[imaging]"
   geometry.dims = Eigen::Vector3i(32, 32, 32);
   geometry.voxelSize_m = 1e-5;
   const double r = 9.3;
-  const Volume scan = renderScan({sphereObject(Eigen::Vector3d(15.37, 16.21, 15.74), r)}, geometry, ScanOptions{});
+  const Volume scan =
+      renderScan({sphereObject(Eigen::Vector3d(15.37, 16.21, 15.74), r)}, geometry, ScanOptions{});
   const double sum = std::accumulate(scan.values.begin(), scan.values.end(), 0.0);
   // Three subdivision levels: cells of 1/8 voxel on the surface, their planar estimate's error
   // averages out; 2e-4 relative is ~0.7 voxel^3 of 3,370.
@@ -25,16 +26,19 @@ TEST_CASE("partial-volume rendering integrates to the exact volume", "[imaging]"
   blurred.psfSigma_vox = 1.0;
   blurred.grainIntensity = 3.f;
   blurred.voidIntensity = 1.f;
-  const Volume b = renderScan({sphereObject(Eigen::Vector3d(15.37, 16.21, 15.74), r)}, geometry, blurred);
+  const Volume b =
+      renderScan({sphereObject(Eigen::Vector3d(15.37, 16.21, 15.74), r)}, geometry, blurred);
   const double excess = std::accumulate(b.values.begin(), b.values.end(), 0.0) - double(b.size());
   CHECK(excess / 2.0 == Approx(sum).epsilon(1e-5));
 }
 
-TEST_CASE("a placed avatar renders to its own volume and noise has the asked deviation", "[imaging]") {
+TEST_CASE("a placed avatar renders to its own volume and noise has the asked deviation",
+          "[imaging]") {
   AvatarOptions o;
   o.material.voxelSize_m = 2e-5;  // the avatar's voxels are twice the scan's
   const AvatarPtr ellipsoid = makeEllipsoidAvatar(Eigen::Vector3d(6, 4, 3), o);
-  PlacedGrain g{ellipsoid, Eigen::Vector3d(2.1e-4, 2.0e-4, 1.9e-4), Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()))};
+  PlacedGrain g{ellipsoid, Eigen::Vector3d(2.1e-4, 2.0e-4, 1.9e-4),
+                Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()))};
   ScanGeometry geometry;
   geometry.dims = Eigen::Vector3i(40, 40, 40);
   geometry.voxelSize_m = 1e-5;
@@ -60,9 +64,11 @@ TEST_CASE("the edge map of a linear ramp is its slope, and smoothing keeps the r
     for (int j = 0; j < 10; ++j)
       for (int i = 0; i < 12; ++i) ramp.at(i, j, k) = float(0.3 * i - 0.4 * j);
   const Volume g = gradientMagnitude(ramp);
-  CHECK(g.at(5, 5, 4) == Approx(0.5).epsilon(1e-5));  // |(0.3, -0.4, 0)|, exact for central differences
+  CHECK(g.at(5, 5, 4) ==
+        Approx(0.5).epsilon(1e-5));  // |(0.3, -0.4, 0)|, exact for central differences
   CHECK(g.at(0, 0, 0) == Approx(0.5).epsilon(1e-5));  // one-sided at the faces, still exact
   Volume smooth = ramp;
   gaussianSmooth(smooth, 1.0);
-  CHECK(smooth.at(6, 5, 4) == Approx(ramp.at(6, 5, 4)).margin(1e-4));  // a symmetric kernel keeps linear fields
+  CHECK(smooth.at(6, 5, 4) ==
+        Approx(ramp.at(6, 5, 4)).margin(1e-4));  // a symmetric kernel keeps linear fields
 }

@@ -6,7 +6,8 @@ using namespace avatar;
 
 // A few trials of the bench's sets (bench/imaging_bench runs hundreds): the means must already
 // meet the issue's targets (0.05 voxel, 0.2 degree, 0.4 degree).
-TEST_CASE("grain kinematics from two scans: translation and rotation errors below target", "[imaging]") {
+TEST_CASE("grain kinematics from two scans: translation and rotation errors below target",
+          "[imaging]") {
   double translation = 0.0, rotation = 0.0;
   const int trials = 4;
   for (int s = 0; s < trials; ++s) {
@@ -15,7 +16,8 @@ TEST_CASE("grain kinematics from two scans: translation and rotation errors belo
     t.noiseFraction = 0.02;
     t.seed = uint32_t(100 + s);
     const TrackingTrialResult r = trackingTrial(t);
-    INFO("trial " << s << " translation " << r.translationError_vox << " vox, rotation " << r.rotationError_deg << " deg");
+    INFO("trial " << s << " translation " << r.translationError_vox << " vox, rotation "
+                  << r.rotationError_deg << " deg");
     CHECK(r.converged);
     translation += r.translationError_vox / trials;
     rotation += r.rotationError_deg / trials;
@@ -24,12 +26,14 @@ TEST_CASE("grain kinematics from two scans: translation and rotation errors belo
   CHECK(rotation < 0.2);
 }
 
-TEST_CASE("contact normals from two level sets: error below target for convex contacts", "[imaging]") {
+TEST_CASE("contact normals from two level sets: error below target for convex contacts",
+          "[imaging]") {
   // Convex-convex and convex-flat meet the 0.4 degree target. Convex-concave (a ball in a dimple
   // of twice its radius) does not yet: its contact is conforming, the gap stays filled by the
   // blur over most of the ball's underside and the dimple's fit is poor (3-6 degrees); the bound
   // below only guards against it getting worse (README, known gaps).
-  for (ContactType type : {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
+  for (ContactType type :
+       {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
     double mean = 0.0;
     const int trials = 3;
     for (int s = 0; s < trials; ++s) {

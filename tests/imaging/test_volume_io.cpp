@@ -14,7 +14,9 @@ Volume rampVolume(SampleType type) {
   Volume v(Eigen::Vector3i(7, 5, 4), 14.7e-6);
   v.type = type;
   for (std::size_t s = 0; s < v.size(); ++s)
-    v.values[s] = type == SampleType::Float32 ? 0.25f * float(s) - 3.5f : float((s * 37) % (type == SampleType::UInt8 ? 256 : 65536));
+    v.values[s] = type == SampleType::Float32
+                      ? 0.25f * float(s) - 3.5f
+                      : float((s * 37) % (type == SampleType::UInt8 ? 256 : 65536));
   return v;
 }
 
@@ -43,7 +45,8 @@ TEST_CASE("volumes round-trip through TIFF and raw files in every sample type", 
   }
 }
 
-TEST_CASE("a folder of TIFF slices reads as one volume; bad input names the file and the fix", "[imaging]") {
+TEST_CASE("a folder of TIFF slices reads as one volume; bad input names the file and the fix",
+          "[imaging]") {
   const fs::path dir = scratch("slices");
   Volume v = rampVolume(SampleType::UInt16);
   for (int z = 0; z < v.dims.z(); ++z) {
@@ -61,7 +64,8 @@ TEST_CASE("a folder of TIFF slices reads as one volume; bad input names the file
   Volume odd(Eigen::Vector3i(3, 3, 1), v.voxelSize_m);
   odd.type = SampleType::UInt16;
   writeVolume((dir / "slice_9.tif").string(), odd);
-  CHECK_THROWS_WITH(readVolume(dir.string()), Catch::Contains("mixed slice sizes") && Catch::Contains("slice_9.tif"));
+  CHECK_THROWS_WITH(readVolume(dir.string()),
+                    Catch::Contains("mixed slice sizes") && Catch::Contains("slice_9.tif"));
 
   // A truncated TIFF.
   const fs::path whole = dir / "whole.tif";
@@ -85,7 +89,8 @@ TEST_CASE("a folder of TIFF slices reads as one volume; bad input names the file
     std::ofstream h(raw);
     h << "dims = 7 5 40\ntype = uint16\nvoxel_size_m = 1e-5\ndata = novoxel.raw\n";
   }
-  CHECK_THROWS_WITH(readVolume(raw.string()), Catch::Contains("novoxel.raw") && Catch::Contains("truncated"));
+  CHECK_THROWS_WITH(readVolume(raw.string()),
+                    Catch::Contains("novoxel.raw") && Catch::Contains("truncated"));
   // A failed write leaves nothing behind.
   const std::string bad = (dir / "bad.tif").string();
   Volume nan = v;
