@@ -53,7 +53,7 @@ std::optional<ImageContact> imageContact(const PlacedGrain& first, const PlacedG
         const Eigen::Vector3d x = lo + h * Eigen::Vector3d(i, j, k);
         Eigen::Vector3d g1, g2;
         const PhiGrad p1 = s1.at(x, g1);
-        if (p1.outsideBand || p1.phi * v1 > options.weightCutoff * v1) continue;
+        if (p1.outsideBand || double(p1.phi) > options.weightCutoff + options.touching_vox) continue;
         const PhiGrad p2 = s2.at(x, g2);
         if (p2.outsideBand) continue;
         const double f =

@@ -12,10 +12,16 @@
 
 namespace avatar {
 
+/// The sums run over the lattice points where f is within weightCutoff of its minimum: where both
+/// grains' surfaces are within about a voxel of their closest approach. Measured over 5 trials
+/// each (D = 20, 30, 40, noise 2.5 %), a cutoff of 1 against 6 (w > 0.25 %): convex-convex
+/// 0.29 / 0.16 / 0.11 against 0.36 / 0.17 / 0.12 degree, convex-flat 0.31 / 0.24 / 0.19 against
+/// 0.35 / 0.38 / 0.28, convex-concave 2.3 / 0.48 / 0.27 against 2.4 / 0.67 / 0.39: farther out
+/// the sums take in the surfaces' segmentation errors, not the contact.
 struct ImageContactOptions {
   double latticeSpacing_vox = 0.5;  ///< lattice of the sums, in the first grain's voxels
   double touching_vox = 1.0;        ///< a pair touches when min f is below this
-  double weightCutoff = 6.0;        ///< points with f - min f above it are left out (w < 0.25 %)
+  double weightCutoff = 1.0;        ///< points with f - min f above it are left out (w < 37 %)
 };
 
 struct ImageContact {

@@ -29,9 +29,10 @@ TEST_CASE("grain kinematics from two scans: translation and rotation errors belo
 TEST_CASE("contact normals from two level sets: error below target for convex contacts",
           "[imaging]") {
   // Convex-convex and convex-flat meet the 0.4 degree target. Convex-concave (a ball in a dimple
-  // of twice its radius) does not yet: its contact is conforming, the gap stays filled by the
-  // blur over most of the ball's underside and the dimple's fit is poor (3-6 degrees); the bound
-  // below only guards against it getting worse (README, known gaps).
+  // of twice its radius) does not at this D = 20: its contact is conforming, the gap stays filled
+  // by the blur over most of the ball's underside and the dimple's fit is poor (about 2.3
+  // degrees; at D = 40 it meets the target); the bound below only guards against it getting
+  // worse (README, known gaps).
   for (ContactType type :
        {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
     double mean = 0.0;
