@@ -59,8 +59,7 @@ std::vector<int32_t> labelsOf(const std::vector<ImagedGrain>& grains) {
 
 // Everything one station's segmentation yields: the specimen, the grain table, the contacts.
 void writeStation(const std::string& dir, const std::string& suffix, const ImagingResult& r,
-                  double voxel_m) {
-  const std::vector<PlacedGrain> grains = placed(r.grains);
+                  const std::vector<PlacedGrain>& grains, double voxel_m) {
   writeGrainTable(dir + "/grains" + suffix + ".csv", r.grains, voxel_m);
   writeImageContacts(dir + "/contacts" + suffix + ".csv", imageContacts(grains),
                      labelsOf(r.grains));
@@ -81,12 +80,13 @@ int runImage(int argc, char** argv) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Only now that everything is in memory does the output folder appear.
-  writeSpecimen(out, placed(r.grains), grainIds(r.grains));
-  writeStation(out, "", r, voxel_m);
-  writeSceneVdb(out + "/scene.vdb", placed(r.grains), voxel_m);
+  const std::vector<PlacedGrain> grains = placed(r.grains);
+  writeSpecimen(out, grains, grainIds(r.grains));
+  writeStation(out, "", r, grains, voxel_m);
+  writeSceneVdb(out + "/scene.vdb", grains, voxel_m);
   std::printf("IMAGE voxels=%dx%dx%d grains=%zu otsu=%.6g edge_blur_vox=%.3f wall_s=%.2f\n",
-              dims.x(), dims.y(), dims.z(), r.grains.size(), r.otsu.threshold, r.phases.edgeBlur_vox,
-              seconds);
+              dims.x(), dims.y(), dims.z(), r.grains.size(), r.otsu.threshold,
+              r.phases.edgeBlur_vox, seconds);
   return 0;
 }
 
@@ -102,16 +102,9 @@ int runScan(int argc, char** argv) {
         args.number("avatar-voxel-size", "metres per avatar voxel", true);
   const std::vector<PlacedGrain> grains = readSpecimen(
       args.positional()[0], {voxelGiven ? &morphology : nullptr, "--avatar-voxel-size M"});
-  ScanGeometry geometry;
-  geometry.voxelSize_m = args.number("voxel-size", "metres per scan voxel", true);
-  const double margin = args.number("margin", "voxels", true, 4.0) * geometry.voxelSize_m;
-  Eigen::AlignedBox3d box;
-  for (const PlacedGrain& g : grains) {
-    box.extend((g.position_m.array() - g.avatar->boundingRadius_m() - margin).matrix());
-    box.extend((g.position_m.array() + g.avatar->boundingRadius_m() + margin).matrix());
-  }
-  geometry.origin_m = box.min();
-  geometry.dims = (box.sizes() / geometry.voxelSize_m).array().ceil().cast<int>() + 1;
+  const ScanGeometry geometry =
+      scanGeometryAround(grains, args.number("voxel-size", "metres per scan voxel", true),
+                         args.number("margin", "voxels", true, 4.0));
   ScanOptions so;
   so.psfSigma_vox = args.number("psf", "voxels (Gaussian sigma)", false, 0.7);
   so.noiseFraction = args.number("noise", "fraction of the grain-void contrast", false, 0.02);
@@ -150,9 +143,10 @@ int runTrack(int argc, char** argv) {
     diameters.push_back(g.grain.avatar->equivalentDiameter_vox());
   std::nth_element(diameters.begin(), diameters.begin() + std::ptrdiff_t(diameters.size() / 2),
                    diameters.end());
-  const double maxMove_m = args.number("max-displacement", "m", true,
-                                       0.5 * diameters[diameters.size() / 2] * voxel_m);
-  const std::vector<int> match = matchGrains(placed(ra.grains), placed(rb.grains), maxMove_m);
+  const double maxMove_m =
+      args.number("max-displacement", "m", true, 0.5 * diameters[diameters.size() / 2] * voxel_m);
+  const std::vector<PlacedGrain> grainsA = placed(ra.grains), grainsB = placed(rb.grains);
+  const std::vector<int> match = matchGrains(grainsA, grainsB, maxMove_m);
   std::vector<GrainMotion> motion(ra.grains.size());
   const auto start = std::chrono::steady_clock::now();
   std::size_t tracked = 0;
@@ -200,8 +194,8 @@ int runTrack(int argc, char** argv) {
         << "," << m.residual_vox << "," << m.points << "," << (m.converged ? 1 : 0) << "\n";
     }
   });
-  writeStation(out, "_a", ra, voxel_m);
-  writeStation(out, "_b", rb, voxel_m);
+  writeStation(out, "_a", ra, grainsA, voxel_m);
+  writeStation(out, "_b", rb, grainsB, voxel_m);
   std::printf("TRACK grains_a=%zu grains_b=%zu tracked=%zu ms_per_grain=%.2f\n", ra.grains.size(),
               rb.grains.size(), tracked, tracked ? ms / double(tracked) : 0.0);
   return 0;

@@ -77,19 +77,6 @@ std::vector<PlacedGrain> depositedSpecimen(std::size_t grains, double diameter_m
   return placedGrains(sim);
 }
 
-ScanGeometry geometryAround(const std::vector<PlacedGrain>& grains, double voxel_m) {
-  Eigen::AlignedBox3d box;
-  for (const PlacedGrain& g : grains) {
-    box.extend((g.position_m.array() - g.avatar->boundingRadius_m() - 3 * voxel_m).matrix());
-    box.extend((g.position_m.array() + g.avatar->boundingRadius_m() + 3 * voxel_m).matrix());
-  }
-  ScanGeometry geometry;
-  geometry.voxelSize_m = voxel_m;
-  geometry.origin_m = box.min();
-  geometry.dims = (box.sizes() / voxel_m).array().ceil().cast<int>() + 1;
-  return geometry;
-}
-
 // Grains moved into the scan's frame (origin at the centre of voxel 0), as the pipeline reports.
 std::vector<PlacedGrain> inScanFrame(std::vector<PlacedGrain> grains,
                                      const ScanGeometry& geometry) {
@@ -158,7 +145,7 @@ void runImagingSegmentation(std::size_t grains) {
   const double diameter_m = 1.2e-3, voxel_m = diameter_m / 20.0;
   std::cerr << "depositing " << grains << " grains ...\n";
   const std::vector<PlacedGrain> truth = depositedSpecimen(grains, diameter_m);
-  const ScanGeometry geometry = geometryAround(truth, voxel_m);
+  const ScanGeometry geometry = scanGeometryAround(truth, voxel_m, 3.0);
   ScanOptions so;
   so.psfSigma_vox = 0.7;
   so.noiseFraction = 0.02;

@@ -52,7 +52,7 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
   const Eigen::Vector3i n = hi - lo + Eigen::Vector3i::Ones();
   const std::size_t count = std::size_t(n.prod());
   std::vector<uint8_t> own(count), allowed(count);
-  std::vector<float> speed(count), intensity(count);
+  std::vector<float> intensity(count);
   const float mid = phases.threshold();
   for (int k = 0; k < n.z(); ++k)
     for (int j = 0; j < n.y(); ++j)
@@ -65,7 +65,6 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
         own[c] = l == label;
         allowed[c] = l == 0 || l == label;
         intensity[c] = image.values[s];
-        speed[c] = std::clamp((image.values[s] - mid) / (0.5f * contrast), -1.f, 1.f);
       }
   // Positive inside other grains: the signed distance to their watershed regions, except in the
   // necks of this grain's contacts, where it is the distance to the contact's split surface
@@ -87,8 +86,9 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
           if (std::isfinite(split)) others[c] = float(split);
         }
   }
+  const std::vector<float> ownDistance = signedDistanceOfMask(own, n);
   DenseSdf phi(lo, n, 0.f);
-  phi.values = signedDistanceOfMask(own, n);
+  phi.values = ownDistance;
   const float band = 3.f;
   for (float& v : phi.values) v = std::clamp(v, -band, band);
 
@@ -105,7 +105,7 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
           const int I = lo.x() + i, J = lo.y() + j, K = lo.z() + k;
           const float c = phi.at(I, J, K);
           if (std::abs(c) >= band) continue;
-          const float F = at(speed, i, j, k);
+          const float F = std::clamp((at(intensity, i, j, k) - mid) / (0.5f * contrast), -1.f, 1.f);
           double g2 = 0.0;
           const float minus[3] = {c - phi.at(I - 1, J, K), c - phi.at(I, J - 1, K),
                                   c - phi.at(I, J, K - 1)};
@@ -172,7 +172,6 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
   }
   // Outside the own region grown by three voxels nothing belongs to this grain; nothing inside
   // another grain's region does either.
-  const std::vector<float> ownDistance = signedDistanceOfMask(own, n);
   for (std::size_t c = 0; c < count; ++c) {
     const float keepOut = std::max(others[c], ownDistance[c] - 3.f);
     out.values[c] = std::max(out.values[c], keepOut);

@@ -81,6 +81,21 @@ Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& ge
   return fraction;
 }
 
+ScanGeometry scanGeometryAround(const std::vector<PlacedGrain>& grains, double voxelSize_m,
+                                double margin_vox) {
+  Eigen::AlignedBox3d box;
+  for (const PlacedGrain& g : grains) {
+    const double reach = g.avatar->boundingRadius_m() + margin_vox * voxelSize_m;
+    box.extend((g.position_m.array() - reach).matrix());
+    box.extend((g.position_m.array() + reach).matrix());
+  }
+  ScanGeometry geometry;
+  geometry.voxelSize_m = voxelSize_m;
+  geometry.origin_m = box.min();
+  geometry.dims = (box.sizes() / voxelSize_m).array().ceil().cast<int>() + 1;
+  return geometry;
+}
+
 std::vector<ScanObject> scanObjects(const std::vector<PlacedGrain>& grains,
                                     const ScanGeometry& geometry) {
   std::vector<ScanObject> objects;

@@ -48,6 +48,10 @@ double voxelCoverage(const std::function<double(const Eigen::Vector3d&)>& phi_vo
 Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& geometry,
                   const ScanOptions& options);
 
+/// A scan of voxelSize_m holding every grain with margin_vox voxels to spare on each side.
+ScanGeometry scanGeometryAround(const std::vector<PlacedGrain>& grains, double voxelSize_m,
+                                double margin_vox);
+
 /// Placed grains (world metres, any avatar voxel size) as scan objects in `geometry`'s voxels.
 std::vector<ScanObject> scanObjects(const std::vector<PlacedGrain>& grains,
                                     const ScanGeometry& geometry);

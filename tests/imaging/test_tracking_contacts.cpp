@@ -1,8 +1,29 @@
 #include "avatar/imaging/accuracy_trials.h"
+#include "avatar/imaging/grain_tracking.h"
+#include "avatar/vdb/avatar_builders.h"
 
 #include <catch2/catch.hpp>
 
 using namespace avatar;
+
+TEST_CASE("tracking one avatar onto its moved copy recovers the motion exactly", "[imaging]") {
+  // Both level sets exact (the same avatar, placed twice): only the fit's own accuracy is left.
+  AvatarOptions o;
+  o.material.voxelSize_m = 1e-5;
+  const AvatarPtr grain = makeEllipsoidAvatar(Eigen::Vector3d(11, 8, 6), o);
+  const Eigen::AngleAxisd turn(3.0 * M_PI / 180.0, Eigen::Vector3d(1, 2, 3).normalized());
+  const PlacedGrain before{grain, Eigen::Vector3d(2e-4, 3e-4, 4e-4),
+                           Eigen::Quaterniond::Identity()};
+  const PlacedGrain after{grain, before.position_m + Eigen::Vector3d(1.3e-5, -0.4e-5, 0.7e-5),
+                          Eigen::Quaterniond(turn)};
+  const GrainMotion m = trackGrain(before, after);
+  CHECK(m.converged);
+  CHECK((m.translation_m - (after.position_m - before.position_m)).norm() / 1e-5 < 1e-3);
+  CHECK(Eigen::AngleAxisd(m.rotation.toRotationMatrix() * turn.toRotationMatrix().transpose())
+                .angle() *
+            180.0 / M_PI <
+        1e-3);
+}
 
 // A few trials of the bench's sets (bench/imaging_bench runs hundreds): the means must already
 // meet the targets (0.05 voxel, 0.2 degree, 0.4 degree).
