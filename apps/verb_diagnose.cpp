@@ -6,6 +6,7 @@
 
 #include "avatar/dem/diagnose/dem_simulator.h"
 #include "avatar/dem/diagnose/diagnosis_figures.h"
+#include "avatar/dem/diagnose/simulation_checkpoint.h"
 #include "avatar/vdb/atomic_file.h"
 
 #include <chrono>
@@ -55,10 +56,23 @@ int runDiagnose(int argc, char** argv) {
   if (so.shape != "sphere" && so.shape != "irregular")
     throw UsageError("--shape must be sphere or irregular");
   auto simulator = std::make_shared<DemSimulator>(so, &std::cerr);
+  // Every simulation is appended to OUT/checkpoint.txt as it finishes: the same command run
+  // again after a kill replays them and goes on where it stopped. Records are keyed by model and
+  // test conditions, so another candidate list or calibration set reuses them too; other
+  // simulator options are refused.
+  SimulationCheckpoint checkpoint(dir + "/checkpoint.txt", describe(so));
+  simulator->restoreState(checkpoint.state());
+  if (checkpoint.recorded() > 0)
+    std::cerr << "diagnose: resuming from " << checkpoint.path() << " (" << checkpoint.recorded()
+              << " simulations recorded"
+              << (checkpoint.droppedPartialLine() ? ", a cut last line dropped" : "") << ")\n";
+  const TestSimulator simulate = checkpoint.wrap(asTestSimulator(simulator), [&] {
+    for (const auto& [key, values] : simulator->state()) checkpoint.putState(key, values);
+  });
   std::cerr << "diagnose: " << tests.size() << " tests, candidates";
   for (const std::string& id : o.candidates) std::cerr << " " << id;
   std::cerr << "\n";
-  const Diagnosis d = diagnose(tests, asTestSimulator(simulator), o);
+  const Diagnosis d = diagnose(tests, simulate, o);
 
   std::filesystem::create_directories(dir);
   writeDiagnosisJson(dir + "/report.json", d);
@@ -77,9 +91,9 @@ int runDiagnose(int argc, char** argv) {
   std::cout << d.summary;
   std::printf(
       "BENCH diagnose tests=%zu candidates=%zu simulations=%zu wall_s=%.1f cause=%s "
-      "gain=%.3f\n",
-      tests.size(), o.candidates.size(), simulator->runs(), wall, d.cause.c_str(),
-      cause ? cause->gain : 0.0);
+      "gain=%.3f replayed=%zu\n",
+      tests.size(), o.candidates.size(), simulator->runs() + checkpoint.replayed(), wall,
+      d.cause.c_str(), cause ? cause->gain : 0.0, checkpoint.replayed());
   return 0;
 }
 

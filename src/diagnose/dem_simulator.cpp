@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ostream>
 #include <stdexcept>
 
@@ -107,6 +109,97 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   c.triaxial.seed = seed;
   c.membrane.platenTilts = model.platenTilts;
   return curvesOf(runTriaxialCurves(c, 50, nullptr));
+}
+
+namespace {
+
+std::string exact(double x) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%a", x);
+  return text;
+}
+
+double number(const std::string& text, const std::string& key) {
+  char* stop = nullptr;
+  const double x = std::strtod(text.c_str(), &stop);
+  if (stop == text.c_str() || *stop != '\0')
+    throw std::runtime_error("DEM simulator state " + key + ": \"" + text + "\" is not a number");
+  return x;
+}
+
+std::vector<std::string> fields(const std::string& key) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  for (std::size_t at; (at = key.find('@', begin)) != std::string::npos; begin = at + 1)
+    out.push_back(key.substr(begin, at - begin));
+  out.push_back(key.substr(begin));
+  return out;
+}
+
+}  // namespace
+
+std::string describe(const DemSimulatorOptions& o) {
+  std::string s = "grains " + std::to_string(o.grains) + " cylinder_grains " +
+                  std::to_string(o.cylinderGrains) + " shape " + o.shape + " shapes " +
+                  std::to_string(o.shapes) + " d50_m " + exact(o.d50_m) + " voxels_per_diameter " +
+                  exact(o.voxelsPerDiameter) + " density_kg_m3 " + exact(o.density_kg_m3) +
+                  " strain_rate_1_s " + exact(o.axialStrainRate_1_s) + " friction_steps";
+  for (double f : o.frictionSteps) s += " " + exact(f);
+  return s;
+}
+
+std::map<std::string, std::vector<double>> DemSimulator::state() const {
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& [pressure, curve] : porosityCurves_)
+    out["porosity_curve@" + exact(pressure)] = curve;
+  for (const auto& [id, porosity] : clamped_) out["clamped@" + id] = {porosity};
+  for (const auto& [key, packing] : packings_) {
+    // cell (3), then per grain: library index, position (3), quaternion w x y z.
+    std::vector<double> v;
+    for (int a = 0; a < 3; ++a)
+      v.push_back(packing.periodicCell_m ? (*packing.periodicCell_m)[a] : 0.0);
+    for (const GrainPlacement& g : packing.grains) {
+      // runPeriodicTriaxial names the library's avatars a0, a1, ...
+      if (g.avatarId.size() < 2 || g.avatarId[0] != 'a')
+        throw std::logic_error("DEM simulator: a packing grain of avatar " + g.avatarId);
+      v.push_back(double(std::stoul(g.avatarId.substr(1))));
+      v.insert(v.end(), {g.position_m.x(), g.position_m.y(), g.position_m.z(), g.orientation.w(),
+                         g.orientation.x(), g.orientation.y(), g.orientation.z()});
+    }
+    out["packing@" + exact(std::get<0>(key)) + "@" + std::to_string(std::get<1>(key)) + "@" +
+        std::to_string(std::get<2>(key))] = v;
+  }
+  return out;
+}
+
+void DemSimulator::restoreState(const std::map<std::string, std::vector<double>>& state) {
+  for (const auto& [key, v] : state) try {
+      const std::vector<std::string> f = fields(key);
+      if (f[0] == "porosity_curve" && f.size() == 2 && v.size() == o_.frictionSteps.size()) {
+        porosityCurves_[number(f[1], key)] = v;
+      } else if (f[0] == "clamped" && f.size() == 2 && v.size() == 1) {
+        clamped_[f[1]] = v[0];
+      } else if (f[0] == "packing" && f.size() == 4 && v.size() >= 3 && (v.size() - 3) % 8 == 0) {
+        GrainState g;
+        g.periodicCell_m = Eigen::Vector3d(v[0], v[1], v[2]);
+        for (std::size_t at = 3; at < v.size(); at += 8) {
+          if (!(v[at] >= 0 && v[at] < double(library_.size())))
+            throw std::runtime_error("DEM simulator state " + key + ": avatar index out of range");
+          GrainPlacement p;
+          p.avatarId = "a" + std::to_string(std::size_t(v[at]));
+          p.position_m = Eigen::Vector3d(v[at + 1], v[at + 2], v[at + 3]);
+          p.orientation = Eigen::Quaterniond(v[at + 4], v[at + 5], v[at + 6], v[at + 7]);
+          g.grains.push_back(p);
+        }
+        packings_[std::make_tuple(number(f[1], key), std::stol(f[2]), uint32_t(std::stoul(f[3])))] =
+            g;
+      } else {
+        throw std::runtime_error("DEM simulator state " + key + " (" + std::to_string(v.size()) +
+                                 " values): not a state this simulator writes (other options?)");
+      }
+    } catch (const std::logic_error&) {  // std::stol and friends
+      throw std::runtime_error("DEM simulator state " + key + ": unreadable");
+    }
 }
 
 TestSimulator asTestSimulator(const std::shared_ptr<DemSimulator>& simulator) {

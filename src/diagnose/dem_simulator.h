@@ -30,6 +30,9 @@ struct DemSimulatorOptions {
   std::vector<double> frictionSteps = {0.0, 0.1, 0.25, 0.5, 1.0};  ///< of the porosity curve
 };
 
+/// Every option on one line: what a checkpoint of this simulator's runs is valid for.
+std::string describe(const DemSimulatorOptions& options);
+
 class DemSimulator {
  public:
   explicit DemSimulator(const DemSimulatorOptions& options, std::ostream* progress = nullptr);
@@ -40,6 +43,14 @@ class DemSimulator {
   /// Porosity targets that were out of the avatars' reach (test id -> reachable bound).
   const std::map<std::string, double>& clamped() const { return clamped_; }
   std::size_t runs() const { return runs_; }
+
+  /// Everything later runs depend on, as named number lists for a diagnosis checkpoint: the
+  /// porosity-friction curves (packed with the contact law of the first model that needed them),
+  /// the isotropic packings (a run from a stored packing differs from one that packs) and the
+  /// clamped porosities. restoreState takes them back, so that a resumed diagnosis simulates what
+  /// the interrupted one would have; it throws std::runtime_error for a list it cannot read.
+  std::map<std::string, std::vector<double>> state() const;
+  void restoreState(const std::map<std::string, std::vector<double>>& state);
 
  private:
   DemSimulatorOptions o_;

@@ -84,7 +84,10 @@ expect_error "unknown model 'breakage'" diagnose --measured "$dir/m1.csv" "$dir/
 printf 'eps1 epsv eps3 epsq e q p eta\n[%%] [%%] [%%] [%%] [-] [MPa] [kPa] [-]\n\n' > "$dir/T1.dat"
 expect_error "column q is in [MPa]" diagnose --measured "$dir/T1.dat" "$dir/m2.csv" -o "$dir/dg"
 expect_error "T9" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --calibrate T9 --grains 8 -o "$dir/dg"
-[[ -e "$dir/dg/report.json" ]] && { echo "FAIL: diagnose left a report after an error"; fail=1; }
+[[ -e "$dir/dg" ]] && { echo "FAIL: diagnose left output (or a checkpoint) after an error"; fail=1; }
+# A checkpoint written with other simulator options is refused, not replayed.
+mkdir -p "$dir/dg2" && printf '# avatar diagnosis checkpoint 1\noptions grains 7\n' > "$dir/dg2/checkpoint.txt"
+expect_error "written by a diagnosis of other inputs" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" -o "$dir/dg2"
 # A triaxial run resumed from its checkpoint ends exactly where an uninterrupted one does.
 for form in rigid membrane; do
   for strain in 0.006 0.003; do

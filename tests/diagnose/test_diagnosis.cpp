@@ -5,6 +5,7 @@
 // suite.)
 #include "../test_helpers.h"
 #include "avatar/dem/diagnose/diagnosis.h"
+#include "avatar/dem/diagnose/simulation_checkpoint.h"
 #include "diagnose_fixtures.h"
 
 #include <catch2/catch.hpp>
@@ -125,4 +126,82 @@ TEST_CASE("diagnosis of baseline data: none, and report.json", "[diagnose]") {
                                return o;
                              }()),
                     Catch::Contains("T9"));
+}
+
+TEST_CASE("a diagnosis killed part way resumes from its checkpoint to the same report",
+          "[diagnose]") {
+  const ModelSettings hidden = findModel("rolling_resistance").settings({3e4, 0.45, 0.12});
+  const std::vector<MeasuredTest> tests = measuredWith(hidden);
+  DiagnosisOptions o = options();
+  o.candidates = {"hertz", "rolling_resistance"};
+  const Diagnosis whole = diagnose(tests, analyticSimulation, o);
+  REQUIRE(whole.simulations > 100);
+
+  const std::string folder = test::tempFolder("checkpoint"), path = folder + "/checkpoint.txt";
+  // Behind a checkpoint a diagnosis repeats no simulation (the calibrated parameters' runs on
+  // the calibration tests are already recorded), and reports the same.
+  SimulationCheckpoint memo(folder + "/memo.txt", "analytic simulator");
+  const Diagnosis memoised = diagnose(tests, memo.wrap(analyticSimulation), o);
+  const std::size_t distinct = memo.recorded();
+  CHECK(distinct + memo.replayed() == whole.simulations);
+  CHECK(distinct < whole.simulations);
+  CHECK(memoised.baseline.predictionError == whole.baseline.predictionError);
+  const std::size_t killedAfter = 77;
+  {
+    SimulationCheckpoint checkpoint(path, "analytic simulator");
+    std::size_t calls = 0;
+    const TestSimulator dying = [&](const ModelSettings& m, const TestCondition& c, uint32_t seed) {
+      if (calls++ == killedAfter) throw std::runtime_error("killed");
+      return analyticSimulation(m, c, seed);
+    };
+    CHECK_THROWS_WITH(diagnose(tests, checkpoint.wrap(dying), o), "killed");
+    CHECK(checkpoint.recorded() == killedAfter);
+  }
+  {  // The kill also cut the record being written.
+    std::ofstream cut(path, std::ios::app);
+    cut << "sim form=periodic;tilt=0 300 0x0p+0 0x1p-3";
+  }
+  SimulationCheckpoint checkpoint(path, "analytic simulator");
+  CHECK(checkpoint.droppedPartialLine());
+  CHECK(checkpoint.recorded() == killedAfter);
+  std::size_t calls = 0;
+  const Diagnosis resumed = diagnose(
+      tests, checkpoint.wrap([&](const ModelSettings& m, const TestCondition& c, uint32_t seed) {
+        ++calls;
+        return analyticSimulation(m, c, seed);
+      }),
+      o);
+  // Only what the killed run had not done is simulated, and the report is the same to the bit
+  // (replayed curves are exact: hexadecimal floats).
+  CHECK(calls == distinct - killedAfter);
+  CHECK(checkpoint.replayed() == whole.simulations - calls);
+  CHECK(resumed.cause == whole.cause);
+  CHECK(resumed.baseline.parameters == whole.baseline.parameters);
+  CHECK(resumed.baseline.predictionError == whole.baseline.predictionError);
+  REQUIRE(resumed.candidates.size() == whole.candidates.size());
+  for (std::size_t k = 0; k < whole.candidates.size(); ++k) {
+    CHECK(resumed.candidates[k].parameters == whole.candidates[k].parameters);
+    CHECK(resumed.candidates[k].predictionError == whole.candidates[k].predictionError);
+  }
+
+  // State records round-trip, and a third run replays everything.
+  checkpoint.putState("porosity_curve@1e5", {0.37, 0.39, 0.41});
+  SimulationCheckpoint again(path, "analytic simulator");
+  CHECK(again.state().at("porosity_curve@1e5") == std::vector<double>{0.37, 0.39, 0.41});
+  CHECK(again.recorded() == distinct);
+  CHECK(!again.droppedPartialLine());
+
+  // A checkpoint of other simulator options, or a corrupt record, is refused with the file, the
+  // line and the fix.
+  CHECK_THROWS_WITH(
+      SimulationCheckpoint(path, "another simulator"),
+      Catch::Contains(path) && Catch::Contains("other inputs") && Catch::Contains("delete"));
+  {
+    std::ofstream bad(path, std::ios::app);
+    bad << "sim form=periodic 2 0x0p+0 0x1p-3 1 2 3 4 5 6 7 oops\n";
+  }
+  CHECK_THROWS_WITH(SimulationCheckpoint(path, "analytic simulator"),
+                    Catch::Contains(path) &&
+                        Catch::Contains("line " + std::to_string(2 + distinct + 2)) &&
+                        Catch::Contains("oops"));
 }

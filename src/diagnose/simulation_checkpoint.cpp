@@ -1,0 +1,192 @@
+#include "avatar/dem/diagnose/simulation_checkpoint.h"
+
+#include "avatar/vdb/atomic_file.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <ios>
+#include <sstream>
+#include <stdexcept>
+
+namespace avatar {
+namespace {
+
+const char* const kHeader = "# avatar diagnosis checkpoint 1";
+
+std::string hex(double x) {
+  std::ostringstream s;
+  s << std::hexfloat << x;
+  return s.str();
+}
+
+/// Whitespace would split a record's tokens: test ids are file stems and may hold spaces.
+std::string token(const std::string& text) {
+  std::string out;
+  for (char c : text)
+    out += (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '%') ? '_' : c;
+  return out;
+}
+
+std::string oneLine(const std::string& text) {
+  std::string out = text;
+  for (char& c : out)
+    if (c == '\n' || c == '\r') c = ' ';
+  return out;
+}
+
+std::vector<std::string> tokens(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  for (std::string t; in >> t;) out.push_back(t);
+  return out;
+}
+
+}  // namespace
+
+std::string SimulationCheckpoint::key(const ModelSettings& m, const TestCondition& t,
+                                      uint32_t seed) {
+  const ContactParameters& c = m.contact;
+  std::ostringstream k;
+  k << "form=" << token(m.form) << ";tilt=" << int(m.platenTilts)
+    << ";normal=" << token(c.normalLaw) << ";tangential=" << token(c.tangentialLaw)
+    << ";kn=" << hex(c.normalStiffness_N_m) << ";E=" << hex(c.youngModulus_Pa)
+    << ";nu=" << hex(c.poissonRatio) << ";kt=" << hex(c.shearStiffness_N_m)
+    << ";mu=" << hex(c.friction) << ";e=" << hex(c.restitution) << ";mur=" << hex(c.rollingFriction)
+    << ";test=" << token(t.id) << ";n0=" << hex(t.porosity0) << ";p=" << hex(t.cellPressure_Pa)
+    << ";eps=" << hex(t.maxAxialStrain) << ";seed=" << seed;
+  return k.str();
+}
+
+SimulationCheckpoint::SimulationCheckpoint(std::string path, const std::string& options)
+    : path_(std::move(path)) {
+  load(oneLine(options));
+}
+
+void SimulationCheckpoint::load(const std::string& options) {
+  options_ = options;
+  if (!std::filesystem::exists(path_)) return;  // written with the first record
+  std::ifstream in(path_, std::ios::binary);
+  if (!in) throwFileError(path_, "cannot read the diagnosis checkpoint");
+  std::stringstream whole;
+  whole << in.rdbuf();
+  const std::string text = whole.str();
+  auto corrupt = [&](std::size_t line, const std::string& what) {
+    throwFileError(path_, "line " + std::to_string(line) + ": " + what +
+                              "; delete the checkpoint to start the diagnosis afresh");
+  };
+  std::size_t begin = 0, lineNo = 0, goodBytes = 0;
+  while (begin < text.size()) {
+    const std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) {  // cut short by a kill: the newline is written last
+      droppedPartialLine_ = true;
+      break;
+    }
+    const std::string line = text.substr(begin, end - begin);
+    ++lineNo;
+    begin = end + 1;
+    if (lineNo == 1) {
+      if (line != kHeader)
+        corrupt(1, "not a diagnosis checkpoint (expected \"" + std::string(kHeader) + "\")");
+    } else if (lineNo == 2) {
+      if (line.rfind("options ", 0) != 0) corrupt(2, "no options line");
+      if (line.substr(8) != options)
+        throwFileError(path_, "written by a diagnosis of other inputs (was: " + line.substr(8) +
+                                  "; now: " + options +
+                                  "): write to another -o folder, or delete the checkpoint");
+    } else {
+      const std::vector<std::string> t = tokens(line);
+      auto number = [&](std::size_t i) {
+        if (i >= t.size()) corrupt(lineNo, "too few values");
+        char* stop = nullptr;
+        const double x = std::strtod(t[i].c_str(), &stop);
+        if (stop == t[i].c_str() || *stop != '\0')
+          corrupt(lineNo, "\"" + t[i] + "\" is not a number");
+        return x;
+      };
+      auto count = [&](std::size_t i, std::size_t limit) {
+        const double n = number(i);
+        if (!(n >= 0 && n <= double(limit) && n == std::floor(n))) corrupt(lineNo, "bad count");
+        return std::size_t(n);
+      };
+      if (t.size() < 3) corrupt(lineNo, "a record needs a kind, a key and a count");
+      if (t[0] == "state") {
+        const std::size_t n = count(2, t.size());
+        if (t.size() != 3 + n) corrupt(lineNo, "expected " + std::to_string(n) + " values");
+        std::vector<double> v;
+        for (std::size_t i = 0; i < n; ++i) v.push_back(number(3 + i));
+        state_[t[1]] = v;
+      } else if (t[0] == "sim") {
+        const std::size_t n = count(2, t.size());
+        if (t.size() != 3 + 5 * n) corrupt(lineNo, "expected 5 x " + std::to_string(n) + " values");
+        TriaxialCurves c;
+        std::vector<double>* columns[5] = {&c.axialStrain, &c.volumetricStrain, &c.stressRatio,
+                                           &c.q_Pa, &c.p_Pa};
+        for (std::size_t a = 0; a < 5; ++a)
+          for (std::size_t i = 0; i < n; ++i) columns[a]->push_back(number(3 + a * n + i));
+        simulations_[t[1]] = c;
+      } else {
+        corrupt(lineNo, "unknown record \"" + t[0] + "\"");
+      }
+    }
+    goodBytes = begin;
+  }
+  if (lineNo < 2) throwFileError(path_, "no header: not a diagnosis checkpoint; delete it");
+  if (droppedPartialLine_) std::filesystem::resize_file(path_, goodBytes);
+}
+
+void SimulationCheckpoint::append(const std::string& line) {
+  if (!std::filesystem::exists(path_)) {
+    const std::filesystem::path parent = std::filesystem::path(path_).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    writeTextAtomically(
+        path_, 6, [&](std::ostream& out) { out << kHeader << "\noptions " << options_ << "\n"; });
+  }
+  std::ofstream out(path_, std::ios::app | std::ios::binary);
+  out << line << '\n';
+  out.flush();
+  if (!out) throwFileError(path_, "cannot append to the diagnosis checkpoint (disk full?)");
+}
+
+void SimulationCheckpoint::putState(const std::string& key, const std::vector<double>& values) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto known = state_.find(token(key));
+  if (known != state_.end() && known->second == values) return;
+  state_[token(key)] = values;
+  std::string line = "state " + token(key) + " " + std::to_string(values.size());
+  for (double v : values) line += " " + hex(v);
+  append(line);
+}
+
+TestSimulator SimulationCheckpoint::wrap(TestSimulator simulate, std::function<void()> afterRun) {
+  return [this, simulate = std::move(simulate), afterRun = std::move(afterRun)](
+             const ModelSettings& m, const TestCondition& t, uint32_t seed) {
+    const std::string k = key(m, t, seed);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto known = simulations_.find(k);
+      if (known != simulations_.end()) {
+        ++replayed_;
+        return known->second;
+      }
+    }
+    TriaxialCurves c = simulate(m, t, seed);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::string line = "sim " + k + " " + std::to_string(c.size());
+      for (const std::vector<double>* column :
+           {&c.axialStrain, &c.volumetricStrain, &c.stressRatio, &c.q_Pa, &c.p_Pa}) {
+        if (column->size() != c.size())
+          throw std::logic_error("checkpoint: a simulation's curves have unequal lengths");
+        for (double v : *column) line += " " + hex(v);
+      }
+      append(line);
+      simulations_[k] = c;
+    }
+    if (afterRun) afterRun();
+    return c;
+  };
+}
+
+}  // namespace avatar

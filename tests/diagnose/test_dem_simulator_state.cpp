@@ -1,0 +1,42 @@
+// A resumed diagnosis must simulate what the interrupted one would have: the LS-DEM simulator's
+// state (porosity curve, packings, clamped porosities) restored into a new simulator gives the
+// same curves to the bit as the simulator that made it.
+#include "avatar/dem/diagnose/dem_simulator.h"
+
+#include <catch2/catch.hpp>
+
+using namespace avatar;
+
+TEST_CASE("DEM simulator state restored gives the same runs", "[diagnose][slow]") {
+  DemSimulatorOptions so;
+  so.grains = 60;  // the smallest periodic cell twice the grain reach at these porosities
+  // One packing (about 13 s of the test's 17): both steps of the porosity curve share it.
+  so.frictionSteps = {0.0, 0.0};
+  ModelSettings model;
+  TestCondition test;
+  test.id = "T1";
+  test.porosity0 = 0.30;  // denser than 60 spheres pack: clamped, and reported so
+  test.cellPressure_Pa = 1e5;
+  test.maxAxialStrain = 0.002;
+  ModelSettings stiffer = model;
+  stiffer.contact.friction = 0.6;
+
+  DemSimulator first(so);
+  first(model, test, 1);  // packs the curve (whose friction-0 packing, seed 1, this test uses)
+  const auto state = first.state();
+  const TriaxialCurves reused = first(stiffer, test, 1);  // from the stored packing
+  REQUIRE(first.clamped().count("T1") == 1);
+
+  DemSimulator resumed(so);
+  resumed.restoreState(state);
+  CHECK(resumed.state() == state);
+  const TriaxialCurves again = resumed(stiffer, test, 1);
+  CHECK(again.axialStrain == reused.axialStrain);
+  CHECK(again.stressRatio == reused.stressRatio);
+  CHECK(again.volumetricStrain == reused.volumetricStrain);
+  CHECK(resumed.clamped().at("T1") == first.clamped().at("T1"));
+  CHECK(resumed.runs() == 1);  // nothing packed again
+
+  CHECK_THROWS_WITH(resumed.restoreState({{"packing@x@1@2", {1.0}}}),
+                    Catch::Contains("packing@x@1@2"));
+}
