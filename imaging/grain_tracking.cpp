@@ -24,9 +24,10 @@ Eigen::Vector3d rotate(const Eigen::Vector3d& r, const Eigen::Vector3d& p) {
   return p + 2.0 * w * rp + 2.0 * r.cross(rp);
 }
 
-/// phi_new (old avatar voxels) and its gradient at a point given in old avatar voxels, world axes.
+/// phi_new (old avatar voxels) and, when `gradient` is given, its gradient at a point given in
+/// old avatar voxels, world axes (residual-only evaluations of the fit skip the gradient).
 using NewLevelSet =
-    std::function<bool(const Eigen::Vector3d& x_vox, double& phi, Eigen::Vector3d& gradient)>;
+    std::function<bool(const Eigen::Vector3d& x_vox, double& phi, Eigen::Vector3d* gradient)>;
 
 struct MismatchFunctor {
   using Scalar = double;
@@ -47,10 +48,9 @@ struct MismatchFunctor {
     const ShellPoint& p = (*points)[a];
     const Eigen::Vector3d moved = centre_vox + x.head<3>() + rotate(x.tail<3>(), p.offset_vox);
     double phi = 0.0;
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    phiNew(moved, phi, g);
+    if (gradient) gradient->setZero();
+    phiNew(moved, phi, gradient);
     residual = phi - p.phiOld;
-    if (gradient) *gradient = g;
   }
 
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
@@ -89,26 +89,38 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
   const Avatar& old = *before.avatar;
   const Eigen::Matrix3d rOld = before.orientation.toRotationMatrix();
   const Eigen::Vector3d centre = before.position_m / old.voxelSize_m();
+  // One cached accessor for the whole lattice (visited x fastest, so consecutive samples share
+  // sub-bricks): Avatar::sampleFrame starts a fresh one per sample, which made the band search
+  // 80 % of a D = 40 grain's tracking time.
+  SparseSdf::Accessor accessor(old.field());
+  const Eigen::Vector3f origin = old.originIndex();
+  auto sampleAt = [&](const Eigen::Vector3d& m) {
+    return accessor.sample(float(m.x()) + origin.x(), float(m.y()) + origin.y(),
+                           float(m.z()) + origin.z());
+  };
   // A lattice over the grain's box, visited only in coarse cells (4 x 4 x 4 points) whose centre
   // is near enough to the surface: D^2, not D^3, samples.
   std::vector<std::pair<Eigen::Vector3d, double>> band;  // frame point, phi
   constexpr int kCell = 4;
   const int n = int(std::ceil((old.boundingRadius_vox() + hi + 1.0) / (spacing * kCell))) * kCell;
-  const double reach =
-      std::max(std::abs(lo), std::abs(hi)) + 0.5 * std::sqrt(3.0) * kCell * spacing;
+  const double bandReach = std::max(std::abs(lo), std::abs(hi));
+  const double reach = bandReach + 0.5 * std::sqrt(3.0) * kCell * spacing;
   for (int K = -n; K < n; K += kCell)
     for (int J = -n; J < n; J += kCell)
       for (int I = -n; I < n; I += kCell) {
         const Eigen::Vector3d c =
             (Eigen::Vector3d(I, J, K).array() + 0.5 * (kCell - 1)).matrix() * spacing;
-        const PhiGrad sc = old.sampleFrame(float(c.x()), float(c.y()), float(c.z()));
-        if (std::abs(sc.phi) > reach)
-          continue;  // beyond the band a sample is a bound on |phi|: safe
+        const PhiGrad sc = sampleAt(c);
+        const double phiC = std::abs(double(sc.phi));
+        if (phiC > reach) continue;  // beyond the band a sample is a bound on |phi|: safe
         for (int k = K; k < K + kCell; ++k)
           for (int j = J; j < J + kCell; ++j)
             for (int i = I; i < I + kCell; ++i) {
               const Eigen::Vector3d m = Eigen::Vector3d(i, j, k) * spacing;
-              const PhiGrad s = old.sampleFrame(float(m.x()), float(m.y()), float(m.z()));
+              // A distance is 1-Lipschitz: |phi(m)| >= |phi(c)| - |m - c| (1.1: the
+              // interpolant's slope may exceed 1 a little; only real samples at c bound).
+              if (!sc.outsideBand && phiC - 1.1 * (m - c).norm() > bandReach) continue;
+              const PhiGrad s = sampleAt(m);
               if (s.outsideBand || s.phi < lo || s.phi > hi) continue;
               band.emplace_back(m, double(s.phi));
             }
@@ -129,9 +141,7 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
       for (int a = 0; a < 3; ++a) {
         Eigen::Vector3f e = Eigen::Vector3f::Zero();
         e[a] = 0.5f;
-        const Eigen::Vector3f mp = m.cast<float>() + e, mm = m.cast<float>() - e;
-        const PhiGrad gp = old.sampleFrame(mp.x(), mp.y(), mp.z()),
-                      gm = old.sampleFrame(mm.x(), mm.y(), mm.z());
+        const PhiGrad gp = sampleAt(m + e.cast<double>()), gm = sampleAt(m - e.cast<double>());
         const Eigen::Vector3d np = Eigen::Vector3d(gp.grad[0], gp.grad[1], gp.grad[2]).normalized();
         const Eigen::Vector3d nm = Eigen::Vector3d(gm.grad[0], gm.grad[1], gm.grad[2]).normalized();
         kappa += np[a] - nm[a];
@@ -187,11 +197,11 @@ GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after,
   const Eigen::Vector3d afterCentre = after.position_m / v0;
   const Avatar* avatar = after.avatar.get();
   const double scale = v0 / v1;  // new voxels per old voxel
-  const NewLevelSet phiNew = [=](const Eigen::Vector3d& x, double& phi, Eigen::Vector3d& g) {
+  const NewLevelSet phiNew = [=](const Eigen::Vector3d& x, double& phi, Eigen::Vector3d* g) {
     const Eigen::Vector3d m = toAfterFrame * (x - afterCentre);
     const PhiGrad s = avatar->sampleFrame(float(m.x()), float(m.y()), float(m.z()));
     phi = double(s.phi) / scale;
-    g = toAfterFrame.transpose() * Eigen::Vector3d(s.grad[0], s.grad[1], s.grad[2]) / scale;
+    if (g) *g = toAfterFrame.transpose() * Eigen::Vector3d(s.grad[0], s.grad[1], s.grad[2]) / scale;
     return !s.outsideBand;
   };
   return fitMotion(points, phiNew, before.position_m / v0,
@@ -213,40 +223,42 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
   const double scale = vi / v0;  // old avatar voxels per image voxel
   const PhaseModel phases = after.phases;
   const NewLevelSet phiNew = [&image, phases, scale](const Eigen::Vector3d& x, double& phi,
-                                                     Eigen::Vector3d& grad) {
+                                                     Eigen::Vector3d* grad) {
     // Catmull-Rom (C1, exact for quadratics) intensity and its analytic gradient. Trilinear
     // interpolation of a blurred edge errs by ~0.08 voxel of distance between voxel centres, a
     // pattern tied to the image grid that pulled fitted rotations back to where the shell points
-    // fall on voxel centres.
+    // fall on voxel centres. Separable: each of the 16 rows along x is summed once.
     const Eigen::Vector3d p = x / scale;  // image index coordinates
     const Eigen::Vector3i base = p.array().floor().cast<int>();
     const Eigen::Vector3d f = p - base.cast<double>();
     double w[3][4], dw[3][4];
+    int index[3][4];
     for (int a = 0; a < 3; ++a) {
       const double t = f[a], t2 = t * t, t3 = t2 * t;
       w[a][0] = 0.5 * (-t3 + 2 * t2 - t), w[a][1] = 0.5 * (3 * t3 - 5 * t2 + 2);
       w[a][2] = 0.5 * (-3 * t3 + 4 * t2 + t), w[a][3] = 0.5 * (t3 - t2);
       dw[a][0] = 0.5 * (-3 * t2 + 4 * t - 1), dw[a][1] = 0.5 * (9 * t2 - 10 * t);
       dw[a][2] = 0.5 * (-9 * t2 + 8 * t + 1), dw[a][3] = 0.5 * (3 * t2 - 2 * t);
+      for (int q = 0; q < 4; ++q) index[a][q] = std::clamp(base[a] - 1 + q, 0, image.dims[a] - 1);
     }
-    double I = 0.0;
-    Eigen::Vector3d dI = Eigen::Vector3d::Zero();
-    for (int c = 0; c < 4; ++c) {
-      const int k = std::clamp(base.z() - 1 + c, 0, image.dims.z() - 1);
+    double I = 0.0, dIx = 0.0, dIy = 0.0, dIz = 0.0;
+    for (int c = 0; c < 4; ++c)
       for (int b2 = 0; b2 < 4; ++b2) {
-        const int j = std::clamp(base.y() - 1 + b2, 0, image.dims.y() - 1);
+        double row = 0.0, rowDx = 0.0;
         for (int a = 0; a < 4; ++a) {
-          const int i = std::clamp(base.x() - 1 + a, 0, image.dims.x() - 1);
-          const double v = image.at(i, j, k);
-          I += w[0][a] * w[1][b2] * w[2][c] * v;
-          dI += v * Eigen::Vector3d(dw[0][a] * w[1][b2] * w[2][c], w[0][a] * dw[1][b2] * w[2][c],
-                                    w[0][a] * w[1][b2] * dw[2][c]);
+          const double v = image.at(index[0][a], index[1][b2], index[2][c]);
+          row += w[0][a] * v;
+          rowDx += dw[0][a] * v;
         }
+        const double wyz = w[1][b2] * w[2][c];
+        I += wyz * row;
+        dIx += wyz * rowDx;
+        dIy += dw[1][b2] * w[2][c] * row;
+        dIz += w[1][b2] * dw[2][c] * row;
       }
-    }
     double slope = 0.0;
-    phi = edgeDistance_vox(I, phases, &slope) * scale;  // image voxels -> old avatar voxels
-    grad = slope * dI;                                  // d phi / d x (the voxel scales cancel)
+    phi = edgeDistance_vox(I, phases, &slope) * scale;         // image voxels -> old avatar voxels
+    if (grad) *grad = slope * Eigen::Vector3d(dIx, dIy, dIz);  // the voxel scales cancel
     return true;
   };
   return fitMotion(points, phiNew, before.position_m / v0, guess_m / v0, v0, options);
