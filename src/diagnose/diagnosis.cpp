@@ -13,6 +13,10 @@
 namespace avatar {
 namespace {
 
+/// The curve error a failed run scores: several times any real misfit (curve errors of fitted
+/// models are 0.02-1.5), so calibrations avoid where runs fail.
+constexpr double kFailedRunError = 5.0;
+
 // One parameter set on a list of tests: per test (in the list's order), the curve error of each
 // realisation, the features' scatter (when asked for) and the first realisation's curves.
 struct Evaluation {
@@ -64,8 +68,24 @@ class Runner {
     for (std::size_t t : which) {
       std::vector<double> errors;
       std::vector<CurveFeatures> features;
+      bool first = true;
       for (std::size_t r = 0; r < o_.realisations; ++r) {
-        const TriaxialCurves c = simulate_(settings, conditions_[t], o_.seed + uint32_t(r));
+        TriaxialCurves c;
+        try {
+          c = simulate_(settings, conditions_[t], o_.seed + uint32_t(r));
+        } catch (const std::invalid_argument&) {
+          throw;  // the simulator cannot run this model at all: the caller skips it
+        } catch (const std::runtime_error& failure) {
+          // One run that failed (a cell squeezed below twice the grain reach, a servo that lost
+          // its pressure) must not end hours of diagnosis: it scores kFailedRunError, which the
+          // optimiser steers away from, and is reported.
+          ++simulations;
+          ++failedSimulations;
+          if (firstFailure.empty())
+            firstFailure = tests_[t].id + " (" + model.id + "): " + failure.what();
+          errors.push_back(kFailedRunError);
+          continue;
+        }
         ++simulations;
         errors.push_back(curveError(tests_[t].curves, c, o_.maxAxialStrain).combined);
         if (withFeatures) {
@@ -73,10 +93,17 @@ class Runner {
           f.maxAxialStrain = conditions_[t].maxAxialStrain;
           features.push_back(curveFeatures(c, f, tests_[t].id + " (" + model.id + ")"));
         }
-        if (r == 0) e.first.push_back(c);
+        if (first) e.first.push_back(c);
+        first = false;
       }
+      if (first) e.first.emplace_back();  // every realisation failed: nothing to plot
       e.errors.push_back(errors);
-      if (withFeatures) e.features.push_back(featureScatter(features));
+      if (withFeatures) {
+        if (features.empty())
+          throw std::runtime_error("diagnose: every realisation of " + tests_[t].id + " with the " +
+                                   model.id + " model failed, the last: " + firstFailure);
+        e.features.push_back(featureScatter(features));
+      }
     }
     return e;
   }
@@ -115,7 +142,8 @@ class Runner {
   }
 
   const std::vector<TestCondition>& conditions() const { return conditions_; }
-  std::size_t simulations = 0;
+  std::size_t simulations = 0, failedSimulations = 0;
+  std::string firstFailure;
 
  private:
   const std::vector<MeasuredTest>& tests_;
@@ -252,6 +280,7 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
     d.candidates.push_back(f);
   }
   d.simulations = runner.simulations;
+  d.failedSimulations = runner.failedSimulations;
 
   const ModelFit* best = nullptr;
   for (const ModelFit& f : d.candidates)
@@ -284,6 +313,10 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
       << "to calibrate " << std::setprecision(3) << d.baseline.predictionError << " -> "
       << best->predictionError;
   s << "\n";
+  if (runner.failedSimulations > 0)
+    s << runner.failedSimulations << " of " << runner.simulations
+      << " simulations failed and were scored as a curve error of " << kFailedRunError
+      << "; the first: " << runner.firstFailure << "\n";
   d.summary = s.str();
   return d;
 }
@@ -303,6 +336,7 @@ void writeDiagnosisJson(const std::string& path, const Diagnosis& d) {
   };
   writeTextAtomically(path, 9, [&](std::ostream& out) {
     out << "{\n  \"cause\": \"" << d.cause << "\",\n  \"simulations\": " << d.simulations
+        << ",\n  \"failed_simulations\": " << d.failedSimulations
         << ",\n  \"baseline\": {\"params\": " << params(d.baseline)
         << ", \"calibration_error\": " << number(d.baseline.calibrationError)
         << ", \"prediction_error\": " << number(d.baseline.predictionError) << "},\n"

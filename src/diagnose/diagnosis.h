@@ -64,7 +64,8 @@ struct Diagnosis {
   std::vector<DiscrepancyTrend> trends;
   std::vector<std::string> calibrationTests, predictionTests;
   std::size_t simulations = 0;
-  std::string summary;  ///< a few human-readable lines
+  std::size_t failedSimulations = 0;  ///< runs that threw; each scored a large curve error
+  std::string summary;                ///< a few human-readable lines
 };
 
 Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& simulate,

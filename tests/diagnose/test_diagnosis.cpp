@@ -128,6 +128,10 @@ TEST_CASE("diagnosis of baseline data: none, and report.json", "[diagnose]") {
                     Catch::Contains("T9"));
 }
 
+namespace {
+struct Killed {};  ///< a kill, as opposed to a run that fails
+}  // namespace
+
 TEST_CASE("a diagnosis killed part way resumes from its checkpoint to the same report",
           "[diagnose]") {
   const ModelSettings hidden = findModel("rolling_resistance").settings({3e4, 0.45, 0.12});
@@ -151,10 +155,10 @@ TEST_CASE("a diagnosis killed part way resumes from its checkpoint to the same r
     SimulationCheckpoint checkpoint(path, "analytic simulator");
     std::size_t calls = 0;
     const TestSimulator dying = [&](const ModelSettings& m, const TestCondition& c, uint32_t seed) {
-      if (calls++ == killedAfter) throw std::runtime_error("killed");
+      if (calls++ == killedAfter) throw Killed{};  // not a failed run: the process ends
       return analyticSimulation(m, c, seed);
     };
-    CHECK_THROWS_WITH(diagnose(tests, checkpoint.wrap(dying), o), "killed");
+    CHECK_THROWS_AS(diagnose(tests, checkpoint.wrap(dying), o), Killed);
     CHECK(checkpoint.recorded() == killedAfter);
   }
   {  // The kill also cut the record being written.
@@ -204,4 +208,25 @@ TEST_CASE("a diagnosis killed part way resumes from its checkpoint to the same r
                     Catch::Contains(path) &&
                         Catch::Contains("line " + std::to_string(2 + distinct + 2)) &&
                         Catch::Contains("oops"));
+}
+
+TEST_CASE("simulations that fail are scored, reported, and do not end the diagnosis",
+          "[diagnose]") {
+  const ModelSettings hidden = findModel("rolling_resistance").settings({3e4, 0.45, 0.12});
+  DiagnosisOptions o = options();
+  o.candidates = {"hertz", "rolling_resistance"};
+  // Runs with a soft linear contact fail, as a squeezed periodic cell does in LS-DEM.
+  const TestSimulator fragile = [](const ModelSettings& m, const TestCondition& c, uint32_t seed) {
+    if (m.contact.normalLaw == "linear" && m.contact.normalStiffness_N_m < 6e3)
+      throw std::runtime_error("periodic cell: side shorter than twice the grain reach");
+    return analyticSimulation(m, c, seed);
+  };
+  const Diagnosis d = diagnose(measuredWith(hidden), fragile, o);
+  INFO(d.summary);
+  CHECK(d.failedSimulations > 0);
+  CHECK(d.failedSimulations < d.simulations / 4);
+  CHECK(d.summary.find("simulations failed") != std::string::npos);
+  CHECK(d.summary.find("grain reach") != std::string::npos);
+  CHECK(d.cause == "rolling_resistance");
+  CHECK(d.candidates[1].predictionError < 0.5 * d.baseline.predictionError);
 }
