@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 namespace avatar::cli {
@@ -126,14 +127,37 @@ int runScan(int argc, char** argv) {
   return 0;
 }
 
+namespace {
+
+/// Points within two voxels of another grain (image voxel coordinates): not one grain's edge
+/// there, so not used to track grain `own`.
+std::function<bool(const Eigen::Vector3d&)> awayFromOthers(const LabelField& labels, int32_t own) {
+  return [&labels, own](const Eigen::Vector3d& x) {
+    const Eigen::Vector3i c = x.array().round().cast<int>();
+    for (int dk = -2; dk <= 2; ++dk)
+      for (int dj = -2; dj <= 2; ++dj)
+        for (int di = -2; di <= 2; ++di) {
+          const Eigen::Vector3i q = (c + Eigen::Vector3i(di, dj, dk))
+                                        .cwiseMax(0)
+                                        .cwiseMin(labels.dims - Eigen::Vector3i::Ones());
+          const int32_t l = labels.labels[labels.linear(q.x(), q.y(), q.z())];
+          if (l != 0 && l != own) return false;
+        }
+    return true;
+  };
+}
+
+}  // namespace
+
 int runTrack(int argc, char** argv) {
   const Args args(argc, argv, 2, {});
   if (args.positional().size() != 2) throw UsageError("give two scans: STATION_A STATION_B");
   const std::string out = args.text("o");
-  // One station at a time in memory, each denoised in place.
+  // One scan at a time in memory, each denoised in place; both denoised images are kept, since
+  // small grains are tracked both ways (grain_tracking.h).
   ImagingOptions options = imagingOptions(args);
-  const ImagingResult ra = scanToAvatars(readScan(args, args.positional()[0]), options);
   options.keepFilteredImage = true;
+  const ImagingResult ra = scanToAvatars(readScan(args, args.positional()[0]), options);
   const ImagingResult rb = scanToAvatars(readScan(args, args.positional()[1]), options);
   const double voxel_m = rb.filtered.voxelSize_m;
   if (std::abs(ra.grains.front().grain.avatar->voxelSize_m() - voxel_m) > 1e-12 * voxel_m)
@@ -152,26 +176,11 @@ int runTrack(int argc, char** argv) {
   std::size_t tracked = 0;
   for (std::size_t g = 0; g < ra.grains.size(); ++g) {
     if (match[g] < 0) continue;
-    const int32_t own = ra.grains[g].label;
-    const LabelField& labels = ra.labels;
-    // Points within two voxels of another grain at station A: not one grain's edge there.
-    const auto usable = [&labels, own](const Eigen::Vector3d& x) {
-      const Eigen::Vector3i c = x.array().round().cast<int>();
-      for (int dk = -2; dk <= 2; ++dk)
-        for (int dj = -2; dj <= 2; ++dj)
-          for (int di = -2; di <= 2; ++di) {
-            const Eigen::Vector3i q = (c + Eigen::Vector3i(di, dj, dk))
-                                          .cwiseMax(0)
-                                          .cwiseMin(labels.dims - Eigen::Vector3i::Ones());
-            const int32_t l = labels.labels[labels.linear(q.x(), q.y(), q.z())];
-            if (l != 0 && l != own) return false;
-          }
-      return true;
-    };
-    const PlacedGrain& before = ra.grains[g].grain;
-    motion[g] = trackGrainInImage(
-        before, ImageLevelSet{&rb.filtered, rb.phases},
-        rb.grains[std::size_t(match[g])].grain.position_m - before.position_m, usable);
+    const ImagedGrain& b = rb.grains[std::size_t(match[g])];
+    motion[g] = trackGrainBetweenImages(ra.grains[g].grain, ImageLevelSet{&ra.filtered, ra.phases},
+                                        b.grain, ImageLevelSet{&rb.filtered, rb.phases},
+                                        awayFromOthers(ra.labels, ra.grains[g].label),
+                                        awayFromOthers(rb.labels, b.label));
     ++tracked;
   }
   const double ms =

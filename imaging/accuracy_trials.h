@@ -21,7 +21,7 @@ struct TrialScan {
 struct TrackingTrialResult {
   double translationError_vox = 0.0;
   double rotationError_deg = 0.0;
-  double trackingTime_ms = 0.0;  ///< trackGrain alone (segmentation excluded)
+  double trackingTime_ms = 0.0;  ///< trackGrainBetweenImages alone (segmentation excluded)
   bool converged = false;
 };
 

@@ -15,6 +15,7 @@ namespace {
 struct ShellPoint {
   Eigen::Vector3d offset_vox;  ///< x_a - c, image axes, old avatar voxels
   double phiOld = 0.0;
+  double weight = 1.0;  ///< of its residual: the inverse of phi_new's noise there (image tracking)
 };
 
 // R(r) p for the unit quaternion (sqrt(1 - r.r), r), and its derivative along r_i.
@@ -50,7 +51,8 @@ struct MismatchFunctor {
     double phi = 0.0;
     if (gradient) gradient->setZero();
     phiNew(moved, phi, gradient);
-    residual = phi - p.phiOld;
+    residual = p.weight * (phi - p.phiOld);
+    if (gradient) *gradient *= p.weight;
   }
 
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
@@ -148,7 +150,7 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
       }
       shift = blurShift_vox2 * std::clamp(kappa, -0.5, 0.5);
     }
-    points.push_back({offset, phi + shift});
+    points.push_back({offset, phi + shift, 1.0});
   }
   return points;
 }
@@ -177,6 +179,7 @@ GrainMotion fitMotion(const std::vector<ShellPoint>& points, const NewLevelSet& 
                      status == XtolTooSmall || status == FtolTooSmall;
   Eigen::VectorXd f(points.size());
   functor(x, f);
+  for (std::size_t a = 0; a < points.size(); ++a) f[Eigen::Index(a)] /= points[a].weight;
   motion.residual_vox = std::sqrt(f.squaredNorm() / double(points.size()));
   motion.translation_m = x.head<3>() * voxel_m;
   const Eigen::Vector3d r = x.tail<3>();
@@ -217,7 +220,7 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
   const double sigma_vox = std::max(0.3, after.phases.edgeBlur_vox);  // image voxels
   const double band = options.edgeBand * sigma_vox * vi / v0;         // old avatar voxels
   const double sigmaOld = sigma_vox * vi / v0;
-  const std::vector<ShellPoint> points =
+  std::vector<ShellPoint> points =
       shellPoints(before, -band, band, options.pointSpacing_vox, options.maxPoints, usable,
                   0.5 * sigmaOld * sigmaOld);
   const double scale = vi / v0;  // old avatar voxels per image voxel
@@ -261,7 +264,39 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
     if (grad) *grad = slope * Eigen::Vector3d(dIx, dIy, dIz);  // the voxel scales cancel
     return true;
   };
+  // Weighted least squares: phi_new = -sigma Phi^-1(I) amplifies the image noise by
+  // 1 / Phi'(d / sigma), so each residual is weighted by exp(-d^2 / 2 sigma^2) (measured at
+  // D = 20 with 5 % noise: rotation error 0.28 -> 0.26 degree).
+  for (ShellPoint& p : points)
+    p.weight = std::exp(-0.5 * p.phiOld * p.phiOld / (sigmaOld * sigmaOld));
   return fitMotion(points, phiNew, before.position_m / v0, guess_m / v0, v0, options);
+}
+
+GrainMotion trackGrainBetweenImages(const PlacedGrain& before, const ImageLevelSet& beforeImage,
+                                    const PlacedGrain& after, const ImageLevelSet& afterImage,
+                                    const std::function<bool(const Eigen::Vector3d&)>& usableBefore,
+                                    const std::function<bool(const Eigen::Vector3d&)>& usableAfter,
+                                    const TrackingOptions& options) {
+  const Eigen::Vector3d guess = after.position_m - before.position_m;
+  const GrainMotion forward = trackGrainInImage(before, afterImage, guess, usableBefore, options);
+  if (before.avatar->equivalentDiameter_vox() >= options.bothWaysBelowDiameter_vox) return forward;
+  // x -> cB + tB + RB (x - cB) carries the new avatar into the old image; its inverse, about the
+  // old centroid cA: R = RB^T, t = cB + RB^T (cA - cB - tB) - cA. Averaged with the forward fit.
+  const GrainMotion back = trackGrainInImage(after, beforeImage, -guess, usableAfter, options);
+  const Eigen::Vector3d& cA = before.position_m;
+  const Eigen::Vector3d& cB = after.position_m;
+  const Eigen::Matrix3d backT = back.rotation.toRotationMatrix().transpose();
+  const Eigen::Vector3d inverseTranslation = cB + backT * (cA - cB - back.translation_m) - cA;
+  GrainMotion m = forward;
+  m.translation_m = 0.5 * (forward.translation_m + inverseTranslation);
+  m.rotation = Eigen::AngleAxisd(
+      Eigen::Quaterniond(forward.rotation).slerp(0.5, Eigen::Quaterniond(back.rotation.inverse())));
+  m.residual_vox = std::sqrt(
+      0.5 * (forward.residual_vox * forward.residual_vox + back.residual_vox * back.residual_vox));
+  m.points = forward.points + back.points;
+  m.iterations = forward.iterations + back.iterations;
+  m.converged = forward.converged && back.converged;
+  return m;
 }
 
 std::vector<int> matchGrains(const std::vector<PlacedGrain>& before,

@@ -35,6 +35,11 @@ struct TrackingOptions {
   /// six parameters well).
   std::size_t maxPoints = 1500;
   int maxIterations = 60;
+  /// trackGrainBetweenImages: grains smaller than this (equivalent diameter, old avatar voxels)
+  /// are tracked both ways. Measured on 10 trials with 5 % noise: rotation error 0.26 -> 0.19
+  /// degree at D = 20, where one way misses 0.2; one way gives 0.11-0.14 at D = 30 and 0.09 at
+  /// D = 40 at half the cost.
+  double bothWaysBelowDiameter_vox = 25.0;
 };
 
 struct GrainMotion {
@@ -67,6 +72,18 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
                               const Eigen::Vector3d& guessTranslation_m,
                               const std::function<bool(const Eigen::Vector3d&)>& usable = {},
                               const TrackingOptions& options = {});
+
+/// The motion of one grain between two stations with both images: into `afterImage` from
+/// `before`, and, for grains below options.bothWaysBelowDiameter_vox, also the inverse of
+/// `after`'s motion into `beforeImage`, averaged with it (the two stations' segmentation and
+/// noise errors are independent). usableBefore / usableAfter: as `usable` above, in each
+/// station's image voxel coordinates.
+GrainMotion trackGrainBetweenImages(
+    const PlacedGrain& before, const ImageLevelSet& beforeImage, const PlacedGrain& after,
+    const ImageLevelSet& afterImage,
+    const std::function<bool(const Eigen::Vector3d&)>& usableBefore = {},
+    const std::function<bool(const Eigen::Vector3d&)>& usableAfter = {},
+    const TrackingOptions& options = {});
 
 /// Index in `after` of the grain each grain of `before` most likely became: the nearest centroid
 /// among grains within 20 % in volume, or -1 when none lies within maxDistance_m.
