@@ -2,6 +2,7 @@
 
 #include "avatar/dem/simulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <ostream>
 #include <random>
@@ -18,13 +19,22 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
   const int perAxis = std::max(3, int(std::ceil(std::cbrt(double(o.grains)))));
   const double spacing = 2.05 * reach;
   std::mt19937 rng(o.seed);
+  // The seed places the avatars on the lattice at random and jitters the sites (by up to 0.02
+  // reach, inside the 0.05 reach gap): with orientations alone, spheres of any seed packed the
+  // same (realisations without scatter).
+  std::vector<std::size_t> which(o.grains);
+  for (std::size_t g = 0; g < which.size(); ++g) which[g] = g % avatars.size();
+  std::shuffle(which.begin(), which.end(), rng);
+  std::uniform_real_distribution<double> jitter(-0.02 * reach, 0.02 * reach);
   std::vector<Body> bodies;
   for (int k = 0; k < perAxis && bodies.size() < o.grains; ++k)
     for (int j = 0; j < perAxis && bodies.size() < o.grains; ++j)
-      for (int i = 0; i < perAxis && bodies.size() < o.grains; ++i)
-        bodies.push_back(makeBody(avatars[bodies.size() % avatars.size()],
-                                  spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5),
-                                  randomOrientation(rng)));
+      for (int i = 0; i < perAxis && bodies.size() < o.grains; ++i) {
+        const Eigen::Vector3d site = spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+        const Eigen::Vector3d shift(jitter(rng), jitter(rng), jitter(rng));
+        bodies.push_back(
+            makeBody(avatars[which[bodies.size()]], site + shift, randomOrientation(rng)));
+      }
 
   SimulationOptions so;
   so.timeStep_s = o.timeStep_s;
@@ -77,7 +87,7 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
   for (std::size_t n = 0; n < sim.bodies().size(); ++n) {
     const Body& b = sim.bodies()[n];
     out.state.grains.push_back(
-        {ids[n % ids.size()], sim.periodicCell().wrap(b.position_m), b.orientation});
+        {ids[which[n]], sim.periodicCell().wrap(b.position_m), b.orientation});
   }
   return out;
 }

@@ -29,6 +29,34 @@ DemSimulator::DemSimulator(const DemSimulatorOptions& o, std::ostream* progress)
   }
 }
 
+const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uint32_t seed) {
+  const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
+  const auto known = packings_.find(key);
+  if (known != packings_.end()) return known->second;
+  // One reference contact law for every packing (ContactParameters' defaults: linear, 1e5 N/m,
+  // overlaps below 0.1 % of D50 up to 200 kPa), whichever model asks first; each model then
+  // re-settles it under its own law. With the first model's law, a soft calibration point
+  // (5.7e3 N/m) packed every compaction friction to porosity 0.383 at 200 kPa, and the
+  // porosity curve depended on the order of the calls.
+  PeriodicTriaxialOptions p;
+  p.grains = o_.grains;
+  p.cellPressure_Pa = pressure_Pa;
+  p.contact = ContactParameters();
+  p.compactionFriction = friction;
+  p.axialStrain = 1e-4;  // the isotropic state is what is wanted: loading stops at once
+  p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
+  p.seed = seed;
+  ++runs_;
+  return packings_[key] = runPeriodicTriaxial(library_, p).packing;
+}
+
+double DemSimulator::porosityOf(const GrainState& packing) const {
+  double solid = 0.0;
+  for (const GrainPlacement& g : packing.grains)
+    solid += library_.at(std::stoul(g.avatarId.substr(1)))->volume_m3();  // ids a0, a1, ...
+  return 1.0 - solid / packing.periodicCell_m->prod();
+}
+
 PeriodicTriaxialResult DemSimulator::periodic(const ContactParameters& contact, double pressure_Pa,
                                               double friction, double axialStrain, uint32_t seed) {
   PeriodicTriaxialOptions p;
@@ -39,22 +67,16 @@ PeriodicTriaxialResult DemSimulator::periodic(const ContactParameters& contact, 
   p.axialStrain = axialStrain;
   p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
   p.seed = seed;
-  const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
-  const auto known = packings_.find(key);
-  if (known != packings_.end()) p.packing = &known->second;
-  PeriodicTriaxialResult r = runPeriodicTriaxial(library_, p);
-  if (known == packings_.end()) packings_[key] = r.packing;
+  p.packing = &packing(pressure_Pa, friction, seed);
   ++runs_;
-  return r;
+  return runPeriodicTriaxial(library_, p);
 }
 
-double DemSimulator::compactionFriction(double porosity, double pressure_Pa,
-                                        const ContactParameters& contact) {
+double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
   std::vector<double>& curve = porosityCurves_[pressure_Pa];
   if (curve.empty()) {
     for (double friction : o_.frictionSteps) {
-      // The isotropic state is what is wanted: loading stops at once.
-      curve.push_back(periodic(contact, pressure_Pa, friction, 1e-4, 1).porosity0);
+      curve.push_back(porosityOf(packing(pressure_Pa, friction, 1)));
       if (progress_)
         *progress_ << "diagnose: compaction friction " << friction << " packs porosity "
                    << curve.back() << " at " << pressure_Pa << " Pa\n";
@@ -79,7 +101,7 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   TestCondition test = given;
   const double decade = std::pow(10.0, std::floor(std::log10(test.cellPressure_Pa)) - 1);
   test.cellPressure_Pa = std::round(test.cellPressure_Pa / decade) * decade;
-  const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa, model.contact);
+  const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa);
   const std::vector<double>& curve = porosityCurves_[test.cellPressure_Pa];
   // With a hundred grains the curve is monotone only within its scatter (0.421, 0.414, 0.426 at
   // friction 0.25, 0.5, 1 measured at 50 kPa): the reach is its extremes.
@@ -139,7 +161,8 @@ std::vector<std::string> fields(const std::string& key) {
 }  // namespace
 
 std::string describe(const DemSimulatorOptions& o) {
-  std::string s = "grains " + std::to_string(o.grains) + " cylinder_grains " +
+  // "packing 2": packings with the reference contact law, seeds that place the avatars.
+  std::string s = "packing 2 grains " + std::to_string(o.grains) + " cylinder_grains " +
                   std::to_string(o.cylinderGrains) + " shape " + o.shape + " shapes " +
                   std::to_string(o.shapes) + " d50_m " + exact(o.d50_m) + " voxels_per_diameter " +
                   exact(o.voxelsPerDiameter) + " density_kg_m3 " + exact(o.density_kg_m3) +

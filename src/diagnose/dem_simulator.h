@@ -39,14 +39,13 @@ class DemSimulator {
   /// One realisation; throws std::invalid_argument for a form it cannot run.
   TriaxialCurves operator()(const ModelSettings& model, const TestCondition& test, uint32_t seed);
   /// The compaction friction that packs `porosity` at `pressure_Pa` (clamped to the curve).
-  double compactionFriction(double porosity, double pressure_Pa, const ContactParameters& contact);
+  double compactionFriction(double porosity, double pressure_Pa);
   /// Porosity targets that were out of the avatars' reach (test id -> reachable bound).
   const std::map<std::string, double>& clamped() const { return clamped_; }
   std::size_t runs() const { return runs_; }
 
   /// Everything later runs depend on, as named number lists for a diagnosis checkpoint: the
-  /// porosity-friction curves (packed with the contact law of the first model that needed them),
-  /// the isotropic packings (a run from a stored packing differs from one that packs) and the
+  /// porosity-friction curves, the isotropic packings (the most costly part of a run) and the
   /// clamped porosities. restoreState takes them back, so that a resumed diagnosis simulates what
   /// the interrupted one would have; it throws std::runtime_error for a list it cannot read.
   std::map<std::string, std::vector<double>> state() const;
@@ -58,9 +57,14 @@ class DemSimulator {
   std::vector<AvatarPtr> library_;
   std::map<double, std::vector<double>> porosityCurves_;  ///< pressure -> porosity per step
   std::map<std::string, double> clamped_;
-  /// Isotropic packings by (pressure, compaction friction in 1/1000, seed): packed once, then
-  /// re-settled with each model's contact law (packing is most of a run's steps).
+  /// Isotropic packings by (pressure, compaction friction in 1/1000, seed): packed once with the
+  /// reference law, then re-settled with each model's contact law (packing is most of a run's
+  /// steps).
   std::map<std::tuple<double, long, uint32_t>, GrainState> packings_;
+  /// The isotropic packing of (pressure, compaction friction, seed), packed once with the
+  /// reference contact law.
+  const GrainState& packing(double pressure_Pa, double friction, uint32_t seed);
+  double porosityOf(const GrainState& packing) const;
   PeriodicTriaxialResult periodic(const ContactParameters& contact, double pressure_Pa,
                                   double friction, double axialStrain, uint32_t seed);
   std::size_t runs_ = 0;
