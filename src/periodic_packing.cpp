@@ -56,8 +56,10 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
   auto meanStress = [&] { return sim.contactStress_Pa().trace() / 3.0; };
   auto atRest = [&] {
     const double p = meanStress();
+    // Coordination above 3.5, not 4: a packing compacted with friction 1 is at rest near 4
+    // (measured: 100 spheres at 200 kPa never reached 4.0 in 100,000 steps).
     return std::abs(p - o.pressure_Pa) < 0.02 * o.pressure_Pa &&
-           2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) > 4.0;
+           2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) > 3.5;
   };
   // Phase 1: frictionless servo compression; phase 2: switch friction on and settle.
   for (int phase = 0; phase < 2; ++phase) {
@@ -68,6 +70,15 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
     }
     std::size_t calm = 0;
     for (std::size_t n = 0; n < o.maxSteps / 2; ++n) {
+      // While the grains are a gas (coordination below 1) the cell closes 20 x faster: at the
+      // servo's rate the gaps of the start lattice took the whole first phase (100 spheres at
+      // 200 kPa: 55,000 steps to the first contact), so the compaction friction never acted and
+      // the packings were unfinished. Affine approach at 20 x 50 / s meets at ~0.3 m/s: overlaps
+      // below 0.1 % of D at 1e5 N/m.
+      const double coordination =
+          2.0 * double(sim.statistics().touchingPairs) / double(bodies.size());
+      sim.periodicCell().maxStrainRate_1_s =
+          (phase == 0 && coordination < 1.0 ? 20.0 : 1.0) * o.maxStrainRate_1_s;
       sim.step();
       ++out.steps;
       calm = atRest() ? calm + 1 : 0;
