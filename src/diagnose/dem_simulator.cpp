@@ -1,13 +1,13 @@
 #include "avatar/dem/diagnose/dem_simulator.h"
 
+#include "avatar/dem/diagnose/simulation_checkpoint.h"
+
 #include "avatar/dem/box_deposition.h"
 #include "avatar/dem/triaxial_run.h"
 #include "avatar/vdb/avatar_builders.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <ostream>
 #include <stdexcept>
 
@@ -38,16 +38,25 @@ const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uin
   // re-settles it under its own law. With the first model's law, a soft calibration point
   // (5.7e3 N/m) packed every compaction friction to porosity 0.383 at 200 kPa, and the
   // porosity curve depended on the order of the calls.
+  // 1e-4 strain: the isotropic state is what is wanted, loading stops at once.
+  const PeriodicTriaxialOptions p =
+      periodicOptions(ContactParameters(), pressure_Pa, friction, 1e-4, seed);
+  ++runs_;
+  return packings_[key] = runPeriodicTriaxial(library_, p).packing;
+}
+
+PeriodicTriaxialOptions DemSimulator::periodicOptions(const ContactParameters& contact,
+                                                      double pressure_Pa, double friction,
+                                                      double axialStrain, uint32_t seed) const {
   PeriodicTriaxialOptions p;
   p.grains = o_.grains;
   p.cellPressure_Pa = pressure_Pa;
-  p.contact = ContactParameters();
+  p.contact = contact;
   p.compactionFriction = friction;
-  p.axialStrain = 1e-4;  // the isotropic state is what is wanted: loading stops at once
+  p.axialStrain = axialStrain;
   p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
   p.seed = seed;
-  ++runs_;
-  return packings_[key] = runPeriodicTriaxial(library_, p).packing;
+  return p;
 }
 
 double DemSimulator::porosityOf(const GrainState& packing) const {
@@ -59,14 +68,7 @@ double DemSimulator::porosityOf(const GrainState& packing) const {
 
 PeriodicTriaxialResult DemSimulator::periodic(const ContactParameters& contact, double pressure_Pa,
                                               double friction, double axialStrain, uint32_t seed) {
-  PeriodicTriaxialOptions p;
-  p.grains = o_.grains;
-  p.cellPressure_Pa = pressure_Pa;
-  p.contact = contact;
-  p.compactionFriction = friction;
-  p.axialStrain = axialStrain;
-  p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
-  p.seed = seed;
+  PeriodicTriaxialOptions p = periodicOptions(contact, pressure_Pa, friction, axialStrain, seed);
   p.packing = &packing(pressure_Pa, friction, seed);
   ++runs_;
   return runPeriodicTriaxial(library_, p);
@@ -135,16 +137,9 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
 
 namespace {
 
-std::string exact(double x) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%a", x);
-  return text;
-}
-
 double number(const std::string& text, const std::string& key) {
-  char* stop = nullptr;
-  const double x = std::strtod(text.c_str(), &stop);
-  if (stop == text.c_str() || *stop != '\0')
+  double x = 0.0;
+  if (!parseExact(text, x))
     throw std::runtime_error("DEM simulator state " + key + ": \"" + text + "\" is not a number");
   return x;
 }
@@ -164,17 +159,18 @@ std::string describe(const DemSimulatorOptions& o) {
   // "packing 2": packings with the reference contact law, seeds that place the avatars.
   std::string s = "packing 2 grains " + std::to_string(o.grains) + " cylinder_grains " +
                   std::to_string(o.cylinderGrains) + " shape " + o.shape + " shapes " +
-                  std::to_string(o.shapes) + " d50_m " + exact(o.d50_m) + " voxels_per_diameter " +
-                  exact(o.voxelsPerDiameter) + " density_kg_m3 " + exact(o.density_kg_m3) +
-                  " strain_rate_1_s " + exact(o.axialStrainRate_1_s) + " friction_steps";
-  for (double f : o.frictionSteps) s += " " + exact(f);
+                  std::to_string(o.shapes) + " d50_m " + exactText(o.d50_m) +
+                  " voxels_per_diameter " + exactText(o.voxelsPerDiameter) + " density_kg_m3 " +
+                  exactText(o.density_kg_m3) + " strain_rate_1_s " +
+                  exactText(o.axialStrainRate_1_s) + " friction_steps";
+  for (double f : o.frictionSteps) s += " " + exactText(f);
   return s;
 }
 
 std::map<std::string, std::vector<double>> DemSimulator::state() const {
   std::map<std::string, std::vector<double>> out;
   for (const auto& [pressure, curve] : porosityCurves_)
-    out["porosity_curve@" + exact(pressure)] = curve;
+    out["porosity_curve@" + exactText(pressure)] = curve;
   for (const auto& [id, porosity] : clamped_) out["clamped@" + id] = {porosity};
   for (const auto& [key, packing] : packings_) {
     // cell (3), then per grain: library index, position (3), quaternion w x y z.
@@ -189,7 +185,7 @@ std::map<std::string, std::vector<double>> DemSimulator::state() const {
       v.insert(v.end(), {g.position_m.x(), g.position_m.y(), g.position_m.z(), g.orientation.w(),
                          g.orientation.x(), g.orientation.y(), g.orientation.z()});
     }
-    out["packing@" + exact(std::get<0>(key)) + "@" + std::to_string(std::get<1>(key)) + "@" +
+    out["packing@" + exactText(std::get<0>(key)) + "@" + std::to_string(std::get<1>(key)) + "@" +
         std::to_string(std::get<2>(key))] = v;
   }
   return out;

@@ -65,6 +65,8 @@ class DemSimulator {
   /// reference contact law.
   const GrainState& packing(double pressure_Pa, double friction, uint32_t seed);
   double porosityOf(const GrainState& packing) const;
+  PeriodicTriaxialOptions periodicOptions(const ContactParameters& contact, double pressure_Pa,
+                                          double friction, double axialStrain, uint32_t seed) const;
   PeriodicTriaxialResult periodic(const ContactParameters& contact, double pressure_Pa,
                                   double friction, double axialStrain, uint32_t seed);
   std::size_t runs_ = 0;

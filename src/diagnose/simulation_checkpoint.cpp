@@ -15,12 +15,6 @@ namespace {
 
 const char* const kHeader = "# avatar diagnosis checkpoint 1";
 
-std::string hex(double x) {
-  std::ostringstream s;
-  s << std::hexfloat << x;
-  return s.str();
-}
-
 /// Whitespace would split a record's tokens: test ids are file stems and may hold spaces.
 std::string token(const std::string& text) {
   std::string out;
@@ -45,17 +39,30 @@ std::vector<std::string> tokens(const std::string& line) {
 
 }  // namespace
 
+std::string exactText(double x) {
+  std::ostringstream s;
+  s << std::hexfloat << x;
+  return s.str();
+}
+
+bool parseExact(const std::string& text, double& x) {
+  char* stop = nullptr;
+  x = std::strtod(text.c_str(), &stop);
+  return stop != text.c_str() && *stop == '\0';
+}
+
 std::string SimulationCheckpoint::key(const ModelSettings& m, const TestCondition& t,
                                       uint32_t seed) {
   const ContactParameters& c = m.contact;
   std::ostringstream k;
   k << "form=" << token(m.form) << ";tilt=" << int(m.platenTilts)
     << ";normal=" << token(c.normalLaw) << ";tangential=" << token(c.tangentialLaw)
-    << ";kn=" << hex(c.normalStiffness_N_m) << ";E=" << hex(c.youngModulus_Pa)
-    << ";nu=" << hex(c.poissonRatio) << ";kt=" << hex(c.shearStiffness_N_m)
-    << ";mu=" << hex(c.friction) << ";e=" << hex(c.restitution) << ";mur=" << hex(c.rollingFriction)
-    << ";test=" << token(t.id) << ";n0=" << hex(t.porosity0) << ";p=" << hex(t.cellPressure_Pa)
-    << ";eps=" << hex(t.maxAxialStrain) << ";seed=" << seed;
+    << ";kn=" << exactText(c.normalStiffness_N_m) << ";E=" << exactText(c.youngModulus_Pa)
+    << ";nu=" << exactText(c.poissonRatio) << ";kt=" << exactText(c.shearStiffness_N_m)
+    << ";mu=" << exactText(c.friction) << ";e=" << exactText(c.restitution)
+    << ";mur=" << exactText(c.rollingFriction) << ";test=" << token(t.id)
+    << ";n0=" << exactText(t.porosity0) << ";p=" << exactText(t.cellPressure_Pa)
+    << ";eps=" << exactText(t.maxAxialStrain) << ";seed=" << seed;
   return k.str();
 }
 
@@ -99,10 +106,8 @@ void SimulationCheckpoint::load(const std::string& options) {
       const std::vector<std::string> t = tokens(line);
       auto number = [&](std::size_t i) {
         if (i >= t.size()) corrupt(lineNo, "too few values");
-        char* stop = nullptr;
-        const double x = std::strtod(t[i].c_str(), &stop);
-        if (stop == t[i].c_str() || *stop != '\0')
-          corrupt(lineNo, "\"" + t[i] + "\" is not a number");
+        double x = 0.0;
+        if (!parseExact(t[i], x)) corrupt(lineNo, "\"" + t[i] + "\" is not a number");
         return x;
       };
       auto count = [&](std::size_t i, std::size_t limit) {
@@ -155,7 +160,7 @@ void SimulationCheckpoint::putState(const std::string& key, const std::vector<do
   if (known != state_.end() && known->second == values) return;
   state_[token(key)] = values;
   std::string line = "state " + token(key) + " " + std::to_string(values.size());
-  for (double v : values) line += " " + hex(v);
+  for (double v : values) line += " " + exactText(v);
   append(line);
 }
 
@@ -179,7 +184,7 @@ TestSimulator SimulationCheckpoint::wrap(TestSimulator simulate, std::function<v
            {&c.axialStrain, &c.volumetricStrain, &c.stressRatio, &c.q_Pa, &c.p_Pa}) {
         if (column->size() != c.size())
           throw std::logic_error("checkpoint: a simulation's curves have unequal lengths");
-        for (double v : *column) line += " " + hex(v);
+        for (double v : *column) line += " " + exactText(v);
       }
       append(line);
       simulations_[k] = c;

@@ -24,6 +24,11 @@
 
 namespace avatar {
 
+/// A double as a C hexadecimal float (reads back to the same bits), and back: false unless the
+/// whole text is a number. The checkpoint's records and the simulator state keys use both.
+std::string exactText(double x);
+bool parseExact(const std::string& text, double& x);
+
 class SimulationCheckpoint {
  public:
   /// Opens `path`, replaying what it holds (the file is created with the first record). Throws
