@@ -86,23 +86,31 @@ double nsPerSample(const OneSweep& oneSweep, std::size_t perSweep, double& sink)
   return best;
 }
 
+/// Coherent sweeps through one kind of accessor, kept for the whole run (warm: it has seen these
+/// nodes) and new for every sweep (a grain or contact pair met for the first time).
+template <class Accessor>
+void coherentSpeed(const Avatar& a, const std::vector<Eigen::Vector3f>& q, double denseNs, const char* name,
+                   double& sink) {
+  auto warm = std::make_unique<Accessor>(a.field());  // heap: the grain accessor is 160 KB
+  const double warmNs = nsPerSample([&] { return sweep(*warm, q); }, q.size(), sink);
+  const double freshNs = nsPerSample([&] {
+    auto fresh = std::make_unique<Accessor>(a.field());
+    return sweep(*fresh, q);
+  }, q.size(), sink);
+  std::printf("BENCH sample_speed order=coherent vdb_ns=%.1f dense_ns=%.1f ratio=%.2f accessor=%s\n", warmNs, denseNs,
+              warmNs / denseNs, name);
+  std::printf("BENCH sample_speed order=coherent_fresh_accessor vdb_ns=%.1f dense_ns=%.1f ratio=%.2f accessor=%s\n",
+              freshNs, denseNs, freshNs / denseNs, name);
+}
+
 void sampleSpeed() {
   const AvatarPtr a = makeSphereAvatar(23.0);
   const std::vector<Eigen::Vector3f> q = contactQueries(*a);
   DenseSampler dense{a->field().toDense()};
   double sink = 0.0;
-  // One accessor for the whole run, as a contact loop keeps one per thread ...
-  SparseSdf::Accessor warm(a->field());
-  const double vdbNs = nsPerSample([&] { return sweep(warm, q); }, q.size(), sink);
-  // ... and a new accessor for every sweep, as for a contact pair met for the first time.
-  const double freshNs = nsPerSample([&] {
-    SparseSdf::Accessor fresh(a->field());
-    return sweep(fresh, q);
-  }, q.size(), sink);
   const double denseNs = nsPerSample([&] { return sweep(dense, q); }, q.size(), sink);
-  std::printf("BENCH sample_speed order=coherent vdb_ns=%.1f dense_ns=%.1f ratio=%.2f\n", vdbNs, denseNs, vdbNs / denseNs);
-  std::printf("BENCH sample_speed order=coherent_fresh_accessor vdb_ns=%.1f dense_ns=%.1f ratio=%.2f\n", freshNs,
-              denseNs, freshNs / denseNs);
+  coherentSpeed<SparseSdf::GrainAccessor>(*a, q, denseNs, "grain", sink);
+  coherentSpeed<SparseSdf::Accessor>(*a, q, denseNs, "patch", sink);
 
   // Cache-cold: 10,000 avatars (copies of 40 shapes, own memory), one node each, random order.
   const int count = 10000;

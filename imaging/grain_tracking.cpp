@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace avatar {
 
@@ -198,11 +199,16 @@ GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after,
                   options.pointSpacing_vox, options.maxPoints, {});
   const Eigen::Matrix3d toAfterFrame = after.orientation.conjugate().toRotationMatrix() * (v0 / v1);
   const Eigen::Vector3d afterCentre = after.position_m / v0;
-  const Avatar* avatar = after.avatar.get();
   const double scale = v0 / v1;  // new voxels per old voxel
+  // Every fit iteration samples the same shell, moved a little: a grain accessor keeps the whole
+  // band decoded after the first (bench vdb: 0.87x a dense array warm, against ~2x fresh).
+  const std::shared_ptr<SparseSdf::GrainAccessor> accessor =
+      std::make_shared<SparseSdf::GrainAccessor>(after.avatar->field());
+  const Eigen::Vector3f origin = after.avatar->originIndex();
   const NewLevelSet phiNew = [=](const Eigen::Vector3d& x, double& phi, Eigen::Vector3d* g) {
     const Eigen::Vector3d m = toAfterFrame * (x - afterCentre);
-    const PhiGrad s = avatar->sampleFrame(float(m.x()), float(m.y()), float(m.z()));
+    const PhiGrad s =
+        accessor->sample(float(m.x()) + origin.x(), float(m.y()) + origin.y(), float(m.z()) + origin.z());
     phi = double(s.phi) / scale;
     if (g) *g = toAfterFrame.transpose() * Eigen::Vector3d(s.grad[0], s.grad[1], s.grad[2]) / scale;
     return !s.outsideBand;

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace avatar {
@@ -59,13 +60,18 @@ class SparseSdf {
   /// not fit and voxels outside the table (+-clampValue_vox()).
   bool value(int i, int j, int k, float& phi_vox) const;
 
-  /// A cached accessor, like OpenVDB's ValueAccessor but caching resolved sub-bricks: 64 of
-  /// them (2.5 KB), direct-mapped, so consecutive samples of nearby points (the nodes of one grain
-  /// in order) look each sub-brick up once. One per thread and field; it points to the field.
-  class Accessor {
+  /// A cached accessor, like OpenVDB's ValueAccessor but caching resolved sub-bricks,
+  /// direct-mapped on the low kSlotsLog2PerAxis bits of the sub-brick index per axis, so that
+  /// consecutive samples of nearby points look each sub-brick up once. The 2x2x2 sub-bricks of
+  /// one stencil never collide with each other (any size >= 1). kDecoded: a slot holds its 8
+  /// decoded values (a load costs more, a sample less: right when most samples hit the cache);
+  /// otherwise the plane at its 8 voxels and where its residuals are (decoded per sample).
+  /// One per thread and field; it points to the field.
+  template <int kSlotsLog2PerAxis, bool kDecoded>
+  class BasicAccessor {
    public:
-    explicit Accessor(const SparseSdf& field) : field_(&field) {
-      for (Slot& s : slots_) s.key = -1;
+    explicit BasicAccessor(const SparseSdf& field) : field_(&field) {
+      std::fill(std::begin(keys_), std::end(keys_), -1);
     }
     /// phi and d(phi)/d(index) at a point in index coordinates (voxel units), from the 20 values
     /// of one 3x3x3 stencil (stencil_sampler.h), which always spans 2x2x2 sub-bricks.
@@ -76,10 +82,11 @@ class SparseSdf {
     float nearestValue(float x, float y, float z);
 
    private:
-    /// A resolved sub-brick: where its residuals are and its plane at its 8 voxels, so that a
-    /// value costs a byte load and one multiply-add. Unstored sub-bricks keep bounded estimates.
-    struct Slot {
-      int key;
+    static constexpr int kMask = (1 << kSlotsLog2PerAxis) - 1;
+    static constexpr int kSlots = 1 << (3 * kSlotsLog2PerAxis);
+    /// Plane slot: a value costs a byte load and one multiply-add. Unstored sub-bricks keep
+    /// bounded estimates.
+    struct PlaneSlot {
       const int8_t* residuals;  ///< nullptr: not stored, use estimate[]
       float unit_vox;           ///< residual unit, voxels
       union {
@@ -87,14 +94,43 @@ class SparseSdf {
         float estimate[8];      ///< bounded estimates (not stored)
       };
     };
-    void load(Slot& slot, int key, int sx, int sy, int sz) const;
+    /// Decoded slot: the 8 values (bounded estimates where not real) and which are real.
+    struct DecodedSlot {
+      float value_vox[8];
+      unsigned realMask;  ///< bit n: value n is a real stored depth
+    };
+    using Slot = std::conditional_t<kDecoded, DecodedSlot, PlaneSlot>;
+    /// The slot of sub-brick (sx, sy, sz), resolved on a miss.
+    Slot& resolve(int sx, int sy, int sz) {
+      const int index = (sx & kMask) | ((sy & kMask) << kSlotsLog2PerAxis) | ((sz & kMask) << (2 * kSlotsLog2PerAxis));
+      const int key = (sx & 0x3FF) | ((sy & 0x3FF) << 10) | ((sz & 0x3FF) << 20);
+      Slot& slot = slots_[index];
+      if (keys_[index] != key) {
+        keys_[index] = key;
+        load(slot, sx, sy, sz);
+      }
+      return slot;
+    }
+    void load(Slot& slot, int sx, int sy, int sz) const;
+    /// Value n (0..7) of a slot; clears `real` where it is not a real depth.
+    float valueOf(const Slot& slot, int n, unsigned& real) const;
     const SparseSdf* field_;
-    Slot slots_[64];
+    /// Keys apart from the slots: a new accessor clears 4 bytes a slot, not the whole slot.
+    int keys_[kSlots];
+    Slot slots_[kSlots];
   };
+  /// For a few samples or a patch of nodes (a contact pair): 64 sub-bricks (an 8^3-voxel
+  /// neighbourhood, 3 KB), cheap to make.
+  using Accessor = BasicAccessor<2, false>;
+  /// For repeated sweeps over one grain (an optimiser evaluating the same field many times): 4096
+  /// decoded sub-bricks (a 32^3-voxel neighbourhood, 160 KB: allocate on the heap), which hold the
+  /// whole band of a grain up to D = 30 voxels. Measured on the D = 23 sphere's nodes, warm (bench
+  /// vdb): 0.95x a dense array, against 1.52x with Accessor; 1.27x with 4096 plane slots.
+  using GrainAccessor = BasicAccessor<4, true>;
 
   /// One sample with a fresh accessor (prefer one Accessor for many samples).
   PhiGrad sample(float x, float y, float z) const {
-    Accessor acc(*this);
+    BasicAccessor<1, false> acc(*this);  // 8 slots: exactly one stencil's sub-bricks
     return acc.sample(x, y, z);
   }
 
@@ -162,9 +198,9 @@ class SparseSdf {
   std::vector<int8_t> residuals_;  ///< 8 per stored sub-brick
 };
 
-inline void SparseSdf::Accessor::load(Slot& slot, int key, int sx, int sy, int sz) const {
-  slot.key = key;
-  slot.residuals = nullptr;
+// Not inlined: eight inlined copies in sample() cost 10 % of a sample (register and code pressure).
+template <int L, bool D>
+__attribute__((noinline)) void SparseSdf::BasicAccessor<L, D>::load(Slot& slot, int sx, int sy, int sz) const {
   const SparseSdf& f = *field_;
   // Unsigned compares: a negative sub-brick index wraps to a huge block index and fails too.
   const unsigned bx = unsigned(sx) >> 1, by = unsigned(sy) >> 1, bz = unsigned(sz) >> 1;
@@ -173,22 +209,64 @@ inline void SparseSdf::Accessor::load(Slot& slot, int key, int sx, int sy, int s
     const unsigned s = unsigned(sx & 1) | (unsigned(sy & 1) << 1) | (unsigned(sz & 1) << 2);
     if (entry < kInsideTile && (f.headers_[entry].storedMask >> s & 1)) {
       const BlockHeader& h = f.headers_[entry];
-      slot.residuals = f.subBrickResiduals(h, s);
+      const int8_t* residuals = f.subBrickResiduals(h, s);
       // Multiples of 1/256 voxel below 256 in magnitude: exact in float, as are the sums below.
       const int q0 = planeQ(h, 2 * (sx & 1), 2 * (sy & 1), 2 * (sz & 1));  // the sub-brick's first voxel
-      for (int n = 0; n < 8; ++n)
-        slot.plane_vox[n] =
-            float(q0 + 2 * (h.slope[0] * (n & 1) + h.slope[1] * (n >> 1 & 1) + h.slope[2] * (n >> 2 & 1))) * kStep_vox;
-      slot.unit_vox = float(1 << h.residualShift) * kStep_vox;
+      const float unit_vox = float(1 << h.residualShift) * kStep_vox;
+      if constexpr (D) {
+        unsigned real = 0;
+        for (int n = 0; n < 8; ++n) {
+          const int code = residuals[n];
+          const float plane =
+              float(q0 + 2 * (h.slope[0] * (n & 1) + h.slope[1] * (n >> 1 & 1) + h.slope[2] * (n >> 2 & 1))) * kStep_vox;
+          const bool fits = code != kInvalidInside && code != kInvalidOutside;
+          slot.value_vox[n] = fits ? plane + float(code) * unit_vox : code == kInvalidInside ? -f.clamp_vox_ : f.clamp_vox_;
+          real |= unsigned(fits) << n;
+        }
+        slot.realMask = real;
+      } else {
+        slot.residuals = residuals;
+        for (int n = 0; n < 8; ++n)
+          slot.plane_vox[n] =
+              float(q0 + 2 * (h.slope[0] * (n & 1) + h.slope[1] * (n >> 1 & 1) + h.slope[2] * (n >> 2 & 1))) * kStep_vox;
+        slot.unit_vox = unit_vox;
+      }
       return;
     }
   }
   // Tile, unstored sub-brick or outside the table: the slow path gives the bounded estimates.
   const int i0 = f.lo_.x() + 2 * sx, j0 = f.lo_.y() + 2 * sy, k0 = f.lo_.z() + 2 * sz;
-  for (int n = 0; n < 8; ++n) f.value(i0 + (n & 1), j0 + (n >> 1 & 1), k0 + (n >> 2 & 1), slot.estimate[n]);
+  float* estimate;
+  if constexpr (D) {
+    slot.realMask = 0;
+    estimate = slot.value_vox;
+  } else {
+    slot.residuals = nullptr;
+    estimate = slot.estimate;
+  }
+  for (int n = 0; n < 8; ++n) f.value(i0 + (n & 1), j0 + (n >> 1 & 1), k0 + (n >> 2 & 1), estimate[n]);
 }
 
-inline PhiGrad SparseSdf::Accessor::sample(float x, float y, float z) {
+template <int L, bool D>
+__attribute__((always_inline)) inline float SparseSdf::BasicAccessor<L, D>::valueOf(const Slot& slot, int n,
+                                                                                    unsigned& real) const {
+  if constexpr (D) {
+    real &= slot.realMask >> n;
+    return slot.value_vox[n];
+  } else {
+    if (slot.residuals) {
+      const int code = slot.residuals[n];
+      if (code != kInvalidInside && code != kInvalidOutside) return slot.plane_vox[n] + float(code) * slot.unit_vox;
+      real = 0;
+      return code == kInvalidInside ? -field_->clamp_vox_ : field_->clamp_vox_;
+    }
+    real = 0;
+    return slot.estimate[n];
+  }
+}
+
+template <int L, bool D>
+__attribute__((always_inline)) inline PhiGrad SparseSdf::BasicAccessor<L, D>::sample(float x, float y, float z) {
   const StencilAxis ax[3] = {stencilAxis(x), stencilAxis(y), stencilAxis(z)};
   // The 3 stencil voxels on each axis span exactly two sub-bricks, first[a] and first[a] + 1.
   int first[3], off[3];
@@ -201,34 +279,13 @@ inline PhiGrad SparseSdf::Accessor::sample(float x, float y, float z) {
   const Slot* sub[2][2][2];
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k) {
-        const int sx = first[0] + i, sy = first[1] + j, sz = first[2] + k;
-        // Direct-mapped on the low two bits per axis (an 8^3-voxel neighbourhood); the 2x2x2
-        // window never collides with itself.
-        Slot& slot = slots_[(sx & 3) | ((sy & 3) << 2) | ((sz & 3) << 4)];
-        const int key = (sx & 0x3FF) | ((sy & 0x3FF) << 10) | ((sz & 0x3FF) << 20);
-        if (slot.key != key) load(slot, key, sx, sy, sz);
-        sub[i][j][k] = &slot;
-      }
+      for (int k = 0; k < 2; ++k) sub[i][j][k] = &resolve(first[0] + i, first[1] + j, first[2] + k);
   // Gather the 20 values once (the formulas read each several times).
   unsigned real = 1;
   float v[3][3][3];
   auto gather = [&](int i, int j, int k) {
     const int px = off[0] + i, py = off[1] + j, pz = off[2] + k;  // 0..3 in the 4^3 window
-    const Slot& s = *sub[px >> 1][py >> 1][pz >> 1];
-    const int dx = px & 1, dy = py & 1, dz = pz & 1;
-    const int n = dx | (dy << 1) | (dz << 2);
-    if (s.residuals) {
-      const int code = s.residuals[n];
-      if (code != kInvalidInside && code != kInvalidOutside) {
-        v[i][j][k] = s.plane_vox[n] + float(code) * s.unit_vox;
-        return;
-      }
-      v[i][j][k] = code == kInvalidInside ? -field_->clamp_vox_ : field_->clamp_vox_;
-    } else {
-      v[i][j][k] = s.estimate[n];
-    }
-    real = 0;
+    v[i][j][k] = valueOf(*sub[px >> 1][py >> 1][pz >> 1], (px & 1) | ((py & 1) << 1) | ((pz & 1) << 2), real);
   };
   const int cx = ax[0].cell, cy = ax[1].cell, cz = ax[2].cell;
   for (int i = 0; i < 2; ++i)
@@ -247,20 +304,13 @@ inline PhiGrad SparseSdf::Accessor::sample(float x, float y, float z) {
   return out;
 }
 
-inline float SparseSdf::Accessor::nearestValue(float x, float y, float z) {
+template <int L, bool D>
+inline float SparseSdf::BasicAccessor<L, D>::nearestValue(float x, float y, float z) {
   const int li = int(std::floor(x + 0.5f)) - field_->lo_.x();
   const int lj = int(std::floor(y + 0.5f)) - field_->lo_.y();
   const int lk = int(std::floor(z + 0.5f)) - field_->lo_.z();
-  const int sx = li >> 1, sy = lj >> 1, sz = lk >> 1;
-  Slot& slot = slots_[(sx & 3) | ((sy & 3) << 2) | ((sz & 3) << 4)];
-  const int key = (sx & 0x3FF) | ((sy & 0x3FF) << 10) | ((sz & 0x3FF) << 20);
-  if (slot.key != key) load(slot, key, sx, sy, sz);
-  const int n = (li & 1) | ((lj & 1) << 1) | ((lk & 1) << 2);
-  if (!slot.residuals) return slot.estimate[n];
-  const int code = slot.residuals[n];
-  if (code == kInvalidInside) return -field_->clamp_vox_;
-  if (code == kInvalidOutside) return field_->clamp_vox_;
-  return slot.plane_vox[n] + float(code) * slot.unit_vox;
+  unsigned real = 1;
+  return valueOf(resolve(li >> 1, lj >> 1, lk >> 1), (li & 1) | ((lj & 1) << 1) | ((lk & 1) << 2), real);
 }
 
 // Inline: the slow path of sample() and every exact voxel query.

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 using namespace avatar;
@@ -72,21 +73,32 @@ TEST_CASE("sparse SDF refuses NaN values and bad bands", "[vdb]") {
   CHECK_THROWS(SparseSdf::fromDense(sphereDense(5.0, 9, 0.0), bad));
 }
 
-TEST_CASE("the cached accessor returns exactly the per-voxel samples", "[vdb]") {
-  // Same formulas, two fetch paths: the accessor's resolved sub-bricks and value() per voxel.
+TEST_CASE("the cached accessors return exactly the per-voxel samples", "[vdb]") {
+  // Same formulas, three fetch paths: the patch accessor's resolved sub-bricks (plane + residual),
+  // the grain accessor's decoded sub-bricks, and value() per voxel. Random points thrash both
+  // caches (evictions, reloads); the repeat pass samples through warm slots.
   const SparseSdf f = SparseSdf::fromDense(sphereDense(9.5, 16, 0.21));
-  SparseSdf::Accessor acc(f);
+  SparseSdf::Accessor patch(f);
+  auto grain = std::make_unique<SparseSdf::GrainAccessor>(f);
   std::mt19937 rng(2);
   std::uniform_real_distribution<float> u(-14.f, 14.f);
+  std::vector<Eigen::Vector3f> points;
+  for (int s = 0; s < 20000; ++s) points.emplace_back(u(rng), u(rng), u(rng));
   int flagged = 0;
-  for (int s = 0; s < 20000; ++s) {
-    const float x = u(rng), y = u(rng), z = u(rng);
-    const PhiGrad a = acc.sample(x, y, z), b = f.sampleByValue(x, y, z);
-    REQUIRE(a.phi == b.phi);
-    for (int c = 0; c < 3; ++c) REQUIRE(a.grad[c] == b.grad[c]);
-    REQUIRE(a.outsideBand == b.outsideBand);
-    flagged += a.outsideBand;
-  }
-  CHECK(flagged > 1000);  // the points cover deep, far and off-grid samples too
-  CHECK(flagged < 19000);
+  for (int pass = 0; pass < 2; ++pass)
+    for (const Eigen::Vector3f& p : points) {
+      const PhiGrad b = f.sampleByValue(p.x(), p.y(), p.z());
+      for (const PhiGrad& a : {patch.sample(p.x(), p.y(), p.z()), grain->sample(p.x(), p.y(), p.z())}) {
+        REQUIRE(a.phi == b.phi);
+        for (int c = 0; c < 3; ++c) REQUIRE(a.grad[c] == b.grad[c]);
+        REQUIRE(a.outsideBand == b.outsideBand);
+      }
+      float nearest = 0.f;
+      f.value(int(std::floor(p.x() + 0.5f)), int(std::floor(p.y() + 0.5f)), int(std::floor(p.z() + 0.5f)), nearest);
+      REQUIRE(patch.nearestValue(p.x(), p.y(), p.z()) == nearest);
+      REQUIRE(grain->nearestValue(p.x(), p.y(), p.z()) == nearest);
+      flagged += b.outsideBand;
+    }
+  CHECK(flagged > 2000);  // the points cover deep, far and off-grid samples too
+  CHECK(flagged < 38000);
 }
