@@ -195,7 +195,10 @@ void runImagingPipeline(std::size_t grains, int size) {
   so.noiseFraction = 0.02;
   std::cerr << "scanning " << specimen.size() << " grains (D = " << d_vox << " voxels) into "
             << size << "^3 ...\n";
+  const auto renderStart = std::chrono::steady_clock::now();
   const Volume scan = renderScan(scanObjects(specimen, geometry), geometry, so);
+  const double render =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - renderStart).count();
   ImagingOptions io;
   io.progress = &std::cerr;
   const auto start = std::chrono::steady_clock::now();
@@ -206,9 +209,9 @@ void runImagingPipeline(std::size_t grains, int size) {
   std::printf(
       "BENCH pipeline size=%d grains=%zu found=%zu wall_s=%.1f peak_rss_mb=%.0f "
       "hostun_projected_s=%.0f "
-      "hostun_projected_rss_mb=%.0f\n",
+      "hostun_projected_rss_mb=%.0f render_s=%.1f\n",
       size, specimen.size(), r.grains.size(), wall, peakRssMb(), wall * hostun,
-      peakRssMb() * hostun);
+      peakRssMb() * hostun, render);
 }
 
 }  // namespace avatar::bench

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 namespace avatar {
@@ -61,10 +62,10 @@ Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& ge
     }
     if ((hi - lo).minCoeff() < 0) continue;
     tbb::parallel_for(lo.z(), hi.z() + 1, [&](int k) {
+      const ScanObject::Phi phi = object.newSampler ? object.newSampler() : object.phi_vox;
       for (int j = lo.y(); j <= hi.y(); ++j)
         for (int i = lo.x(); i <= hi.x(); ++i) {
-          const double c =
-              voxelCoverage(object.phi_vox, Eigen::Vector3d(i, j, k), options.subdivisions);
+          const double c = voxelCoverage(phi, Eigen::Vector3d(i, j, k), options.subdivisions);
           if (c > 0.0) {
             float& f = fraction.at(i, j, k);
             f = std::min(1.f, f + float(c));
@@ -107,9 +108,23 @@ std::vector<ScanObject> scanObjects(const std::vector<PlacedGrain>& grains,
     const Eigen::Matrix3d toFrame = g.orientation.conjugate().toRotationMatrix() * (vs / va);
     const Eigen::Vector3d centre = (g.position_m - geometry.origin_m) / vs;
     ScanObject o;
-    o.phi_vox = [avatar, toFrame, centre, scale = va / vs](const Eigen::Vector3d& index) {
+    const double scale = va / vs;
+    o.phi_vox = [avatar, toFrame, centre, scale](const Eigen::Vector3d& index) {
       const Eigen::Vector3d m = toFrame * (index - centre);
       return double(avatar->sampleFrame(float(m.x()), float(m.y()), float(m.z())).phi) * scale;
+    };
+    // The same values through one cached accessor per slab: sampleFrame resolves the stencil's
+    // 8 sub-bricks afresh for each of the ~10 samples a surface voxel's subdivision takes.
+    o.newSampler = [avatar, toFrame, centre, scale]() -> ScanObject::Phi {
+      const auto accessor = std::make_shared<SparseSdf::GrainAccessor>(avatar->field());
+      const Eigen::Vector3f origin = avatar->originIndex();
+      return [accessor, origin, toFrame, centre, scale](const Eigen::Vector3d& index) {
+        const Eigen::Vector3d m = toFrame * (index - centre);
+        return double(accessor->sample(float(m.x()) + origin.x(), float(m.y()) + origin.y(),
+                                       float(m.z()) + origin.z())
+                          .phi) *
+               scale;
+      };
     };
     const double r = avatar->boundingRadius_m() / vs + 1.0;
     o.bounds_vox = Eigen::AlignedBox3d(centre.array() - r, centre.array() + r);

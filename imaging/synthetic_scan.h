@@ -36,7 +36,11 @@ struct ScanOptions {
 /// One object to render: its signed distance in image voxel coordinates (negative inside; it
 /// must never exceed the true distance, a lower bound far away is fine) and a box holding it.
 struct ScanObject {
-  std::function<double(const Eigen::Vector3d& index)> phi_vox;
+  using Phi = std::function<double(const Eigen::Vector3d& index)>;
+  Phi phi_vox;
+  /// Optional: makes a sampler of the same phi for one thread's use, with its own cache (an
+  /// avatar's accessor). renderScan calls it once per task; phi_vox is used where it is empty.
+  std::function<Phi()> newSampler;
   Eigen::AlignedBox3d bounds_vox;
 };
 

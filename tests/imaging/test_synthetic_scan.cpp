@@ -47,6 +47,11 @@ TEST_CASE("a placed avatar renders to its own volume and noise has the asked dev
   // 8 scan voxels per avatar voxel; the avatar (semi-axes of 3-6 of its voxels) is within ~0.03
   // avatar voxel of the ellipsoid: 1 % of its volume.
   CHECK(sum == Approx(4.0 / 3.0 * M_PI * 6 * 4 * 3 * 8.0).epsilon(0.01));
+  // Each slab's own cached sampler renders exactly what the thread-safe per-sample phi does.
+  std::vector<ScanObject> uncached = scanObjects({g}, geometry);
+  REQUIRE(uncached[0].newSampler);
+  uncached[0].newSampler = nullptr;
+  CHECK(renderScan(uncached, geometry, ScanOptions{}).values == scan.values);
 
   Volume flat(Eigen::Vector3i(64, 64, 64), 1e-5, 0.f);
   addGaussianNoise(flat, 0.05, 7);
