@@ -2,6 +2,7 @@
 
 #include "avatar/vdb/atomic_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -131,6 +132,10 @@ void SimulationCheckpoint::load(const std::string& options) {
         for (std::size_t a = 0; a < 5; ++a)
           for (std::size_t i = 0; i < n; ++i) columns[a]->push_back(number(3 + a * n + i));
         simulations_[t[1]] = c;
+      } else if (t[0] == "fail") {
+        // The message is the rest of the line (one line, see wrap()).
+        const std::size_t start = line.find(t[1]) + t[1].size() + 1;
+        failures_[t[1]] = line.substr(std::min(start, line.size()));
       } else {
         corrupt(lineNo, "unknown record \"" + t[0] + "\"");
       }
@@ -175,8 +180,22 @@ TestSimulator SimulationCheckpoint::wrap(TestSimulator simulate, std::function<v
         ++replayed_;
         return known->second;
       }
+      const auto failed = failures_.find(k);
+      if (failed != failures_.end()) {  // a run that failed fails again, without the hours
+        ++replayed_;
+        throw std::runtime_error(failed->second);
+      }
     }
-    TriaxialCurves c = simulate(m, t, seed);
+    TriaxialCurves c;
+    try {
+      c = simulate(m, t, seed);
+    } catch (const std::runtime_error& failure) {  // a failed run (the diagnosis scores it)
+      std::lock_guard<std::mutex> lock(mutex_);
+      const std::string message = failure.what()[0] ? oneLine(failure.what()) : "failed";
+      append("fail " + k + " " + message);
+      failures_[k] = message;
+      throw;
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       std::string line = "sim " + k + " " + std::to_string(c.size());

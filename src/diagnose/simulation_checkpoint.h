@@ -10,6 +10,7 @@
 //   options <one line describing the inputs; a checkpoint is refused for other inputs>
 //   state <key> <count> <values...>        simulator state that later runs depend on
 //   sim <key> <points> <axial strain...> <volumetric strain...> <stress ratio...> <q...> <p...>
+//   fail <key> <message>                   a run that threw std::runtime_error: replayed as such
 // A last line cut short by a kill is dropped (and the file truncated to the last whole record).
 #pragma once
 
@@ -37,7 +38,10 @@ class SimulationCheckpoint {
   SimulationCheckpoint(std::string path, const std::string& options);
 
   /// `simulate` behind the checkpoint: a recorded simulation is returned from the file, a new one
-  /// is run, then appended (and `afterRun` called, to record simulator state with putState).
+  /// is run, then appended (and `afterRun` called, to record simulator state with putState). A run
+  /// that throws std::runtime_error (a failed simulation) is recorded too and throws the same
+  /// message when replayed; other exceptions (a kill, a mechanism the simulator cannot run) are
+  /// not recorded.
   TestSimulator wrap(TestSimulator simulate, std::function<void()> afterRun = {});
 
   /// Simulator state that later simulations depend on (e.g. a porosity-friction curve), kept by
@@ -46,7 +50,8 @@ class SimulationCheckpoint {
   const std::map<std::string, std::vector<double>>& state() const { return state_; }
 
   const std::string& path() const { return path_; }
-  std::size_t recorded() const { return simulations_.size(); }  ///< in the file
+  std::size_t recorded() const { return simulations_.size(); }  ///< curves in the file
+  std::size_t recordedFailures() const { return failures_.size(); }
   std::size_t replayed() const { return replayed_; }            ///< returned from the file
   bool droppedPartialLine() const { return droppedPartialLine_; }
 
@@ -58,6 +63,7 @@ class SimulationCheckpoint {
   void append(const std::string& line);
   std::string path_, options_;
   std::map<std::string, TriaxialCurves> simulations_;
+  std::map<std::string, std::string> failures_;  ///< key -> the failed run's message
   std::map<std::string, std::vector<double>> state_;
   std::size_t replayed_ = 0;
   bool droppedPartialLine_ = false;

@@ -229,4 +229,28 @@ TEST_CASE("simulations that fail are scored, reported, and do not end the diagno
   CHECK(d.summary.find("grain reach") != std::string::npos);
   CHECK(d.cause == "rolling_resistance");
   CHECK(d.candidates[1].predictionError < 0.5 * d.baseline.predictionError);
+
+  // Failed runs are checkpointed too: a resumed diagnosis replays them as failures (with their
+  // message) instead of spending the hours again, and reports the same.
+  const std::string path = test::tempFolder("checkpoint-failures") + "/checkpoint.txt";
+  {
+    SimulationCheckpoint checkpoint(path, "fragile analytic simulator");
+    const Diagnosis first = diagnose(measuredWith(hidden), checkpoint.wrap(fragile), o);
+    CHECK(checkpoint.recordedFailures() > 0);
+    CHECK(first.failedSimulations == d.failedSimulations);
+  }
+  SimulationCheckpoint checkpoint(path, "fragile analytic simulator");
+  std::size_t calls = 0;
+  const Diagnosis resumed = diagnose(
+      measuredWith(hidden),
+      checkpoint.wrap([&](const ModelSettings& m, const TestCondition& c, uint32_t seed) {
+        ++calls;  // would not fail: only a replayed failure can
+        return analyticSimulation(m, c, seed);
+      }),
+      o);
+  CHECK(calls == 0);
+  CHECK(resumed.failedSimulations == d.failedSimulations);
+  CHECK(resumed.summary.find("grain reach") != std::string::npos);
+  CHECK(resumed.baseline.predictionError == d.baseline.predictionError);
+  CHECK(resumed.candidates[1].predictionError == d.candidates[1].predictionError);
 }
