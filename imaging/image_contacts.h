@@ -21,7 +21,12 @@ namespace avatar {
 struct ImageContactOptions {
   double latticeSpacing_vox = 0.5;  ///< lattice of the sums, in the first grain's voxels
   double touching_vox = 1.0;        ///< a pair touches when min f is below this
-  double weightCutoff = 1.0;        ///< points with f - min f above it are left out (w < 37 %)
+  /// Points with f - min f above it are left out (w < 61 %). Measured on 20 synthetic trials
+  /// each at 5 % noise: 1.0 (w < 37 %) gave convex-flat 0.37 degree at D = 20 and
+  /// convex-concave 0.70 at D = 30; 0.5 gives 0.25 and 0.60 (convex-convex 0.28 -> 0.29, within
+  /// the trials' scatter): beyond half a voxel the samples mostly weigh the two level sets'
+  /// segmentation errors over a wide cap, not the contact.
+  double weightCutoff = 0.5;
 };
 
 struct ImageContact {

@@ -50,10 +50,10 @@ TEST_CASE("grain kinematics from two scans: translation and rotation errors belo
 TEST_CASE("contact normals from two level sets: error below target for convex contacts",
           "[imaging]") {
   // Convex-convex and convex-flat meet the 0.4 degree target. Convex-concave (a ball in a dimple
-  // of twice its radius) does not at this D = 20: its contact is conforming, the gap stays filled
-  // by the blur over most of the ball's underside and the dimple's fit is poor (about 2.3
-  // degrees; at D = 40 it meets the target); the bound below only guards against it getting
-  // worse (README, known gaps).
+  // of twice its radius) does not at this D = 20: where the ball is tilted off the dimple's axis
+  // the segmentation gives part of it to the dimpled grain (about 2.9 degrees; at D = 30 and 40
+  // it meets the target, checked below); the bound here only guards against it getting worse
+  // (README, known gaps).
   for (ContactType type :
        {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
     double mean = 0.0;
@@ -71,4 +71,15 @@ TEST_CASE("contact normals from two level sets: error below target for convex co
     INFO(contactTypeName(type));
     CHECK(mean < (type == ContactType::ConvexConcave ? 8.0 : 0.4));
   }
+  double concave30 = 0.0;
+  for (int s = 0; s < 3; ++s) {
+    TrialScan t;
+    t.diameter_vox = 30.0;
+    t.noiseFraction = 0.02;
+    t.seed = uint32_t(200 + s);
+    const double e = contactNormalTrial(t, ContactType::ConvexConcave);
+    INFO("convex-concave D = 30 trial " << s << ": " << e << " deg");
+    concave30 += e / 3;
+  }
+  CHECK(concave30 < 0.4);
 }
