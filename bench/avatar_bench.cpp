@@ -1,7 +1,7 @@
 // avatar-bench SUITE: benchmark programs that print machine-readable `BENCH` lines.
 // Suites: vdb (avatar memory, sampling speed, accuracy, mass properties); analysis [GRAINS]
 // (one station pair of a 53,939-grain specimen, from files to figures); imaging-accuracy,
-// imaging-segmentation, imaging-pipeline (LS-imaging: see imaging_bench.cpp).
+// imaging-segmentation, imaging-pipeline, imaging-contacts (LS-imaging: see imaging_bench.cpp).
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -13,6 +13,7 @@ void runAnalysisSuite(std::size_t grains);
 void runImagingAccuracy(int trials, const std::string& only);
 void runImagingSegmentation(std::size_t grains);
 void runImagingPipeline(std::size_t grains, int size);
+void runImagingContacts(int across);
 }  // namespace avatar::bench
 
 int main(int argc, char** argv) {
@@ -38,8 +39,12 @@ int main(int argc, char** argv) {
                                       argc >= 4 ? std::atoi(argv[3]) : 512);
     return 0;
   }
+  if (argc >= 2 && std::strcmp(argv[1], "imaging-contacts") == 0) {
+    avatar::bench::runImagingContacts(argc >= 3 ? std::atoi(argv[2]) : 5);
+    return 0;
+  }
   std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
                "[tracking|contacts] | imaging-segmentation [GRAINS]\n"
-               "       | imaging-pipeline [GRAINS] [SIZE]\n";
+               "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n";
   return 2;
 }

@@ -9,6 +9,7 @@
 #include "avatar/dem/box_deposition.h"
 #include "avatar/dem/dem_output.h"
 #include "avatar/imaging/accuracy_trials.h"
+#include "avatar/imaging/image_contacts.h"
 #include "avatar/imaging/scan_to_avatars.h"
 #include "avatar/imaging/synthetic_scan.h"
 
@@ -161,6 +162,33 @@ void runImagingSegmentation(std::size_t grains) {
       "BENCH segmentation grains=%zu found=%zu matched_frac=%.4f volume_err_median=%.4f "
       "surface_rms_vox=%.4f\n",
       s.truthGrains, s.foundGrains, s.matchedFraction, s.volumeErrorMedian, s.surfaceRms_vox);
+}
+
+void runImagingContacts(int across) {
+  // Irregular grains of D = 30 voxels on a lattice 0.9 D apart (random orientations: touching and
+  // overlapping neighbours), the contact fabric of all pairs; best of three runs.
+  AvatarOptions ao;
+  ao.material.voxelSize_m = 1e-5;
+  std::vector<AvatarPtr> library;
+  for (uint32_t s = 1; s <= 4; ++s) library.push_back(makeIrregularGrain(30.0, s, ao));
+  std::vector<PlacedGrain> grains;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n;
+  const double spacing_m = 0.9 * library[0]->equivalentDiameter_vox() * ao.material.voxelSize_m;
+  for (int i = 0; i < across; ++i)
+    for (int j = 0; j < across; ++j)
+      for (int k = 0; k < across; ++k)
+        grains.push_back({library[grains.size() % library.size()], Eigen::Vector3d(i, j, k) * spacing_m,
+                          Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized()});
+  double best = 1e300;
+  std::size_t contacts = 0;
+  for (int r = 0; r < 3; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    contacts = imageContacts(grains).size();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::printf("BENCH image_contacts grains=%zu contacts=%zu wall_s=%.3f ms_per_contact=%.2f\n", grains.size(),
+              contacts, best, 1e3 * best / double(std::max<std::size_t>(contacts, 1)));
 }
 
 void runImagingPipeline(std::size_t grains, int size) {
