@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 
 namespace avatar {
 
@@ -72,12 +73,45 @@ LocalSurface fitTrimmed(const std::vector<Eigen::Vector3d>& points, bool sphere,
   return model;
 }
 
+// The sphere with the most inliers among those through 4 random points (RANSAC, seeded: the
+// same points give the same sphere), refitted to its inliers. Why: a cup's ring mixes the dimple
+// with its rim and the body's outer surface; least squares from all points, even trimmed,
+// settles between them (a D = 20 dimple of radius 20 came out r 14.7 or a plane, with a fifth
+// of its points within 0.3 voxel). CGAL and Eigen offer no robust sphere fit for points.
+LocalSurface fitSphereConsensus(const std::vector<Eigen::Vector3d>& points, std::size_t& inliers) {
+  LocalSurface best;
+  inliers = 0;
+  if (points.size() < 4) return best;
+  std::mt19937 rng(uint32_t(points.size()));
+  std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::vector<Eigen::Vector3d> four = {points[pick(rng)], points[pick(rng)], points[pick(rng)],
+                                               points[pick(rng)]};
+    const LocalSurface s = fitSphere(four);
+    if (!s.sphere || !(s.radius > 1.0) || s.radius > 1e3) continue;
+    std::size_t count = 0;
+    for (const auto& p : points) count += std::abs(s.distance(p)) < kInlier_vox;
+    if (count > inliers) inliers = count, best = s;
+  }
+  if (inliers < 12) return best;
+  std::vector<Eigen::Vector3d> use;
+  for (const auto& p : points)
+    if (std::abs(best.distance(p)) < kInlier_vox) use.push_back(p);
+  const LocalSurface refined = fitSphere(use);
+  std::size_t count = 0;
+  for (const auto& p : points) count += std::abs(refined.distance(p)) < kInlier_vox;
+  if (refined.sphere && count >= inliers) inliers = count, best = refined;
+  return best;
+}
+
 // Sphere or plane, whichever explains more edge points (a sphere must explain a fifth more: a
 // ring of a plane also lies on a sphere through it).
 LocalSurface fitSurface(const std::vector<Eigen::Vector3d>& points) {
-  std::size_t planeInliers = 0, sphereInliers = 0;
+  std::size_t planeInliers = 0, sphereInliers = 0, consensusInliers = 0;
   const LocalSurface plane = fitTrimmed(points, false, planeInliers);
-  const LocalSurface sphere = fitTrimmed(points, true, sphereInliers);
+  LocalSurface sphere = fitTrimmed(points, true, sphereInliers);
+  const LocalSurface consensus = fitSphereConsensus(points, consensusInliers);
+  if (consensus.sphere && consensusInliers > sphereInliers) sphere = consensus, sphereInliers = consensusInliers;
   return (sphere.sphere && double(sphereInliers) > 1.2 * double(planeInliers)) ? sphere : plane;
 }
 

@@ -44,8 +44,8 @@ struct ContactSplit {
 /// One split per pair of labels sharing watershed faces whose two fits succeeded (at least 12
 /// edge points each: on the ring, facing the other grain; else anywhere on the grain's free
 /// surface within 12 voxels of the neck), from the denoised image and its phases.
-/// TBB-parallel over pairs. Conforming contacts (a ball in a cup) fit poorly: the cup's ring
-/// points come out nearer a plane than its sphere.
+/// TBB-parallel over pairs. A cup's ring mixes the dimple with its rim and outer surface: its
+/// sphere is the better of a trimmed least-squares fit and a consensus (RANSAC) fit.
 std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& labels,
                                         const PhaseModel& phases);
 

@@ -50,10 +50,8 @@ TEST_CASE("grain kinematics from two scans: translation and rotation errors belo
 TEST_CASE("contact normals from two level sets: error below target for convex contacts",
           "[imaging]") {
   // Convex-convex and convex-flat meet the 0.4 degree target. Convex-concave (a ball in a dimple
-  // of twice its radius) does not at this D = 20: where the ball is tilted off the dimple's axis
-  // the segmentation gives part of it to the dimpled grain (about 2.9 degrees; at D = 30 and 40
-  // it meets the target, checked below); the bound here only guards against it getting worse
-  // (README, known gaps).
+  // of twice its radius) is near it at this D = 20 (0.35-0.62 over 10 trials; 2.9 before the
+  // cup's consensus sphere fit) and meets it at D = 30, checked below (README, known gaps).
   for (ContactType type :
        {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
     double mean = 0.0;
@@ -65,11 +63,11 @@ TEST_CASE("contact normals from two level sets: error below target for convex co
       t.seed = uint32_t(200 + s);
       const double e = contactNormalTrial(t, type);
       INFO(contactTypeName(type) << " trial " << s << ": " << e << " deg");
-      CHECK(e < (type == ContactType::ConvexConcave ? 10.0 : 1.0));
+      CHECK(e < (type == ContactType::ConvexConcave ? 1.5 : 1.0));
       mean += e / trials;
     }
     INFO(contactTypeName(type));
-    CHECK(mean < (type == ContactType::ConvexConcave ? 8.0 : 0.4));
+    CHECK(mean < (type == ContactType::ConvexConcave ? 0.6 : 0.4));
   }
   double concave30 = 0.0;
   for (int s = 0; s < 3; ++s) {
