@@ -110,8 +110,12 @@ LocalSurface fitSurface(const std::vector<Eigen::Vector3d>& points) {
   std::size_t planeInliers = 0, sphereInliers = 0, consensusInliers = 0;
   const LocalSurface plane = fitTrimmed(points, false, planeInliers);
   LocalSurface sphere = fitTrimmed(points, true, sphereInliers);
-  const LocalSurface consensus = fitSphereConsensus(points, consensusInliers);
-  if (consensus.sphere && consensusInliers > sphereInliers) sphere = consensus, sphereInliers = consensusInliers;
+  // Only where neither trimmed fit explains half the points (a mixed ring): the consensus costs
+  // 300 passes over the points, 46 s of a 512^3 pipeline's 10 minutes when run for every ring.
+  if (2 * std::max(planeInliers, sphereInliers) < points.size()) {
+    const LocalSurface consensus = fitSphereConsensus(points, consensusInliers);
+    if (consensus.sphere && consensusInliers > sphereInliers) sphere = consensus, sphereInliers = consensusInliers;
+  }
   return (sphere.sphere && double(sphereInliers) > 1.2 * double(planeInliers)) ? sphere : plane;
 }
 
