@@ -56,6 +56,11 @@ LocalSurface fitSphere(const std::vector<Eigen::Vector3d>& points) {
 // A model fitted to its inliers (within kInlier_vox), three rounds from all points: edge points
 // near a neck mix the surface with a rim or the other grain's skin.
 constexpr double kInlier_vox = 0.3;
+std::size_t countInliers(const LocalSurface& model, const std::vector<Eigen::Vector3d>& points) {
+  std::size_t n = 0;
+  for (const auto& p : points) n += std::abs(model.distance(p)) < kInlier_vox;
+  return n;
+}
 LocalSurface fitTrimmed(const std::vector<Eigen::Vector3d>& points, bool sphere,
                         std::size_t& inliers) {
   std::vector<Eigen::Vector3d> use = points;
@@ -68,8 +73,7 @@ LocalSurface fitTrimmed(const std::vector<Eigen::Vector3d>& points, bool sphere,
     if (keep.size() < 12) break;
     use = std::move(keep);
   }
-  inliers = 0;
-  for (const auto& p : points) inliers += std::abs(model.distance(p)) < kInlier_vox;
+  inliers = countInliers(model, points);
   return model;
 }
 
@@ -89,8 +93,7 @@ LocalSurface fitSphereConsensus(const std::vector<Eigen::Vector3d>& points, std:
                                                points[pick(rng)]};
     const LocalSurface s = fitSphere(four);
     if (!s.sphere || !(s.radius > 1.0) || s.radius > 1e3) continue;
-    std::size_t count = 0;
-    for (const auto& p : points) count += std::abs(s.distance(p)) < kInlier_vox;
+    const std::size_t count = countInliers(s, points);
     if (count > inliers) inliers = count, best = s;
   }
   if (inliers < 12) return best;
@@ -98,8 +101,7 @@ LocalSurface fitSphereConsensus(const std::vector<Eigen::Vector3d>& points, std:
   for (const auto& p : points)
     if (std::abs(best.distance(p)) < kInlier_vox) use.push_back(p);
   const LocalSurface refined = fitSphere(use);
-  std::size_t count = 0;
-  for (const auto& p : points) count += std::abs(refined.distance(p)) < kInlier_vox;
+  const std::size_t count = countInliers(refined, points);
   if (refined.sphere && count >= inliers) inliers = count, best = refined;
   return best;
 }

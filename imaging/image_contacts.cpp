@@ -61,7 +61,8 @@ std::optional<ImageContact> imageContact(const PlacedGrain& first, const PlacedG
   // Only the lens where both bounding spheres, widened by the cut, overlap can hold a point with
   // f below the cut (each grain's surface lies inside its bounding sphere): the box's corners
   // are skipped without sampling.
-  const double cut_m = (options.weightCutoff + options.touching_vox) * v1;
+  const double cut = options.weightCutoff + options.touching_vox;  // first grain's voxels
+  const double cut_m = cut * v1;
   const double reach1 = (r1 + cut_m) * (r1 + cut_m), reach2 = (r2 + cut_m) * (r2 + cut_m);
   for (int k = 0; k < count.z(); ++k)
     for (int j = 0; j < count.y(); ++j)
@@ -70,12 +71,12 @@ std::optional<ImageContact> imageContact(const PlacedGrain& first, const PlacedG
         if ((x - c1).squaredNorm() > reach1 || (x - c2).squaredNorm() > reach2) continue;
         Eigen::Vector3d g1, g2;
         const PhiGrad p1 = s1.at(x, g1);
-        if (p1.outsideBand || double(p1.phi) > options.weightCutoff + options.touching_vox) continue;
+        if (p1.outsideBand || double(p1.phi) > cut) continue;
         const PhiGrad p2 = s2.at(x, g2);
         if (p2.outsideBand) continue;
         const double f =
             std::max(double(p1.phi) * v1, double(p2.phi) * v2) / v1;  // first grain's voxels
-        if (f > options.weightCutoff + options.touching_vox) continue;
+        if (f > cut) continue;
         samples.push_back({x, g1 - g2, f});
         f0 = std::min(f0, f);
       }
