@@ -30,6 +30,16 @@ ImagingOptions imagingOptions(const Args& args) {
   o.denoiseSigma_vox = args.number("denoise", "voxels (Gaussian sigma)", false, o.denoiseSigma_vox);
   o.edgeBlur_vox = args.number("edge-blur", "voxels (0 = estimate)", false, 0.0);
   o.avatar.material.density_kg_m3 = args.number("density", "kg/m3", true, 2650.0);
+  const std::string evolution = args.has("evolution") ? args.text("evolution") : "edge";
+  if (evolution == "edge")
+    o.surface.evolution = GrainEvolution::GeodesicActiveContour;
+  else if (evolution == "region")
+    o.surface.evolution = GrainEvolution::RegionBased;
+  else
+    throw UsageError("--evolution " + evolution +
+                     ": give region (Chan-Vese with known means) or edge (geodesic active contour)");
+  // One grain intensity for the whole image (the Otsu bright mode) instead of each grain's own.
+  if (args.has("image-grain-intensity")) o.ownGrainIntensity = false;
   o.progress = &std::cerr;
   return o;
 }
@@ -69,7 +79,7 @@ void writeStation(const std::string& dir, const std::string& suffix, const Imagi
 }  // namespace
 
 int runImage(int argc, char** argv) {
-  const Args args(argc, argv, 2, {});
+  const Args args(argc, argv, 2, {"image-grain-intensity"});
   if (args.positional().size() != 1)
     throw UsageError("give one scan: a .tif/.tiff file, a folder of slices or a .hdr");
   const std::string out = args.text("o");
@@ -150,7 +160,7 @@ std::function<bool(const Eigen::Vector3d&)> awayFromOthers(const LabelField& lab
 }  // namespace
 
 int runTrack(int argc, char** argv) {
-  const Args args(argc, argv, 2, {});
+  const Args args(argc, argv, 2, {"image-grain-intensity"});
   if (args.positional().size() != 2) throw UsageError("give two scans: STATION_A STATION_B");
   const std::string out = args.text("o");
   // One scan at a time in memory, each denoised in place; both denoised images are kept, since

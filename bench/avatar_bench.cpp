@@ -2,16 +2,19 @@
 // Suites: vdb (avatar memory, sampling speed, accuracy, mass properties); analysis [GRAINS]
 // (one station pair of a 53,939-grain specimen, from files to figures); imaging-accuracy,
 // imaging-segmentation, imaging-pipeline, imaging-contacts (LS-imaging: see imaging_bench.cpp).
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <vector>
 
 namespace avatar::bench {
 void runVdbSuite();
 void runAnalysisSuite(std::size_t grains);
 void runImagingAccuracy(int trials, const std::string& only);
-void runImagingSegmentation(std::size_t grains);
+void runImagingSegmentation(std::size_t grains, double brightnessSpread,
+                            const std::vector<std::string>& flags);
 void runImagingPipeline(std::size_t grains, int size);
 void runImagingContacts(int across);
 }  // namespace avatar::bench
@@ -31,7 +34,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-segmentation") == 0) {
-    avatar::bench::runImagingSegmentation(argc >= 3 ? std::strtoul(argv[2], nullptr, 10) : 500);
+    avatar::bench::runImagingSegmentation(argc >= 3 ? std::strtoul(argv[2], nullptr, 10) : 500,
+                                          argc >= 4 ? std::atof(argv[3]) : 0.0,
+                                          std::vector<std::string>(argv + std::min(argc, 4), argv + argc));
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-pipeline") == 0) {
@@ -44,7 +49,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
-               "[tracking|contacts] | imaging-segmentation [GRAINS]\n"
+               "[tracking|contacts] | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity]\n"
                "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n";
   return 2;
 }

@@ -3,7 +3,11 @@
 //   scans, D = 20, 30,
 //                              40 voxels, noise 0, 2.5 and 5 % of the contrast (histograms: CSV
 //                              files in ./imaging-bench/);
-//   imaging-segmentation [N]   a deposited specimen of N irregular grains, scanned and segmented;
+//   imaging-segmentation [N] [SPREAD] [gac|region] [global-intensity]  a deposited specimen of
+//                              N irregular grains, scanned and segmented; SPREAD > 0: grain
+//                              brightness uniform in [1 - SPREAD, 1] of the contrast (mixed
+//                              minerals); gac (the default) or region: the evolution;
+//                              global-intensity: the image's grain intensity for every grain;
 //   imaging-pipeline [N] [SIZE] the whole pipeline on a SIZE^3 scan of about N grains, timed,
 //                              with peak memory and the projection to a Hostun-size scan.
 #include "avatar/dem/box_deposition.h"
@@ -21,6 +25,7 @@
 #include <fstream>
 #include <iostream>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -142,7 +147,8 @@ void runImagingAccuracy(int trials, const std::string& only) {
     }
 }
 
-void runImagingSegmentation(std::size_t grains) {
+void runImagingSegmentation(std::size_t grains, double brightnessSpread,
+                            const std::vector<std::string>& flags) {
   const double diameter_m = 1.2e-3, voxel_m = diameter_m / 20.0;
   std::cerr << "depositing " << grains << " grains ...\n";
   const std::vector<PlacedGrain> truth = depositedSpecimen(grains, diameter_m);
@@ -151,8 +157,18 @@ void runImagingSegmentation(std::size_t grains) {
   so.psfSigma_vox = 0.7;
   so.noiseFraction = 0.02;
   std::cerr << "scanning into " << geometry.dims.transpose() << " voxels ...\n";
-  const Volume scan = renderScan(scanObjects(truth, geometry), geometry, so);
+  std::vector<ScanObject> objects = scanObjects(truth, geometry);
+  std::mt19937 rng(11);
+  for (ScanObject& o : objects)
+    o.attenuation = 1.0 - brightnessSpread * std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  const Volume scan = renderScan(objects, geometry, so);
   ImagingOptions io;
+  for (const std::string& f : flags) {
+    if (f == "gac") io.surface.evolution = GrainEvolution::GeodesicActiveContour;
+    else if (f == "region") io.surface.evolution = GrainEvolution::RegionBased;
+    else if (f == "global-intensity") io.ownGrainIntensity = false;
+    else throw std::invalid_argument("imaging-segmentation: unknown flag '" + f + "' (gac | region | global-intensity)");
+  }
   io.progress = &std::cerr;
   const ImagingResult r = scanToAvatars(scan, io);
   std::vector<PlacedGrain> found;
@@ -160,8 +176,10 @@ void runImagingSegmentation(std::size_t grains) {
   const SegmentationScore s = scoreSegmentation(inScanFrame(truth, geometry), found, voxel_m);
   std::printf(
       "BENCH segmentation grains=%zu found=%zu matched_frac=%.4f volume_err_median=%.4f "
-      "surface_rms_vox=%.4f\n",
-      s.truthGrains, s.foundGrains, s.matchedFraction, s.volumeErrorMedian, s.surfaceRms_vox);
+      "surface_rms_vox=%.4f brightness_spread=%.2f own_grain_intensity=%d evolution=%s\n",
+      s.truthGrains, s.foundGrains, s.matchedFraction, s.volumeErrorMedian, s.surfaceRms_vox,
+      brightnessSpread, int(io.ownGrainIntensity),
+      io.surface.evolution == GrainEvolution::GeodesicActiveContour ? "gac" : "region");
 }
 
 void runImagingContacts(int across) {

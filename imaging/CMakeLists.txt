@@ -9,6 +9,7 @@ add_library(avatar_imaging
   otsu_threshold.cpp
   distance_transform.cpp
   watershed.cpp
+  grain_intensity.cpp
   contact_splits.cpp
   grain_level_set.cpp
   edge_profile.cpp

@@ -88,9 +88,9 @@ LocalSurface fitSphereConsensus(const std::vector<Eigen::Vector3d>& points, std:
   if (points.size() < 4) return best;
   std::mt19937 rng(uint32_t(points.size()));
   std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+  std::vector<Eigen::Vector3d> four(4);  // one allocation for all trials
   for (int trial = 0; trial < 300; ++trial) {
-    const std::vector<Eigen::Vector3d> four = {points[pick(rng)], points[pick(rng)], points[pick(rng)],
-                                               points[pick(rng)]};
+    for (Eigen::Vector3d& p : four) p = points[pick(rng)];
     const LocalSurface s = fitSphere(four);
     if (!s.sphere || !(s.radius > 1.0) || s.radius > 1e3) continue;
     const std::size_t count = countInliers(s, points);
@@ -124,7 +124,7 @@ LocalSurface fitSurface(const std::vector<Eigen::Vector3d>& points) {
 }  // namespace
 
 std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& labels,
-                                        const PhaseModel& phases) {
+                                        const PhaseModel& phases, const std::vector<float>* grainMeans) {
   const Eigen::Vector3i n = labels.dims;
   std::map<std::pair<int32_t, int32_t>, Interface> interfaces;
   for (int k = 0; k < n.z(); ++k)
@@ -152,11 +152,19 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
     c.neckRadius_vox = std::sqrt(double(f.faces) / M_PI);
     pairs.push_back(c);
   }
-  const float mid = phases.threshold();
-  const float contrast = std::abs(phases.grainMean - phases.voidMean);
   std::vector<uint8_t> ok(pairs.size(), 0);
   tbb::parallel_for(std::size_t(0), pairs.size(), [&](std::size_t p) {
     ContactSplit& c = pairs[p];
+    // Each side's edge at its own mid grey (a bright grain beside a dim one: one mid grey for
+    // both puts the bright one's edge points outside its surface and the split into the dim one).
+    float mid[2], contrast[2];
+    for (int side = 0; side < 2; ++side) {
+      PhaseModel own = phases;
+      const int32_t label = side == 0 ? c.first : c.second;
+      if (grainMeans && std::size_t(label) <= grainMeans->size()) own.grainMean = (*grainMeans)[std::size_t(label) - 1];
+      mid[side] = own.threshold();
+      contrast[side] = std::abs(own.grainMean - own.voidMean);
+    }
     // The ring where the gap is open, and (for a grain with too few edge points facing the other
     // on it: a ball nested in a cup, whose contact spreads over most of its underside) a wider
     // ball whose whole free surface, in any direction, is fitted instead.
@@ -180,7 +188,8 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
             if (l == (side == 0 ? c.first : c.second) && r <= outer) ownVoxels[side].push_back(x);
           if (r < inner) continue;
           const float value = image.at(i, j, k);
-          if (std::abs(value - mid) > 0.3f * contrast) continue;
+          if (std::abs(value - mid[0]) > 0.3f * contrast[0] && std::abs(value - mid[1]) > 0.3f * contrast[1])
+            continue;
           // Which grain this edge voxel belongs to: the label nearest to it (within 3 voxels),
           // unless the two grains are equally near.
           int32_t owner = 0;
@@ -200,12 +209,13 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
           else if (nearest[1] < nearest[0])
             owner = c.second;
           if (owner == 0) continue;
+          const int side = owner == c.first ? 0 : 1;
+          if (std::abs(value - mid[side]) > 0.3f * contrast[side]) continue;
           const Eigen::Vector3d g(0.5 * (image.at(i + 1, j, k) - image.at(i - 1, j, k)),
                                   0.5 * (image.at(i, j + 1, k) - image.at(i, j - 1, k)),
                                   0.5 * (image.at(i, j, k + 1) - image.at(i, j, k - 1)));
           if (g.squaredNorm() < 1e-12) continue;
-          const int side = owner == c.first ? 0 : 1;
-          const Eigen::Vector3d onEdge = x - (double(value) - mid) / g.squaredNorm() * g;
+          const Eigen::Vector3d onEdge = x - (double(value) - mid[side]) / g.squaredNorm() * g;
           anywhere[side].push_back(onEdge);
           if (r > outer) continue;
           points[side].push_back(onEdge);

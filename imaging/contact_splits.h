@@ -46,7 +46,10 @@ struct ContactSplit {
 /// surface within 12 voxels of the neck), from the denoised image and its phases.
 /// TBB-parallel over pairs. A cup's ring mixes the dimple with its rim and outer surface: its
 /// sphere is the better of a trimmed least-squares fit and a consensus (RANSAC) fit.
+/// grainMeans (optional, index label - 1): each grain's own intensity (grain_intensity.h), whose
+/// mid grey places its edge points; the image's phases.grainMean where absent.
 std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& labels,
-                                        const PhaseModel& phases);
+                                        const PhaseModel& phases,
+                                        const std::vector<float>* grainMeans = nullptr);
 
 }  // namespace avatar

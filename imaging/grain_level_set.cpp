@@ -43,8 +43,7 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
                        const Eigen::Vector3i& regionLo, const Eigen::Vector3i& regionHi,
                        const PhaseModel& phases, const GrainSurfaceOptions& options,
                        const std::vector<const ContactSplit*>* splits) {
-  const float contrast = phases.grainMean - phases.voidMean;
-  if (contrast == 0.f)
+  if (phases.grainMean == phases.voidMean)
     throw std::invalid_argument("grain level set: grain and void have the same mean intensity");
   const Eigen::Vector3i lo = (regionLo.array() - options.margin_vox).max(0).matrix();
   const Eigen::Vector3i hi =
@@ -53,7 +52,6 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
   const std::size_t count = std::size_t(n.prod());
   std::vector<uint8_t> own(count), allowed(count);
   std::vector<float> intensity(count);
-  const float mid = phases.threshold();
   for (int k = 0; k < n.z(); ++k)
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
@@ -87,6 +85,8 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
         }
   }
   const std::vector<float> ownDistance = signedDistanceOfMask(own, n);
+  const float contrast = phases.grainMean - phases.voidMean;
+  const float mid = phases.threshold();
   DenseSdf phi(lo, n, 0.f);
   phi.values = ownDistance;
   const float band = 3.f;
@@ -98,6 +98,28 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
     return f[std::size_t(i) +
              std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))];
   };
+  // The edge map of the geodesic active contour: g = 1 / (1 + (|grad I| / lambda)^2) from central
+  // differences of the (denoised) image, lambda a tenth of the contrast: ~0.07 on a blurred edge
+  // (peak gradient C / (sigma sqrt(2 pi)), sigma ~1 voxel), ~0.97 in a phase denoised to ~1.5 %.
+  std::vector<float> edgeStop;
+  const bool geodesic = options.evolution == GrainEvolution::GeodesicActiveContour;
+  if (geodesic) {
+    edgeStop.assign(count, 1.f);
+    const double lambda2 = std::pow(0.1 * double(contrast), 2);
+    for (int k = 1; k + 1 < n.z(); ++k)
+      for (int j = 1; j + 1 < n.y(); ++j)
+        for (int i = 1; i + 1 < n.x(); ++i) {
+          double g2 = 0.0;
+          for (int a = 0; a < 3; ++a) {
+            const int e[3] = {a == 0, a == 1, a == 2};
+            const double g = 0.5 * (at(intensity, i + e[0], j + e[1], k + e[2]) -
+                                    at(intensity, i - e[0], j - e[1], k - e[2]));
+            g2 += g * g;
+          }
+          edgeStop[std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))] =
+              float(1.0 / (1.0 + g2 / lambda2));
+        }
+  }
   for (int step = 0; step < options.evolutionSteps; ++step) {
     for (int k = 1; k + 1 < n.z(); ++k)
       for (int j = 1; j + 1 < n.y(); ++j)
@@ -105,17 +127,10 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
           const int I = lo.x() + i, J = lo.y() + j, K = lo.z() + k;
           const float c = phi.at(I, J, K);
           if (std::abs(c) >= band) continue;
-          const float F = std::clamp((at(intensity, i, j, k) - mid) / (0.5f * contrast), -1.f, 1.f);
-          double g2 = 0.0;
           const float minus[3] = {c - phi.at(I - 1, J, K), c - phi.at(I, J - 1, K),
                                   c - phi.at(I, J, K - 1)};
           const float plus[3] = {phi.at(I + 1, J, K) - c, phi.at(I, J + 1, K) - c,
                                  phi.at(I, J, K + 1) - c};
-          for (int a = 0; a < 3; ++a) {
-            const double m = F > 0 ? std::max(minus[a], 0.f) : std::min(minus[a], 0.f);
-            const double p = F > 0 ? std::min(plus[a], 0.f) : std::max(plus[a], 0.f);
-            g2 += m * m + p * p;
-          }
           double kappaTerm = 0.0;
           if (options.curvatureWeight > 0.0) {
             double gc2 = 0.0;
@@ -123,7 +138,30 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
             kappaTerm = options.curvatureWeight * std::clamp(curvature(phi, I, J, K), -1.0, 1.0) *
                         std::sqrt(gc2);
           }
-          const double updated = c + options.timeStep * (-F * std::sqrt(g2) + kappaTerm);
+          double rate;
+          if (geodesic) {
+            // phi_t = g w kappa |grad phi| + grad g . grad phi: the front is carried down the edge
+            // map's slope onto its valley (the edge) from either side, upwind per axis; no
+            // balloon force, as the watershed region starts within a voxel or two of the edge.
+            const float g = at(edgeStop, i, j, k);
+            rate = g * kappaTerm;
+            for (int a = 0; a < 3; ++a) {
+              const int e[3] = {a == 0, a == 1, a == 2};
+              const double dg = 0.5 * (at(edgeStop, i + e[0], j + e[1], k + e[2]) -
+                                       at(edgeStop, i - e[0], j - e[1], k - e[2]));
+              rate += dg * (dg < 0.0 ? minus[a] : plus[a]);  // velocity -grad g
+            }
+          } else {
+            const float F = std::clamp((at(intensity, i, j, k) - mid) / (0.5f * contrast), -1.f, 1.f);
+            double g2 = 0.0;
+            for (int a = 0; a < 3; ++a) {
+              const double m = F > 0 ? std::max(minus[a], 0.f) : std::min(minus[a], 0.f);
+              const double p = F > 0 ? std::min(plus[a], 0.f) : std::max(plus[a], 0.f);
+              g2 += m * m + p * p;
+            }
+            rate = -F * std::sqrt(g2) + kappaTerm;
+          }
+          const double updated = c + options.timeStep * rate;
           next.at(I, J, K) = float(std::clamp(std::max(updated, double(at(others, i, j, k))),
                                               -double(band), double(band)));
         }

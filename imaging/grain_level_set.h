@@ -23,7 +23,20 @@ struct PhaseModel {
   float threshold() const { return 0.5f * (grainMean + voidMean); }
 };
 
+/// How the front moves from the watershed region to the grain edge.
+enum class GrainEvolution {
+  /// Region-based: Chan-Vese with the two phase means known (the speed is the intensity's side of
+  /// the grain's mid grey).
+  RegionBased,
+  /// Edge-based: the geodesic active contour (Caselles et al. 1997, Kichenassamy et al. 1996) on
+  /// the edge map g = 1 / (1 + (|grad I| / lambda)^2) of the denoised image.
+  GeodesicActiveContour,
+};
+
 struct GrainSurfaceOptions {
+  /// Edge-based by default: 500 irregular grains (imaging-segmentation), surface RMS 0.148 ->
+  /// 0.132 voxel, and 0.163 -> 0.147 where grain brightness varies by 40 %.
+  GrainEvolution evolution = GrainEvolution::GeodesicActiveContour;
   int margin_vox = 3;            ///< voxels around the watershed region's box
   int evolutionSteps = 12;       ///< explicit steps of the evolution
   double timeStep = 0.4;         ///< voxels per step at unit speed (CFL: <= 0.5)
@@ -34,12 +47,20 @@ struct GrainSurfaceOptions {
 /// The level set of grain `label` (negative inside, voxel units) on a dense box in image index
 /// coordinates: the watershed region's box grown by the margin, clipped to the image.
 ///
-/// Evolution (region-based, the two phase means fixed: Chan-Vese with known means):
-///   phi_t = -F |grad phi| + w kappa |grad phi|,  F = clamp((I - mid) / (contrast / 2), -1, 1),
-/// upwind (Godunov) for the speed term, from the signed distance of the watershed region, and
-/// after every step phi = max(phi, s) with s the signed distance to the other grains' regions,
-/// so touching grains cannot leak into each other. Near the final front phi is replaced by the
-/// first-order distance to the mid-grey surface, (mid - I) / |grad I|, less sigma^2 kappa / 2.
+/// phases: this grain's (its own grain intensity: grain_intensity.h). From the signed distance of
+/// the watershed region, 12 explicit steps of either
+///   edge-based (GrainEvolution::GeodesicActiveContour, the default):
+///     phi_t = g w kappa |grad phi| + grad g . grad phi,  g = 1 / (1 + (|grad I| / lambda)^2),
+///     lambda = contrast / 10: the front is carried onto the edge map's valley from either side
+///     (upwind per axis; no balloon force: the region starts within a voxel or two of the edge);
+///   region-based (GrainEvolution::RegionBased, Chan-Vese with the phase means known):
+///     phi_t = -F |grad phi| + w kappa |grad phi|,  F = clamp((I - mid) / (contrast / 2), -1, 1),
+///     upwind (Godunov);
+/// and after every step phi = max(phi, s) with s the signed distance to the other grains' regions
+/// (or their contact splits), so touching grains cannot leak into each other. Where the evolved
+/// band reaches, phi is then the image's own distance to the edge: the inverted erf profile
+/// (edge_profile.h), less the blur's sigma^2 kappa / 2 bias; (mid - I) / |grad I| where the blur
+/// is unknown.
 /// The grid is dense because a grain's box at D = 20-40 voxels is at most 64^3 floats, where a
 /// narrow band gains nothing (see shared/research/openvdb-facts.md); the avatar that results is
 /// sparse.

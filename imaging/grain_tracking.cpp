@@ -96,11 +96,7 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
   // sub-bricks): Avatar::sampleFrame starts a fresh one per sample, which made the band search
   // 80 % of a D = 40 grain's tracking time.
   SparseSdf::Accessor accessor(old.field());
-  const Eigen::Vector3f origin = old.originIndex();
-  auto sampleAt = [&](const Eigen::Vector3d& m) {
-    return accessor.sample(float(m.x()) + origin.x(), float(m.y()) + origin.y(),
-                           float(m.z()) + origin.z());
-  };
+  auto sampleAt = [&](const Eigen::Vector3d& m) { return old.sampleFrame(accessor, m); };
   // A lattice over the grain's box, visited only in coarse cells (4 x 4 x 4 points) whose centre
   // is near enough to the surface: D^2, not D^3, samples.
   std::vector<std::pair<Eigen::Vector3d, double>> band;  // frame point, phi
@@ -204,11 +200,9 @@ GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after,
   // band decoded after the first (bench vdb: 0.87x a dense array warm, against ~2x fresh).
   const std::shared_ptr<SparseSdf::GrainAccessor> accessor =
       std::make_shared<SparseSdf::GrainAccessor>(after.avatar->field());
-  const Eigen::Vector3f origin = after.avatar->originIndex();
+  const AvatarPtr afterAvatar = after.avatar;
   const NewLevelSet phiNew = [=](const Eigen::Vector3d& x, double& phi, Eigen::Vector3d* g) {
-    const Eigen::Vector3d m = toAfterFrame * (x - afterCentre);
-    const PhiGrad s =
-        accessor->sample(float(m.x()) + origin.x(), float(m.y()) + origin.y(), float(m.z()) + origin.z());
+    const PhiGrad s = afterAvatar->sampleFrame(*accessor, toAfterFrame * (x - afterCentre));
     phi = double(s.phi) / scale;
     if (g) *g = toAfterFrame.transpose() * Eigen::Vector3d(s.grad[0], s.grad[1], s.grad[2]) / scale;
     return !s.outsideBand;

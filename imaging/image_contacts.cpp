@@ -16,22 +16,18 @@ namespace {
 struct FrameSampler {
   const PlacedGrain& grain;
   Eigen::Matrix3d toFrame;  ///< world metres -> avatar frame voxels (rotation / voxel size)
-  Eigen::Vector3f origin;   ///< the avatar frame's origin in its field's index coordinates
   /// One grain accessor for the pair's whole lattice (visited x fastest, so rows and planes
-  /// revisit what the last ones decoded): sampleFrame resolves the stencil's sub-bricks afresh
-  /// for every sample. The same contacts to the bit; 125 irregular grains of D = 30, 299
+  /// revisit what the last ones decoded): the accessor-less sampleFrame resolves the stencil's
+  /// sub-bricks afresh for every sample. The same contacts to the bit; 125 irregular grains of D = 30, 299
   /// contacts: 7.8 -> 2.6 s (a per-pair patch Accessor: 3.9 s), 0.85 s with the lens below.
   std::unique_ptr<SparseSdf::GrainAccessor> accessor;  // 160 KB: on the heap
   explicit FrameSampler(const PlacedGrain& g)
       : grain(g),
         toFrame(g.orientation.conjugate().toRotationMatrix() / g.avatar->voxelSize_m()),
-        origin(g.avatar->originIndex()),
         accessor(std::make_unique<SparseSdf::GrainAccessor>(g.avatar->field())) {}
   /// phi (the avatar's voxels) and grad phi (world axes) at a world point.
   PhiGrad at(const Eigen::Vector3d& world_m, Eigen::Vector3d& gradient) const {
-    const Eigen::Vector3d m = toFrame * (world_m - grain.position_m);
-    const PhiGrad s = accessor->sample(float(m.x()) + origin.x(), float(m.y()) + origin.y(),
-                                      float(m.z()) + origin.z());
+    const PhiGrad s = grain.avatar->sampleFrame(*accessor, toFrame * (world_m - grain.position_m));
     gradient = grain.orientation * Eigen::Vector3d(s.grad[0], s.grad[1], s.grad[2]);
     return s;
   }

@@ -2,10 +2,12 @@
 
 #include "avatar/imaging/contact_splits.h"
 #include "avatar/imaging/distance_transform.h"
+#include "avatar/imaging/grain_intensity.h"
 #include "avatar/imaging/image_filters.h"
 #include "avatar/vdb/atomic_file.h"
 #include "avatar/vdb/float_grid.h"
 #include "avatar/vdb/level_set_mesh.h"
+#include "avatar/vdb/mass_properties.h"
 
 #include <tbb/parallel_for.h>
 
@@ -16,15 +18,6 @@
 #include <stdexcept>
 
 namespace avatar {
-
-namespace {
-
-struct RegionBox {
-  Eigen::Vector3i lo = Eigen::Vector3i::Constant(1 << 30);
-  Eigen::Vector3i hi = Eigen::Vector3i::Constant(-1);
-};
-
-}  // namespace
 
 ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options) {
   return scanToAvatars(Volume(volume), options);
@@ -47,8 +40,7 @@ ImagingResult scanToAvatars(Volume&& scan, const ImagingOptions& options) {
   std::vector<float> d2 = squaredDistanceTransform(mask, volume.dims);
   result.labels = watershedGrains(mask, d2, volume.dims, options.watershed);
   mask = {};
-  d2 = {};
-  std::vector<RegionBox> boxes;
+  std::vector<GrainBox> boxes;
   {
     const Eigen::Vector3i n = volume.dims;
     for (int k = 0; k < n.z(); ++k)
@@ -57,7 +49,7 @@ ImagingResult scanToAvatars(Volume&& scan, const ImagingOptions& options) {
           const int32_t l = result.labels.labels[result.labels.linear(i, j, k)];
           if (l == 0) continue;
           if (std::size_t(l) > boxes.size()) boxes.resize(std::size_t(l));
-          RegionBox& b = boxes[std::size_t(l) - 1];
+          GrainBox& b = boxes[std::size_t(l) - 1];
           const Eigen::Vector3i c(i, j, k);
           b.lo = b.lo.cwiseMin(c);
           b.hi = b.hi.cwiseMax(c);
@@ -69,7 +61,11 @@ ImagingResult scanToAvatars(Volume&& scan, const ImagingOptions& options) {
   result.phases.edgeBlur_vox = options.edgeBlur_vox > 0.0
                                    ? options.edgeBlur_vox
                                    : estimateEdgeBlur_vox(filtered, result.phases);
-  const std::vector<ContactSplit> splits = contactSplits(filtered, result.labels, result.phases);
+  const std::vector<float> intensity =
+      options.ownGrainIntensity ? grainIntensities(filtered, result.labels, d2, boxes, result.phases)
+                                : std::vector<float>(boxes.size(), result.phases.grainMean);
+  d2 = {};
+  const std::vector<ContactSplit> splits = contactSplits(filtered, result.labels, result.phases, &intensity);
   std::vector<std::vector<const ContactSplit*>> splitsOf(boxes.size());
   for (const ContactSplit& c : splits) {
     splitsOf[std::size_t(c.first) - 1].push_back(&c);
@@ -87,15 +83,22 @@ ImagingResult scanToAvatars(Volume&& scan, const ImagingOptions& options) {
   std::mutex progressMutex;
   tbb::parallel_for(std::size_t(0), boxes.size(), [&](std::size_t g) {
     const int32_t label = int32_t(g) + 1;
+    PhaseModel phases = result.phases;
+    phases.grainMean = intensity[g];
     const DenseSdf phi = grainLevelSet(filtered, result.labels, label, boxes[g].lo, boxes[g].hi,
-                                       result.phases, options.surface, &splitsOf[g]);
+                                       phases, options.surface, &splitsOf[g]);
     const TriangleMesh mesh = zeroLevelSetMesh(*floatGridFromDense(phi, 3.f));
-    if (mesh.triangles.size() >= 8) {
+    // The frame (centroid, principal axes) from the level set itself: a mesh-to-volume pass
+    // fewer than makeMeshAvatar (those passes were 60 % of the pipeline's time).
+    const MassProperties frame = computeMassProperties(phi);
+    if (mesh.triangles.size() >= 8 && frame.volume_vox3 > 0.0) {
       FramePose pose;
       ImagedGrain& out = grains[g];
       out.label = label;
+      out.intensity = intensity[g];
       out.shape = shapeStatistics(mesh);
-      out.grain.avatar = makeMeshAvatar(mesh, avatarOptions, &pose);
+      out.grain.avatar =
+          makeMeshAvatarInFrame(mesh, FramePose{frame.centroid_vox, frame.principalAxes}, avatarOptions, &pose);
       out.grain.position_m = pose.centroid_vox * volume.voxelSize_m;
       out.grain.orientation = Eigen::Quaterniond(pose.axes);
       found[g] = 1;
@@ -117,7 +120,7 @@ void writeGrainTable(const std::string& path, const std::vector<ImagedGrain>& gr
                      double voxelSize_m) {
   writeTextAtomically(path, 9, [&](std::ostream& out) {
     out << "id,x_m,y_m,z_m,qw,qx,qy,qz,volume_m3,equivalent_diameter_m,L_m,I_m,S_m,sphericity,"
-           "convexity\n";
+           "convexity,intensity\n";
     const double v3 = voxelSize_m * voxelSize_m * voxelSize_m;
     for (const ImagedGrain& g : grains) {
       const auto& p = g.grain.position_m;
@@ -127,7 +130,7 @@ void writeGrainTable(const std::string& path, const std::vector<ImagedGrain>& gr
           << "," << q.y() << "," << q.z() << "," << volume << "," << std::cbrt(6.0 * volume / M_PI)
           << "," << g.shape.L * voxelSize_m << "," << g.shape.I * voxelSize_m << ","
           << g.shape.S * voxelSize_m << "," << g.shape.sphericity << "," << g.shape.convexity
-          << "\n";
+          << "," << g.intensity << "\n";
     }
   });
 }

@@ -1,7 +1,9 @@
 // The LS-imaging pipeline: a greyscale XRCT volume to one avatar per grain.
-//   1. denoise (Gaussian; see ImagingOptions::denoiseSigma_vox) and the edge map (|grad I|);
+//   1. denoise (Gaussian; see ImagingOptions::denoiseSigma_vox); the edge map (|grad I|) of the
+//      edge-based evolution is made per grain box in step 3;
 //   2. Otsu threshold (phases), distance transform and marker-controlled watershed (grains);
-//   3. per grain, the level-set evolution of grain_level_set.h on the greyscale image;
+//   3. per grain, its own intensity (grain_intensity.h) and the level-set evolution of
+//      grain_level_set.h on the greyscale image;
 //   4. the zero level set meshed (OpenVDB volumeToMesh) and made an avatar in its principal
 //      frame, placed where it lies; shape statistics of the mesh for the grain table.
 #pragma once
@@ -29,6 +31,9 @@ struct ImagingOptions {
   double edgeBlur_vox = 0.0;
   WatershedOptions watershed;
   GrainSurfaceOptions surface;
+  /// Each grain's edge at its own mid grey, from its own interior's intensity (grain_intensity.h:
+  /// mixed minerals), instead of the image's grain phase (the Otsu bright mode) for all.
+  bool ownGrainIntensity = true;
   /// Material and node spacing of the avatars; the voxel size is the volume's.
   AvatarOptions avatar;
   std::ostream* progress = nullptr;  ///< a line per 10 % of the grains
@@ -42,6 +47,7 @@ struct ImagedGrain {
   /// axes.
   PlacedGrain grain;
   ShapeStatistics shape;  ///< voxel units
+  float intensity = 0.f;  ///< its grain-phase intensity in the denoised image (a mineral's brightness)
 };
 
 struct ImagingResult {
@@ -59,7 +65,8 @@ ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options 
 ImagingResult scanToAvatars(Volume&& volume, const ImagingOptions& options = {});
 
 /// The grain table: id, centroid (m), orientation quaternion, volume (m^3), equivalent
-/// diameter (m), principal axis lengths L I S (m), sphericity, convexity. Written atomically.
+/// diameter (m), principal axis lengths L I S (m), sphericity, convexity, intensity (the
+/// denoised image's units). Written atomically.
 void writeGrainTable(const std::string& path, const std::vector<ImagedGrain>& grains,
                      double voxelSize_m);
 

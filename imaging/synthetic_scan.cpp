@@ -68,7 +68,7 @@ Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& ge
           const double c = voxelCoverage(phi, Eigen::Vector3d(i, j, k), options.subdivisions);
           if (c > 0.0) {
             float& f = fraction.at(i, j, k);
-            f = std::min(1.f, f + float(c));
+            f = std::min(1.f, f + float(c * object.attenuation));
           }
         }
     });
@@ -117,13 +117,8 @@ std::vector<ScanObject> scanObjects(const std::vector<PlacedGrain>& grains,
     // 8 sub-bricks afresh for each of the ~10 samples a surface voxel's subdivision takes.
     o.newSampler = [avatar, toFrame, centre, scale]() -> ScanObject::Phi {
       const auto accessor = std::make_shared<SparseSdf::GrainAccessor>(avatar->field());
-      const Eigen::Vector3f origin = avatar->originIndex();
-      return [accessor, origin, toFrame, centre, scale](const Eigen::Vector3d& index) {
-        const Eigen::Vector3d m = toFrame * (index - centre);
-        return double(accessor->sample(float(m.x()) + origin.x(), float(m.y()) + origin.y(),
-                                       float(m.z()) + origin.z())
-                          .phi) *
-               scale;
+      return [accessor, avatar, toFrame, centre, scale](const Eigen::Vector3d& index) {
+        return double(avatar->sampleFrame(*accessor, toFrame * (index - centre)).phi) * scale;
       };
     };
     const double r = avatar->boundingRadius_m() / vs + 1.0;

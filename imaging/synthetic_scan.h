@@ -42,13 +42,17 @@ struct ScanObject {
   /// avatar's accessor). renderScan calls it once per task; phi_vox is used where it is empty.
   std::function<Phi()> newSampler;
   Eigen::AlignedBox3d bounds_vox;
+  /// Its intensity as a fraction of ScanOptions' grain-void contrast: real sands mix minerals of
+  /// different X-ray attenuation (quartz, feldspar, mica), so grains differ in brightness.
+  double attenuation = 1.0;
 };
 
 /// Fraction of the unit voxel centred at `centre` that lies inside phi < 0.
 double voxelCoverage(const std::function<double(const Eigen::Vector3d&)>& phi_vox,
                      const Eigen::Vector3d& centre, int subdivisions);
 
-/// Renders objects (their coverages summed, clamped to 1), then blur, then noise.
+/// Renders objects (coverage times attenuation, summed where objects touch, clamped to 1), then
+/// blur, then noise.
 Volume renderScan(const std::vector<ScanObject>& objects, const ScanGeometry& geometry,
                   const ScanOptions& options);
 

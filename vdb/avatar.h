@@ -41,6 +41,13 @@ class Avatar {
   PhiGrad sampleFrame(float x, float y, float z) const {
     return field_.sample(x + originIndex_.x(), y + originIndex_.y(), z + originIndex_.z());
   }
+  /// The same through a caller's cached accessor of this avatar's field (SparseSdf::Accessor or
+  /// GrainAccessor), for many samples of one grain; frame_vox in double, as callers compute it.
+  template <class CachedAccessor>
+  PhiGrad sampleFrame(CachedAccessor& accessor, const Eigen::Vector3d& frame_vox) const {
+    return accessor.sample(float(frame_vox.x()) + originIndex_.x(), float(frame_vox.y()) + originIndex_.y(),
+                           float(frame_vox.z()) + originIndex_.z());
+  }
 
   // --- shape ---
   const SparseSdf& field() const { return field_; }

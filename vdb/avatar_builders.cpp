@@ -102,11 +102,21 @@ AvatarPtr makeMeshAvatar(const TriangleMesh& mesh_vox, const AvatarOptions& opti
   // Pass 1: mass properties where the mesh lies; pass 2: the mesh moved into its principal frame.
   const MassProperties mp = computeMassProperties(denseFromMesh(mesh_vox, options.band));
   if (mp.volume_vox3 <= 0.0) throw std::invalid_argument("the mesh encloses no voxel");
-  const Eigen::Vector3d centroid = mp.centroid_vox - kMeshOffset_vox;
+  return makeMeshAvatarInFrame(mesh_vox, FramePose{mp.centroid_vox - kMeshOffset_vox, mp.principalAxes},
+                               options, pose);
+}
+
+AvatarPtr makeMeshAvatarInFrame(const TriangleMesh& mesh_vox, const FramePose& frame,
+                                const AvatarOptions& options, FramePose* pose) {
+  validate(options.material);
+  if (mesh_vox.triangles.empty()) throw std::invalid_argument("the mesh has no triangles");
   TriangleMesh principal = mesh_vox;
-  for (Eigen::Vector3d& v : principal.vertices) v = mp.principalAxes.transpose() * (v - centroid);
-  if (pose) *pose = FramePose{centroid, mp.principalAxes};
-  return finish(denseFromMesh(principal, options.band), options, {});
+  for (Eigen::Vector3d& v : principal.vertices) v = frame.axes.transpose() * (v - frame.centroid_vox);
+  AvatarPtr avatar = finish(denseFromMesh(principal, options.band), options, {});
+  // The avatar's origin is its own centroid: index originIndex, frame point originIndex - offset.
+  const Eigen::Vector3d shift = avatar->originIndex().cast<double>() - kMeshOffset_vox;
+  if (pose) *pose = FramePose{frame.centroid_vox + frame.axes * shift, frame.axes};
+  return avatar;
 }
 
 AvatarPtr makeDenseSdfAvatar(const DenseSdf& sdf, const AvatarOptions& options,

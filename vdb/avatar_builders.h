@@ -42,6 +42,12 @@ struct FramePose {
 /// receives where the avatar frame lies in the mesh's coordinates.
 AvatarPtr makeMeshAvatar(const TriangleMesh& mesh_vox, const AvatarOptions& options = {},
                          FramePose* pose = nullptr);
+/// The same with the frame given (the centroid and principal axes already known, e.g. from the
+/// level set the mesh was extracted from): one mesh-to-volume pass instead of two, the cost of
+/// an imaged grain's avatar. `pose` receives the frame as built: its origin is the avatar's own
+/// centroid, which may differ from frame.centroid_vox by what the two estimates differ by.
+AvatarPtr makeMeshAvatarInFrame(const TriangleMesh& mesh_vox, const FramePose& frame,
+                                const AvatarOptions& options = {}, FramePose* pose = nullptr);
 /// A dense SDF in voxel units that is already in the principal frame; its centroid becomes the
 /// origin. nodesFrame_vox: nodes relative to that centroid, or empty to seed new ones.
 AvatarPtr makeDenseSdfAvatar(const DenseSdf& sdf, const AvatarOptions& options = {},

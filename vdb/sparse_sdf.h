@@ -213,12 +213,16 @@ __attribute__((noinline)) void SparseSdf::BasicAccessor<L, D>::load(Slot& slot, 
       // Multiples of 1/256 voxel below 256 in magnitude: exact in float, as are the sums below.
       const int q0 = planeQ(h, 2 * (sx & 1), 2 * (sy & 1), 2 * (sz & 1));  // the sub-brick's first voxel
       const float unit_vox = float(1 << h.residualShift) * kStep_vox;
+      // The sub-brick's plane at its corner n (bits: x, y, z).
+      auto planeAt = [&](int n) {
+        return float(q0 + 2 * (h.slope[0] * (n & 1) + h.slope[1] * (n >> 1 & 1) + h.slope[2] * (n >> 2 & 1))) *
+               kStep_vox;
+      };
       if constexpr (D) {
         unsigned real = 0;
         for (int n = 0; n < 8; ++n) {
           const int code = residuals[n];
-          const float plane =
-              float(q0 + 2 * (h.slope[0] * (n & 1) + h.slope[1] * (n >> 1 & 1) + h.slope[2] * (n >> 2 & 1))) * kStep_vox;
+          const float plane = planeAt(n);
           const bool fits = code != kInvalidInside && code != kInvalidOutside;
           slot.value_vox[n] = fits ? plane + float(code) * unit_vox : code == kInvalidInside ? -f.clamp_vox_ : f.clamp_vox_;
           real |= unsigned(fits) << n;
@@ -226,9 +230,7 @@ __attribute__((noinline)) void SparseSdf::BasicAccessor<L, D>::load(Slot& slot, 
         slot.realMask = real;
       } else {
         slot.residuals = residuals;
-        for (int n = 0; n < 8; ++n)
-          slot.plane_vox[n] =
-              float(q0 + 2 * (h.slope[0] * (n & 1) + h.slope[1] * (n >> 1 & 1) + h.slope[2] * (n >> 2 & 1))) * kStep_vox;
+        for (int n = 0; n < 8; ++n) slot.plane_vox[n] = planeAt(n);
         slot.unit_vox = unit_vox;
       }
       return;

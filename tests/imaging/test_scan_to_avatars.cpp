@@ -22,21 +22,62 @@ double equivalentRadius_vox(const ImagedGrain& g) {
 
 }  // namespace
 
-TEST_CASE("the level-set evolution recovers a sphere's radius to 0.1 voxel", "[imaging]") {
+TEST_CASE("the level-set evolution recovers a sphere's radius to 0.1 voxel (region- and edge-based)",
+          "[imaging]") {
   const Eigen::Vector3d centre(16.23, 15.61, 16.48);
-  for (double noise : {0.0, 0.05}) {
-    ScanOptions o;
-    o.psfSigma_vox = 0.8;
-    o.noiseFraction = noise;
-    o.seed = 11;
-    const Volume scan = renderScan({sphereObject(centre, 10.0)}, cube(33), o);
-    const ImagingResult r = scanToAvatars(scan);
-    REQUIRE(r.grains.size() == 1);
-    INFO("noise " << noise << " edge blur " << r.phases.edgeBlur_vox);
-    CHECK(equivalentRadius_vox(r.grains[0]) == Approx(10.0).margin(0.1));
-    CHECK((r.grains[0].grain.position_m / 1e-5 - centre).norm() < 0.05);
-    CHECK(r.grains[0].shape.sphericity == Approx(1.0).margin(0.03));
-  }
+  for (GrainEvolution evolution : {GrainEvolution::RegionBased, GrainEvolution::GeodesicActiveContour})
+    for (double noise : {0.0, 0.05}) {
+      ScanOptions o;
+      o.psfSigma_vox = 0.8;
+      o.noiseFraction = noise;
+      o.seed = 11;
+      const Volume scan = renderScan({sphereObject(centre, 10.0)}, cube(33), o);
+      ImagingOptions io;
+      io.surface.evolution = evolution;
+      const ImagingResult r = scanToAvatars(scan, io);
+      REQUIRE(r.grains.size() == 1);
+      INFO("geodesic " << (evolution == GrainEvolution::GeodesicActiveContour) << " noise " << noise
+                       << " edge blur " << r.phases.edgeBlur_vox);
+      CHECK(equivalentRadius_vox(r.grains[0]) == Approx(10.0).margin(0.1));
+      CHECK((r.grains[0].grain.position_m / 1e-5 - centre).norm() < 0.05);
+      CHECK(r.grains[0].shape.sphericity == Approx(1.0).margin(0.03));
+    }
+}
+
+TEST_CASE("touching grains of different minerals keep their radii (the grain's own intensity)",
+          "[imaging]") {
+  // Two balls of radius 9 touching, the second at 60 % of the first's attenuation (feldspar or
+  // a heavy mineral beside quartz). One grain intensity for the image puts the mid grey of the
+  // ball it does not fit a blur sigma or so off its surface (Phi^-1(0.6 / 2) = -0.52 sigma for
+  // the bright ball at the dim one's intensity; 0.97 sigma for the dim one at the bright one's).
+  // Each grain's own interior median puts both back.
+  std::vector<ScanObject> objects = {sphereObject(Eigen::Vector3d(15.2, 16.4, 16.1), 9.0),
+                                     sphereObject(Eigen::Vector3d(33.2, 16.4, 16.1), 9.0)};
+  objects[1].attenuation = 0.6;
+  ScanGeometry geometry = cube(33);
+  geometry.dims.x() = 49;
+  ScanOptions o;
+  o.psfSigma_vox = 0.7;
+  o.noiseFraction = 0.02;
+  const Volume scan = renderScan(objects, geometry, o);
+  auto radii = [&](bool own) {
+    ImagingOptions io;
+    io.ownGrainIntensity = own;
+    const ImagingResult r = scanToAvatars(scan, io);
+    REQUIRE(r.grains.size() == 2);
+    std::vector<ImagedGrain> g = r.grains;
+    if (g[0].grain.position_m.x() > g[1].grain.position_m.x()) std::swap(g[0], g[1]);
+    return std::make_pair(equivalentRadius_vox(g[0]), equivalentRadius_vox(g[1]));
+  };
+  const auto [brightOwn, dimOwn] = radii(true);
+  const auto [brightGlobal, dimGlobal] = radii(false);
+  INFO("own: " << brightOwn << " " << dimOwn << "; image's: " << brightGlobal << " " << dimGlobal);
+  CHECK(brightOwn == Approx(9.0).margin(0.1));
+  CHECK(dimOwn == Approx(9.0).margin(0.1));
+  // The effect the test is about is there without the correction: one intensity for both puts
+  // one ball's surface a quarter voxel or more off (which one depends on the mode Otsu's bright
+  // class peaks at: here the dim ball's, and the bright ball grows).
+  CHECK(std::max(std::abs(brightGlobal - 9.0), std::abs(dimGlobal - 9.0)) > 0.25);
 }
 
 TEST_CASE("touching grains keep their own volumes: volume -> avatars -> volume -> avatars",

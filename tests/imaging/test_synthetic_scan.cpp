@@ -30,6 +30,11 @@ TEST_CASE("partial-volume rendering integrates to the exact volume", "[imaging]"
       renderScan({sphereObject(Eigen::Vector3d(15.37, 16.21, 15.74), r)}, geometry, blurred);
   const double excess = std::accumulate(b.values.begin(), b.values.end(), 0.0) - double(b.size());
   CHECK(excess / 2.0 == Approx(sum).epsilon(1e-5));
+  // A darker mineral: the same coverage at its fraction of the contrast.
+  ScanObject dim = sphereObject(Eigen::Vector3d(15.37, 16.21, 15.74), r);
+  dim.attenuation = 0.55;
+  const Volume d = renderScan({dim}, geometry, ScanOptions{});
+  CHECK(std::accumulate(d.values.begin(), d.values.end(), 0.0) == Approx(0.55 * sum).epsilon(1e-6));
 }
 
 TEST_CASE("a placed avatar renders to its own volume and noise has the asked deviation",
