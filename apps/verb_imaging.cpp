@@ -187,8 +187,8 @@ int runTrack(int argc, char** argv) {
   for (std::size_t g = 0; g < ra.grains.size(); ++g) {
     if (match[g] < 0) continue;
     const ImagedGrain& b = rb.grains[std::size_t(match[g])];
-    motion[g] = trackGrainBetweenImages(ra.grains[g].grain, ImageLevelSet{&ra.filtered, ra.phases},
-                                        b.grain, ImageLevelSet{&rb.filtered, rb.phases},
+    motion[g] = trackGrainBetweenImages(ra.grains[g].grain, ImageLevelSet{&ra.filtered, grainPhases(ra, ra.grains[g])},
+                                        b.grain, ImageLevelSet{&rb.filtered, grainPhases(rb, b)},
                                         awayFromOthers(ra.labels, ra.grains[g].label),
                                         awayFromOthers(rb.labels, b.label));
     ++tracked;

@@ -119,8 +119,8 @@ TrackingTrialResult trackingTrial(const TrialScan& t) {
   const ImagedGrain& ga = nearestGrain(ra, centre);
   const ImagedGrain& gb = nearestGrain(rb, centre + shift_vox);
   const auto start = std::chrono::steady_clock::now();
-  const GrainMotion m = trackGrainBetweenImages(ga.grain, ImageLevelSet{&ra.filtered, ra.phases},
-                                                gb.grain, ImageLevelSet{&rb.filtered, rb.phases});
+  const GrainMotion m = trackGrainBetweenImages(ga.grain, ImageLevelSet{&ra.filtered, grainPhases(ra, ga)},
+                                                gb.grain, ImageLevelSet{&rb.filtered, grainPhases(rb, gb)});
   const auto stop = std::chrono::steady_clock::now();
   // True motion about the segmented old centroid c': t = T + (R - I)(c' - c).
   const Eigen::Vector3d cFound = ga.grain.position_m / kVoxel_m;

@@ -58,6 +58,13 @@ struct ImagingResult {
   Volume filtered;    ///< the denoised image, when ImagingOptions::keepFilteredImage
 };
 
+/// The phases of one grain of a segmentation: the image's, with the grain's own intensity.
+inline PhaseModel grainPhases(const ImagingResult& r, const ImagedGrain& g) {
+  PhaseModel p = r.phases;
+  p.grainMean = g.intensity;
+  return p;
+}
+
 /// Throws std::invalid_argument for a volume without a voxel size, a constant image, or one in
 /// which no grain is found (the message says which).
 ImagingResult scanToAvatars(const Volume& volume, const ImagingOptions& options = {});

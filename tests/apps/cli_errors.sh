@@ -112,6 +112,10 @@ printf 'ball 0.0001 0.0001 0.0001 1 0 0 0\nball 0.00026 0.0001 0.0001 1 0 0 0\nb
 "$app" scan "$dir/spec" --voxel-size 1e-5 --seed 2 -o "$dir/scans/b.hdr" > /dev/null 2>&1 || { echo "FAIL: scan raw"; fail=1; }
 "$app" image "$dir/scans/a.tif" -o "$dir/img" 2>/dev/null | grep -q "grains=3 " || { echo "FAIL: image found other than 3 grains"; fail=1; }
 [[ -f "$dir/img/final_state.txt" && -f "$dir/img/grains.csv" && -f "$dir/img/scene.vdb" ]] || { echo "FAIL: image outputs"; fail=1; }
+# The grain table ends with each grain's own intensity: one mineral, the same to 2 %.
+awk -F, 'NR == 1 { ok = ($16 == "intensity"); lo = 1e30; hi = 0 } NR > 1 { lo = ($16 < lo) ? $16 : lo; hi = ($16 > hi) ? $16 : hi }
+         END { exit !(ok && lo > 0 && hi < 1.02 * lo) }' "$dir/img/grains.csv" || { echo "FAIL: grains.csv intensity column"; fail=1; }
+"$app" image "$dir/scans/a.tif" --evolution region --image-grain-intensity -o "$dir/img_region" 2>/dev/null | grep -q "grains=3 " || { echo "FAIL: image --evolution region"; fail=1; }
 "$app" track "$dir/scans/a.tif" "$dir/scans/b.hdr" -o "$dir/trk" 2>/dev/null | grep -q "tracked=3 " || { echo "FAIL: track"; fail=1; }
 # A still specimen: every tracked translation below 0.1 voxel.
 awk -F, 'NR > 1 { t = sqrt($3*$3 + $4*$4 + $5*$5); if (t > 0.1) bad = 1 } END { exit bad }' "$dir/trk/kinematics.csv" || { echo "FAIL: still grains moved"; fail=1; }
@@ -124,6 +128,7 @@ printf 'dims = 8 8 8\ntype = uint8\nvoxel_size_m = 1e-5\ndata = flat.raw\n' > "$
 head -c 512 /dev/zero > "$dir/scans/flat.raw"
 expect_error "constant" image "$dir/scans/flat.hdr" -o "$dir/bad3"
 expect_error "no such" scan "$dir/nothing" --voxel-size 1e-5 -o "$dir/bad4.tif"
-for d in bad1 bad2 bad3 bad4.tif; do [[ -e "$dir/$d" ]] && { echo "FAIL: $d left behind"; fail=1; }; done
+expect_error "give region" image "$dir/scans/a.tif" --evolution snake -o "$dir/bad5"
+for d in bad1 bad2 bad3 bad4.tif bad5; do [[ -e "$dir/$d" ]] && { echo "FAIL: $d left behind"; fail=1; }; done
 [[ $fail -eq 0 ]] && echo "cli_errors: all checks passed"
 exit $fail
