@@ -8,6 +8,7 @@
 //                              brightness uniform in [1 - SPREAD, 1] of the contrast (mixed
 //                              minerals); gac (the default) or region: the evolution;
 //                              global-intensity: the image's grain intensity for every grain;
+//                              blur=VOXELS: the edge blur given instead of estimated;
 //   imaging-pipeline [N] [SIZE] the whole pipeline on a SIZE^3 scan of about N grains, timed,
 //                              with peak memory and the projection to a Hostun-size scan.
 #include "avatar/dem/box_deposition.h"
@@ -167,7 +168,8 @@ void runImagingSegmentation(std::size_t grains, double brightnessSpread,
     if (f == "gac") io.surface.evolution = GrainEvolution::GeodesicActiveContour;
     else if (f == "region") io.surface.evolution = GrainEvolution::RegionBased;
     else if (f == "global-intensity") io.ownGrainIntensity = false;
-    else throw std::invalid_argument("imaging-segmentation: unknown flag '" + f + "' (gac | region | global-intensity)");
+    else if (f.rfind("blur=", 0) == 0) io.edgeBlur_vox = std::stod(f.substr(5));
+    else throw std::invalid_argument("imaging-segmentation: unknown flag '" + f + "' (gac | region | global-intensity | blur=VOXELS)");
   }
   io.progress = &std::cerr;
   const ImagingResult r = scanToAvatars(scan, io);
@@ -176,10 +178,10 @@ void runImagingSegmentation(std::size_t grains, double brightnessSpread,
   const SegmentationScore s = scoreSegmentation(inScanFrame(truth, geometry), found, voxel_m);
   std::printf(
       "BENCH segmentation grains=%zu found=%zu matched_frac=%.4f volume_err_median=%.4f "
-      "surface_rms_vox=%.4f brightness_spread=%.2f own_grain_intensity=%d evolution=%s\n",
+      "surface_rms_vox=%.4f brightness_spread=%.2f own_grain_intensity=%d evolution=%s edge_blur_vox=%.3f\n",
       s.truthGrains, s.foundGrains, s.matchedFraction, s.volumeErrorMedian, s.surfaceRms_vox,
       brightnessSpread, int(io.ownGrainIntensity),
-      io.surface.evolution == GrainEvolution::GeodesicActiveContour ? "gac" : "region");
+      io.surface.evolution == GrainEvolution::GeodesicActiveContour ? "gac" : "region", r.phases.edgeBlur_vox);
 }
 
 void runImagingContacts(int across) {

@@ -28,4 +28,14 @@ std::vector<float> grainIntensities(const Volume& image, const LabelField& label
                                     const std::vector<float>& squaredVoidDistance,
                                     const std::vector<GrainBox>& boxes, const PhaseModel& phases);
 
+/// The edge blur (voxels) as estimateEdgeBlur_vox measures it, but each near-mid voxel's
+/// gradient taken at its own grain's mid grey and divided by its own grain's contrast
+/// (intensity: grainIntensities' output). A voxel belongs to grain g where it carries g's label,
+/// or is void with g, and no other grain, among its 26 neighbours. One contrast for the image
+/// mixes grains of different brightness: 500 grains with brightness in 60-100 % of the
+/// contrast gave 0.87 voxel for 1.07. phases.edgeBlur_vox where fewer than 16 voxels qualify.
+double estimateEdgeBlurOfGrains_vox(const Volume& image, const LabelField& labels,
+                                    const std::vector<GrainBox>& boxes,
+                                    const std::vector<float>& intensity, const PhaseModel& phases);
+
 }  // namespace avatar

@@ -98,6 +98,17 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
     return f[std::size_t(i) +
              std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))];
   };
+  // |grad I|^2 by central differences at an interior box voxel (intensity per voxel, squared).
+  auto intensityGradient2 = [&](int i, int j, int k) {
+    double g2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const int e[3] = {a == 0, a == 1, a == 2};
+      const double g =
+          0.5 * (at(intensity, i + e[0], j + e[1], k + e[2]) - at(intensity, i - e[0], j - e[1], k - e[2]));
+      g2 += g * g;
+    }
+    return g2;
+  };
   // The edge map of the geodesic active contour: g = 1 / (1 + (|grad I| / lambda)^2) from central
   // differences of the (denoised) image, lambda a tenth of the contrast: ~0.07 on a blurred edge
   // (peak gradient C / (sigma sqrt(2 pi)), sigma ~1 voxel), ~0.97 in a phase denoised to ~1.5 %.
@@ -108,17 +119,9 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
     const double lambda2 = std::pow(0.1 * double(contrast), 2);
     for (int k = 1; k + 1 < n.z(); ++k)
       for (int j = 1; j + 1 < n.y(); ++j)
-        for (int i = 1; i + 1 < n.x(); ++i) {
-          double g2 = 0.0;
-          for (int a = 0; a < 3; ++a) {
-            const int e[3] = {a == 0, a == 1, a == 2};
-            const double g = 0.5 * (at(intensity, i + e[0], j + e[1], k + e[2]) -
-                                    at(intensity, i - e[0], j - e[1], k - e[2]));
-            g2 += g * g;
-          }
+        for (int i = 1; i + 1 < n.x(); ++i)
           edgeStop[std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))] =
-              float(1.0 / (1.0 + g2 / lambda2));
-        }
+              float(1.0 / (1.0 + intensityGradient2(i, j, k) / lambda2));
   }
   for (int step = 0; step < options.evolutionSteps; ++step) {
     for (int k = 1; k + 1 < n.z(); ++k)
@@ -183,14 +186,7 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
         if (phases.edgeBlur_vox > 0.0) {
           d = edgeDistance_vox(at(intensity, i, j, k), phases);
         } else {
-          double g2 = 0.0;
-          for (int a = 0; a < 3; ++a) {
-            const int e[3] = {a == 0, a == 1, a == 2};
-            const double g = 0.5 * (at(intensity, i + e[0], j + e[1], k + e[2]) -
-                                    at(intensity, i - e[0], j - e[1], k - e[2]));
-            g2 += g * g;
-          }
-          const double g = std::max(std::sqrt(g2), 0.1 * std::abs(double(contrast)));
+          const double g = std::max(std::sqrt(intensityGradient2(i, j, k)), 0.1 * std::abs(double(contrast)));
           d = (mid - at(intensity, i, j, k)) / g * (contrast > 0 ? 1.0 : -1.0);
         }
         out.at(I, J, K) = float(std::clamp(d, -2.5, 2.5));
@@ -247,6 +243,22 @@ double medianCentralGradient(double sigma) {
 
 }  // namespace
 
+double edgeBlurFromSteepness_vox(std::vector<float> steepness) {
+  if (steepness.size() < 16) return 0.0;
+  const auto middle = steepness.begin() + std::ptrdiff_t(steepness.size() / 2);
+  std::nth_element(steepness.begin(), middle, steepness.end());
+  const double steepest = *middle;
+  if (!(steepest > 0.0)) return 0.0;
+  // Bisection on sigma: the model's median over edge orientations falls as sigma grows.
+  double lo = 0.2, hi = 8.0;
+  if (steepest >= medianCentralGradient(lo)) return lo;  // sharper than the stencil resolves
+  for (int it = 0; it < 40; ++it) {
+    const double m = 0.5 * (lo + hi);
+    (medianCentralGradient(m) > steepest ? lo : hi) = m;
+  }
+  return 0.5 * (lo + hi);
+}
+
 double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases) {
   const float contrast = std::abs(phases.grainMean - phases.voidMean);
   if (contrast <= 0.f) return 0.0;
@@ -258,23 +270,9 @@ double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases) {
     for (int j = 1; j + 1 < n.y(); ++j)
       for (int i = 1; i + 1 < n.x(); ++i) {
         if (std::abs(image.at(i, j, k) - mid) >= 0.1f * contrast) continue;
-        const float gx = 0.5f * (image.at(i + 1, j, k) - image.at(i - 1, j, k));
-        const float gy = 0.5f * (image.at(i, j + 1, k) - image.at(i, j - 1, k));
-        const float gz = 0.5f * (image.at(i, j, k + 1) - image.at(i, j, k - 1));
-        g.push_back(std::sqrt(gx * gx + gy * gy + gz * gz));
+        g.push_back(std::sqrt(image.centralGradient2(i, j, k)) / contrast);
       }
-  if (g.size() < 16) return 0.0;
-  std::nth_element(g.begin(), g.begin() + std::ptrdiff_t(g.size() / 2), g.end());
-  const double steepest = g[g.size() / 2] / contrast;
-  if (!(steepest > 0.0)) return 0.0;
-  // Bisection on sigma: the model's median over edge orientations falls as sigma grows.
-  double lo = 0.2, hi = 8.0;
-  if (steepest >= medianCentralGradient(lo)) return lo;  // sharper than the stencil resolves
-  for (int it = 0; it < 40; ++it) {
-    const double m = 0.5 * (lo + hi);
-    (medianCentralGradient(m) > steepest ? lo : hi) = m;
-  }
-  return 0.5 * (lo + hi);
+  return edgeBlurFromSteepness_vox(std::move(g));
 }
 
 }  // namespace avatar

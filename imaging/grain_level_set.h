@@ -34,8 +34,8 @@ enum class GrainEvolution {
 };
 
 struct GrainSurfaceOptions {
-  /// Edge-based by default: 500 irregular grains (imaging-segmentation), surface RMS 0.148 ->
-  /// 0.132 voxel, and 0.163 -> 0.147 where grain brightness varies by 40 %.
+  /// Edge-based by default: 500 irregular grains (imaging-segmentation), surface RMS 0.146 ->
+  /// 0.132 voxel, and 0.173 -> 0.156 where grain brightness varies by 40 %.
   GrainEvolution evolution = GrainEvolution::GeodesicActiveContour;
   int margin_vox = 3;            ///< voxels around the watershed region's box
   int evolutionSteps = 12;       ///< explicit steps of the evolution
@@ -76,5 +76,8 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
 /// step of the same contrast, taken over edge orientations uniform on the sphere (component a
 /// of an edge with normal n is C (Phi(n_a/sigma) - Phi(-n_a/sigma)) / 2). Voxels: the image's.
 double estimateEdgeBlur_vox(const Volume& image, const PhaseModel& phases);
+/// The same bisection from given steepness samples: |grad I| / contrast at near-mid voxels (each
+/// voxel's own grain contrast where grains differ: grain_intensity.h); 0 for fewer than 16.
+double edgeBlurFromSteepness_vox(std::vector<float> steepness);
 
 }  // namespace avatar

@@ -65,6 +65,10 @@ ImagingResult scanToAvatars(Volume&& scan, const ImagingOptions& options) {
       options.ownGrainIntensity ? grainIntensities(filtered, result.labels, d2, boxes, result.phases)
                                 : std::vector<float>(boxes.size(), result.phases.grainMean);
   d2 = {};
+  // With each grain's own contrast the blur is measured again, unless it was given.
+  if (options.ownGrainIntensity && !(options.edgeBlur_vox > 0.0))
+    result.phases.edgeBlur_vox =
+        estimateEdgeBlurOfGrains_vox(filtered, result.labels, boxes, intensity, result.phases);
   const std::vector<ContactSplit> splits = contactSplits(filtered, result.labels, result.phases, &intensity);
   std::vector<std::vector<const ContactSplit*>> splitsOf(boxes.size());
   for (const ContactSplit& c : splits) {

@@ -32,7 +32,8 @@ struct ImagingOptions {
   WatershedOptions watershed;
   GrainSurfaceOptions surface;
   /// Each grain's edge at its own mid grey, from its own interior's intensity (grain_intensity.h:
-  /// mixed minerals), instead of the image's grain phase (the Otsu bright mode) for all.
+  /// mixed minerals), instead of the image's grain phase (the Otsu bright mode) for all; the
+  /// edge blur (when estimated) is then measured again with each grain's own contrast.
   bool ownGrainIntensity = true;
   /// Material and node spacing of the avatars; the voxel size is the volume's.
   AvatarOptions avatar;

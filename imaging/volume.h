@@ -40,6 +40,13 @@ struct Volume {
   }
   float at(int i, int j, int k) const { return values[linear(i, j, k)]; }
   float& at(int i, int j, int k) { return values[linear(i, j, k)]; }
+  /// |grad I|^2 by central differences at an interior voxel ((intensity per voxel)^2).
+  float centralGradient2(int i, int j, int k) const {
+    const float gx = 0.5f * (at(i + 1, j, k) - at(i - 1, j, k));
+    const float gy = 0.5f * (at(i, j + 1, k) - at(i, j - 1, k));
+    const float gz = 0.5f * (at(i, j, k + 1) - at(i, j, k - 1));
+    return gx * gx + gy * gy + gz * gz;
+  }
 };
 
 /// Integer labels on the same voxels as a Volume (0 = void or background).

@@ -78,6 +78,12 @@ TEST_CASE("touching grains of different minerals keep their radii (the grain's o
   // one ball's surface a quarter voxel or more off (which one depends on the mode Otsu's bright
   // class peaks at: here the dim ball's, and the bright ball grows).
   CHECK(std::max(std::abs(brightGlobal - 9.0), std::abs(dimGlobal - 9.0)) > 0.25);
+  // The edge blur measured with each grain's own contrast is that of one mineral, to 3 %.
+  std::vector<ScanObject> alike = objects;
+  alike[1].attenuation = 1.0;
+  const double blurMixed = scanToAvatars(scan).phases.edgeBlur_vox;
+  const double blurAlike = scanToAvatars(renderScan(alike, geometry, o)).phases.edgeBlur_vox;
+  CHECK(blurMixed == Approx(blurAlike).epsilon(0.03));
 }
 
 TEST_CASE("touching grains keep their own volumes: volume -> avatars -> volume -> avatars",
