@@ -159,9 +159,9 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
     // both puts the bright one's edge points outside its surface and the split into the dim one).
     float mid[2], contrast[2];
     for (int side = 0; side < 2; ++side) {
-      PhaseModel own = phases;
-      const int32_t label = side == 0 ? c.first : c.second;
-      if (grainMeans && std::size_t(label) <= grainMeans->size()) own.grainMean = (*grainMeans)[std::size_t(label) - 1];
+      const std::size_t label = std::size_t(side == 0 ? c.first : c.second);
+      const PhaseModel own =
+          grainMeans && label <= grainMeans->size() ? phases.withGrainMean((*grainMeans)[label - 1]) : phases;
       mid[side] = own.threshold();
       contrast[side] = std::abs(own.grainMean - own.voidMean);
     }

@@ -39,9 +39,10 @@ double estimateEdgeBlurOfGrains_vox(const Volume& image, const LabelField& label
   std::vector<std::vector<float>> perGrain(boxes.size());
   tbb::parallel_for(std::size_t(0), boxes.size(), [&](std::size_t g) {
     const int32_t label = int32_t(g) + 1;
-    const float contrast = std::abs(intensity[g] - phases.voidMean);
+    const PhaseModel grain = phases.withGrainMean(intensity[g]);
+    const float contrast = std::abs(grain.grainMean - grain.voidMean);
     if (!(contrast > 0.f)) return;
-    const float mid = 0.5f * (intensity[g] + phases.voidMean);
+    const float mid = grain.threshold();
     // The box grown by two voxels (a dim grain's mid grey lies outside its thresholded region),
     // interior voxels only (central differences).
     const Eigen::Vector3i lo = (boxes[g].lo.array() - 2).max(1).matrix();

@@ -51,18 +51,16 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
   const Eigen::Vector3i n = hi - lo + Eigen::Vector3i::Ones();
   const std::size_t count = std::size_t(n.prod());
   std::vector<uint8_t> own(count), allowed(count);
-  std::vector<float> intensity(count);
+  Volume intensity(n, image.voxelSize_m);  // the box's image; its linear() indexes every box array
   for (int k = 0; k < n.z(); ++k)
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
-        const std::size_t c =
-            std::size_t(i) +
-            std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
+        const std::size_t c = intensity.linear(i, j, k);
         const std::size_t s = image.linear(lo.x() + i, lo.y() + j, lo.z() + k);
         const int32_t l = labels.labels[s];
         own[c] = l == label;
         allowed[c] = l == 0 || l == label;
-        intensity[c] = image.values[s];
+        intensity.values[c] = image.values[s];
       }
   // Positive inside other grains: the signed distance to their watershed regions, except in the
   // necks of this grain's contacts, where it is the distance to the contact's split surface
@@ -72,9 +70,7 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
     for (int k = 0; k < n.z(); ++k)
       for (int j = 0; j < n.y(); ++j)
         for (int i = 0; i < n.x(); ++i) {
-          const std::size_t c =
-              std::size_t(i) +
-              std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k));
+          const std::size_t c = intensity.linear(i, j, k);
           if (std::abs(others[c]) >= 3.f) continue;
           const Eigen::Vector3d x(lo.x() + i, lo.y() + j, lo.z() + k);
           double split = -std::numeric_limits<double>::infinity();
@@ -94,21 +90,7 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
 
   // --- evolution ---
   DenseSdf next = phi;
-  auto at = [&](const std::vector<float>& f, int i, int j, int k) {
-    return f[std::size_t(i) +
-             std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))];
-  };
-  // |grad I|^2 by central differences at an interior box voxel (intensity per voxel, squared).
-  auto intensityGradient2 = [&](int i, int j, int k) {
-    double g2 = 0.0;
-    for (int a = 0; a < 3; ++a) {
-      const int e[3] = {a == 0, a == 1, a == 2};
-      const double g =
-          0.5 * (at(intensity, i + e[0], j + e[1], k + e[2]) - at(intensity, i - e[0], j - e[1], k - e[2]));
-      g2 += g * g;
-    }
-    return g2;
-  };
+  auto at = [&](const std::vector<float>& f, int i, int j, int k) { return f[intensity.linear(i, j, k)]; };
   // The edge map of the geodesic active contour: g = 1 / (1 + (|grad I| / lambda)^2) from central
   // differences of the (denoised) image, lambda a tenth of the contrast: ~0.07 on a blurred edge
   // (peak gradient C / (sigma sqrt(2 pi)), sigma ~1 voxel), ~0.97 in a phase denoised to ~1.5 %.
@@ -120,8 +102,8 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
     for (int k = 1; k + 1 < n.z(); ++k)
       for (int j = 1; j + 1 < n.y(); ++j)
         for (int i = 1; i + 1 < n.x(); ++i)
-          edgeStop[std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))] =
-              float(1.0 / (1.0 + intensityGradient2(i, j, k) / lambda2));
+          edgeStop[intensity.linear(i, j, k)] =
+              float(1.0 / (1.0 + double(intensity.centralGradient2(i, j, k)) / lambda2));
   }
   for (int step = 0; step < options.evolutionSteps; ++step) {
     for (int k = 1; k + 1 < n.z(); ++k)
@@ -155,7 +137,7 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
               rate += dg * (dg < 0.0 ? minus[a] : plus[a]);  // velocity -grad g
             }
           } else {
-            const float F = std::clamp((at(intensity, i, j, k) - mid) / (0.5f * contrast), -1.f, 1.f);
+            const float F = std::clamp((intensity.at(i, j, k) - mid) / (0.5f * contrast), -1.f, 1.f);
             double g2 = 0.0;
             for (int a = 0; a < 3; ++a) {
               const double m = F > 0 ? std::max(minus[a], 0.f) : std::min(minus[a], 0.f);
@@ -184,10 +166,11 @@ DenseSdf grainLevelSet(const Volume& image, const LabelField& labels, int32_t la
         if (std::abs(phi.at(I, J, K)) >= 0.95f * band) continue;
         double d;
         if (phases.edgeBlur_vox > 0.0) {
-          d = edgeDistance_vox(at(intensity, i, j, k), phases);
+          d = edgeDistance_vox(intensity.at(i, j, k), phases);
         } else {
-          const double g = std::max(std::sqrt(intensityGradient2(i, j, k)), 0.1 * std::abs(double(contrast)));
-          d = (mid - at(intensity, i, j, k)) / g * (contrast > 0 ? 1.0 : -1.0);
+          const double g =
+              std::max(std::sqrt(double(intensity.centralGradient2(i, j, k))), 0.1 * std::abs(double(contrast)));
+          d = (mid - intensity.at(i, j, k)) / g * (contrast > 0 ? 1.0 : -1.0);
         }
         out.at(I, J, K) = float(std::clamp(d, -2.5, 2.5));
       }

@@ -21,6 +21,12 @@ struct PhaseModel {
   /// sigma^2 kappa / 2 inside the true one (kappa: sum of principal curvatures).
   double edgeBlur_vox = 0.0;
   float threshold() const { return 0.5f * (grainMean + voidMean); }
+  /// The same phases for one grain of its own intensity (grain_intensity.h: mixed minerals).
+  PhaseModel withGrainMean(float ownGrainMean) const {
+    PhaseModel p = *this;
+    p.grainMean = ownGrainMean;
+    return p;
+  }
 };
 
 /// How the front moves from the watershed region to the grain edge.

@@ -18,8 +18,9 @@ struct FrameSampler {
   Eigen::Matrix3d toFrame;  ///< world metres -> avatar frame voxels (rotation / voxel size)
   /// One grain accessor for the pair's whole lattice (visited x fastest, so rows and planes
   /// revisit what the last ones decoded): the accessor-less sampleFrame resolves the stencil's
-  /// sub-bricks afresh for every sample. The same contacts to the bit; 125 irregular grains of D = 30, 299
-  /// contacts: 7.8 -> 2.6 s (a per-pair patch Accessor: 3.9 s), 0.85 s with the lens below.
+  /// sub-bricks afresh for every sample. The same contacts to the bit; 125 irregular grains of
+  /// D = 30, 299 contacts: 7.8 -> 2.6 s (a per-pair patch Accessor: 3.9 s), 0.85 s with the lens
+  /// below.
   std::unique_ptr<SparseSdf::GrainAccessor> accessor;  // 160 KB: on the heap
   explicit FrameSampler(const PlacedGrain& g)
       : grain(g),

@@ -87,10 +87,9 @@ ImagingResult scanToAvatars(Volume&& scan, const ImagingOptions& options) {
   std::mutex progressMutex;
   tbb::parallel_for(std::size_t(0), boxes.size(), [&](std::size_t g) {
     const int32_t label = int32_t(g) + 1;
-    PhaseModel phases = result.phases;
-    phases.grainMean = intensity[g];
     const DenseSdf phi = grainLevelSet(filtered, result.labels, label, boxes[g].lo, boxes[g].hi,
-                                       phases, options.surface, &splitsOf[g]);
+                                       result.phases.withGrainMean(intensity[g]), options.surface,
+                                       &splitsOf[g]);
     const TriangleMesh mesh = zeroLevelSetMesh(*floatGridFromDense(phi, 3.f));
     // The frame (centroid, principal axes) from the level set itself: a mesh-to-volume pass
     // fewer than makeMeshAvatar (those passes were 60 % of the pipeline's time).

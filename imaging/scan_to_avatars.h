@@ -61,9 +61,7 @@ struct ImagingResult {
 
 /// The phases of one grain of a segmentation: the image's, with the grain's own intensity.
 inline PhaseModel grainPhases(const ImagingResult& r, const ImagedGrain& g) {
-  PhaseModel p = r.phases;
-  p.grainMean = g.intensity;
-  return p;
+  return r.phases.withGrainMean(g.intensity);
 }
 
 /// Throws std::invalid_argument for a volume without a voxel size, a constant image, or one in

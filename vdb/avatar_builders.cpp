@@ -39,6 +39,28 @@ AvatarPtr finish(const DenseSdf& dense, const AvatarOptions& options,
   return std::make_shared<const Avatar>(std::move(field), origin, nodes, options.material);
 }
 
+// A valid material and a closed, non-empty mesh (an open one has no inside).
+void requireUsableMesh(const TriangleMesh& mesh_vox, const AvatarOptions& options) {
+  validate(options.material);
+  if (mesh_vox.triangles.empty()) throw std::invalid_argument("the mesh has no triangles");
+  const std::size_t open = openEdgeCount(mesh_vox);
+  if (open != 0)
+    throw std::invalid_argument("the mesh is not closed: " + std::to_string(open) +
+                                " edges are not shared by exactly two triangles");
+}
+
+// The mesh moved into `frame` and made an avatar; `pose` receives the frame as built.
+AvatarPtr meshAvatarInFrame(const TriangleMesh& mesh_vox, const FramePose& frame,
+                            const AvatarOptions& options, FramePose* pose) {
+  TriangleMesh principal = mesh_vox;
+  for (Eigen::Vector3d& v : principal.vertices) v = frame.axes.transpose() * (v - frame.centroid_vox);
+  AvatarPtr avatar = finish(denseFromMesh(principal, options.band), options, {});
+  // The avatar's origin is its own centroid: index originIndex, frame point originIndex - offset.
+  const Eigen::Vector3d shift = avatar->originIndex().cast<double>() - kMeshOffset_vox;
+  if (pose) *pose = FramePose{frame.centroid_vox + frame.axes * shift, frame.axes};
+  return avatar;
+}
+
 }  // namespace
 
 TriangleMesh starShapedGrainMesh(const std::function<double(const Eigen::Vector3d&)>& radius_vox) {
@@ -93,30 +115,18 @@ AvatarPtr makeSuperquadricAvatar(const Eigen::Vector3d& a, double e1, double e2,
 }
 
 AvatarPtr makeMeshAvatar(const TriangleMesh& mesh_vox, const AvatarOptions& options, FramePose* pose) {
-  validate(options.material);
-  if (mesh_vox.triangles.empty()) throw std::invalid_argument("the mesh has no triangles");
-  const std::size_t open = openEdgeCount(mesh_vox);
-  if (open != 0)
-    throw std::invalid_argument("the mesh is not closed: " + std::to_string(open) +
-                                " edges are not shared by exactly two triangles");
+  requireUsableMesh(mesh_vox, options);
   // Pass 1: mass properties where the mesh lies; pass 2: the mesh moved into its principal frame.
   const MassProperties mp = computeMassProperties(denseFromMesh(mesh_vox, options.band));
   if (mp.volume_vox3 <= 0.0) throw std::invalid_argument("the mesh encloses no voxel");
-  return makeMeshAvatarInFrame(mesh_vox, FramePose{mp.centroid_vox - kMeshOffset_vox, mp.principalAxes},
-                               options, pose);
+  return meshAvatarInFrame(mesh_vox, FramePose{mp.centroid_vox - kMeshOffset_vox, mp.principalAxes},
+                           options, pose);
 }
 
 AvatarPtr makeMeshAvatarInFrame(const TriangleMesh& mesh_vox, const FramePose& frame,
                                 const AvatarOptions& options, FramePose* pose) {
-  validate(options.material);
-  if (mesh_vox.triangles.empty()) throw std::invalid_argument("the mesh has no triangles");
-  TriangleMesh principal = mesh_vox;
-  for (Eigen::Vector3d& v : principal.vertices) v = frame.axes.transpose() * (v - frame.centroid_vox);
-  AvatarPtr avatar = finish(denseFromMesh(principal, options.band), options, {});
-  // The avatar's origin is its own centroid: index originIndex, frame point originIndex - offset.
-  const Eigen::Vector3d shift = avatar->originIndex().cast<double>() - kMeshOffset_vox;
-  if (pose) *pose = FramePose{frame.centroid_vox + frame.axes * shift, frame.axes};
-  return avatar;
+  requireUsableMesh(mesh_vox, options);
+  return meshAvatarInFrame(mesh_vox, frame, options, pose);
 }
 
 AvatarPtr makeDenseSdfAvatar(const DenseSdf& sdf, const AvatarOptions& options,

@@ -44,6 +44,7 @@ TEST_CASE("a mesh that is not closed is refused", "[vdb]") {
   const std::string dir = test::tempFolder("meshopen");
   std::ofstream(dir + "/open.obj") << boxObj(10, 10, 10, true);
   CHECK_THROWS_WITH(makeMeshAvatar(readMesh(dir + "/open.obj")), Catch::Contains("not closed"));
+  CHECK_THROWS_WITH(makeMeshAvatarInFrame(readMesh(dir + "/open.obj"), FramePose{}), Catch::Contains("not closed"));
   std::ofstream(dir + "/x.ply") << "ply";
   CHECK_THROWS_WITH(readMesh(dir + "/x.ply"), Catch::Contains("x.ply") && Catch::Contains("unknown mesh format"));
 }
