@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
-               "[tracking|contacts]\n"
+               "[tracking|contacts|bound]\n"
                "       | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity] [blur=VOXELS]\n"
                "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n";
   return 2;

@@ -1,8 +1,8 @@
 // LS-imaging benchmarks (issue: LS-imaging):
-//   imaging-accuracy [TRIALS] [tracking|contacts]  tracking and contact-normal errors on synthetic
-//   scans, D = 20, 30,
-//                              40 voxels, noise 0, 2.5 and 5 % of the contrast (histograms: CSV
-//                              files in ./imaging-bench/);
+//   imaging-accuracy [TRIALS] [tracking|contacts|bound]  tracking and contact-normal errors on
+//                              synthetic scans, D = 20, 30, 40 voxels, noise 0, 2.5 and 5 % of
+//                              the contrast (histograms: CSV files in ./imaging-bench/); bound:
+//                              the Cramer-Rao bound of the tracking trials instead;
 //   imaging-segmentation [N] [SPREAD] [gac|region] [global-intensity]  a deposited specimen of
 //                              N irregular grains, scanned and segmented; SPREAD > 0: grain
 //                              brightness uniform in [1 - SPREAD, 1] of the contrast (mixed
@@ -93,7 +93,32 @@ std::vector<PlacedGrain> inScanFrame(std::vector<PlacedGrain> grains,
 
 }  // namespace
 
+// The Cramer-Rao bound of the tracking trials' grains and poses (the same seeds), one line per
+// diameter and noise level: what the measured tracking errors are compared with.
+void runTrackingBound(int trials) {
+  for (double d : {20.0, 30.0, 40.0})
+    for (double noise : {0.025, 0.05}) {
+      std::vector<double> rotation, rotation2, translation2;
+      for (int s = 0; s < trials; ++s) {
+        TrialScan t;
+        t.diameter_vox = d;
+        t.noiseFraction = noise;
+        t.seed = uint32_t(1000 + s);
+        const TrackingBound b = trackingBound(t);
+        rotation.push_back(b.rotation_deg);
+        rotation2.push_back(b.twoScanRotation_deg);
+        translation2.push_back(b.twoScanTranslation_vox);
+      }
+      std::printf(
+          "BENCH tracking_bound diameter_vox=%.0f noise=%.3f trials=%d "
+          "one_scan_rotation_deg=%.4f two_scan_rotation_deg=%.4f two_scan_translation_vox=%.4f\n",
+          d, noise, trials, mean(rotation), mean(rotation2), mean(translation2));
+      std::fflush(stdout);
+    }
+}
+
 void runImagingAccuracy(int trials, const std::string& only) {
+  if (only == "bound") return runTrackingBound(trials);
   for (double d : {20.0, 30.0, 40.0})
     for (double noise : {0.0, 0.025, 0.05}) {
       std::vector<double> translation, rotation, ms;

@@ -5,6 +5,9 @@
 #include "avatar/imaging/scan_to_avatars.h"
 #include "avatar/imaging/synthetic_scan.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -82,6 +85,42 @@ AvatarPtr trialGrain(double diameter_vox, uint32_t seed) {
       o);
 }
 
+// The grain of a tracking trial and its two poses: the same seed gives the same grain, scan box,
+// first pose and motion to trackingTrial and trackingBound.
+struct TrackingTrialSetup {
+  AvatarPtr grain;
+  int n = 0;  ///< scan box, voxels along each axis
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), shift_vox = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q0 = Eigen::Quaterniond::Identity();
+  Eigen::AngleAxisd turn{0.0, Eigen::Vector3d::UnitZ()};
+};
+
+TrackingTrialSetup trackingTrialSetup(const TrialScan& t) {
+  std::mt19937 rng(t.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  TrackingTrialSetup s;
+  s.grain = trialGrain(t.diameter_vox, t.seed);
+  s.n = int(std::ceil(2.0 * s.grain->boundingRadius_vox() + 10.0));
+  s.centre = Eigen::Vector3d::Constant(0.5 * (s.n - 1)) + Eigen::Vector3d(u(rng), u(rng), u(rng)) -
+             Eigen::Vector3d::Constant(0.5);
+  s.q0 = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI * u(rng), randomUnit(rng)));
+  s.shift_vox = 2.0 * u(rng) * randomUnit(rng);
+  s.turn = Eigen::AngleAxisd(5.0 * M_PI / 180.0 * u(rng), randomUnit(rng));
+  return s;
+}
+
+// Mean norm of a zero-mean Gaussian vector of covariance `c` (Monte Carlo, fixed seed: the same
+// number every call).
+double meanNorm(const Eigen::Matrix3d& c) {
+  const Eigen::Matrix3d l = Eigen::LLT<Eigen::Matrix3d>(c).matrixL();
+  std::mt19937 rng(12345);
+  std::normal_distribution<double> n;
+  constexpr int kSamples = 20000;
+  double sum = 0.0;
+  for (int k = 0; k < kSamples; ++k) sum += (l * Eigen::Vector3d(n(rng), n(rng), n(rng))).norm();
+  return sum / kSamples;
+}
+
 }  // namespace
 
 std::string contactTypeName(ContactType type) {
@@ -97,19 +136,13 @@ std::string contactTypeName(ContactType type) {
 }
 
 TrackingTrialResult trackingTrial(const TrialScan& t) {
-  std::mt19937 rng(t.seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const AvatarPtr grain = trialGrain(t.diameter_vox, t.seed);
-  const int n = int(std::ceil(2.0 * grain->boundingRadius_vox() + 10.0));
-  const Eigen::Vector3d centre = Eigen::Vector3d::Constant(0.5 * (n - 1)) +
-                                 Eigen::Vector3d(u(rng), u(rng), u(rng)) -
-                                 Eigen::Vector3d::Constant(0.5);
-  const Eigen::Quaterniond q0(Eigen::AngleAxisd(M_PI * u(rng), randomUnit(rng)));
-  const Eigen::Vector3d shift_vox = 2.0 * u(rng) * randomUnit(rng);
-  const Eigen::AngleAxisd turn(5.0 * M_PI / 180.0 * u(rng), randomUnit(rng));
-  const PlacedGrain a{grain, centre * kVoxel_m, q0};
-  const PlacedGrain bMoved{grain, (centre + shift_vox) * kVoxel_m, Eigen::Quaterniond(turn) * q0};
-  const ScanGeometry geometry = cubeScan(n);
+  const TrackingTrialSetup s = trackingTrialSetup(t);
+  const AvatarPtr& grain = s.grain;
+  const Eigen::Vector3d &centre = s.centre, &shift_vox = s.shift_vox;
+  const Eigen::AngleAxisd& turn = s.turn;
+  const PlacedGrain a{grain, centre * kVoxel_m, s.q0};
+  const PlacedGrain bMoved{grain, (centre + shift_vox) * kVoxel_m, Eigen::Quaterniond(turn) * s.q0};
+  const ScanGeometry geometry = cubeScan(s.n);
   ImagingOptions io;
   io.keepFilteredImage = true;
   const ImagingResult ra = scanToAvatars(
@@ -119,8 +152,9 @@ TrackingTrialResult trackingTrial(const TrialScan& t) {
   const ImagedGrain& ga = nearestGrain(ra, centre);
   const ImagedGrain& gb = nearestGrain(rb, centre + shift_vox);
   const auto start = std::chrono::steady_clock::now();
-  const GrainMotion m = trackGrainBetweenImages(ga.grain, ImageLevelSet{&ra.filtered, grainPhases(ra, ga)},
-                                                gb.grain, ImageLevelSet{&rb.filtered, grainPhases(rb, gb)});
+  const GrainMotion m =
+      trackGrainBetweenImages(ga.grain, ImageLevelSet{&ra.filtered, grainPhases(ra, ga)}, gb.grain,
+                              ImageLevelSet{&rb.filtered, grainPhases(rb, gb)});
   const auto stop = std::chrono::steady_clock::now();
   // True motion about the segmented old centroid c': t = T + (R - I)(c' - c).
   const Eigen::Vector3d cFound = ga.grain.position_m / kVoxel_m;
@@ -135,6 +169,59 @@ TrackingTrialResult trackingTrial(const TrialScan& t) {
   r.trackingTime_ms = std::chrono::duration<double, std::milli>(stop - start).count();
   r.converged = m.converged;
   return r;
+}
+
+Eigen::Matrix<double, 6, 6> poseFisherInformation(const PlacedGrain& grain,
+                                                  const ScanGeometry& geometry,
+                                                  const ScanOptions& options) {
+  // F = J^T J / n^2, J the derivatives of the noise-free voxel intensities by central
+  // differences of exact partial-volume renders (0.2 voxel, 0.5 degree: the renders are smooth in
+  // the pose; halving both steps changes the trial bounds by < 1 %).
+  const double noise =
+      options.noiseFraction * std::abs(double(options.grainIntensity - options.voidIntensity));
+  if (!(noise > 0.0)) throw std::invalid_argument("pose Fisher information: needs noise > 0");
+  ScanOptions clean = options;
+  clean.noiseFraction = 0.0;
+  auto render = [&](const Eigen::Vector3d& shift_vox, const Eigen::Vector3d& turn_rad) {
+    const double angle = turn_rad.norm();
+    PlacedGrain g = grain;
+    g.position_m += shift_vox * geometry.voxelSize_m;
+    if (angle > 0)
+      g.orientation =
+          Eigen::Quaterniond(Eigen::AngleAxisd(angle, turn_rad / angle)) * g.orientation;
+    return renderScan(scanObjects({g}, geometry), geometry, clean);
+  };
+  const double step_vox = 0.2, step_rad = 0.5 * M_PI / 180.0;
+  std::vector<Eigen::VectorXd> d(6);
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(k % 3) * (k < 3 ? step_vox : step_rad);
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    const Volume plus = k < 3 ? render(e, zero) : render(zero, e);
+    const Volume minus = k < 3 ? render(-e, zero) : render(zero, -e);
+    d[k].resize(Eigen::Index(plus.size()));
+    for (std::size_t v = 0; v < plus.size(); ++v)
+      d[k][Eigen::Index(v)] = (double(plus.values[v]) - double(minus.values[v])) / (2.0 * e.norm());
+  }
+  Eigen::Matrix<double, 6, 6> fisher;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) fisher(i, j) = d[i].dot(d[j]) / (noise * noise);
+  return fisher;
+}
+
+TrackingBound trackingBound(const TrialScan& t) {
+  const TrackingTrialSetup s = trackingTrialSetup(t);
+  ScanOptions o = scanOptions(t, 0);
+  o.subdivisions = 4;
+  const Eigen::Matrix<double, 6, 6> covariance =
+      poseFisherInformation({s.grain, s.centre * kVoxel_m, s.q0}, cubeScan(s.n), o).inverse();
+  TrackingBound b;
+  b.translation_vox = meanNorm(covariance.topLeftCorner<3, 3>());
+  b.rotation_deg = meanNorm(covariance.bottomRightCorner<3, 3>()) * 180.0 / M_PI;
+  // Two scans with independent noise, each pose known only to its bound: the relative motion's
+  // covariance is the sum of the two.
+  b.twoScanRotation_deg = std::sqrt(2.0) * b.rotation_deg;
+  b.twoScanTranslation_vox = std::sqrt(2.0) * b.translation_vox;
+  return b;
 }
 
 double contactNormalTrial(const TrialScan& t, ContactType type) {

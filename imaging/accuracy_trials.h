@@ -4,6 +4,9 @@
 #pragma once
 
 #include "avatar/dem/scene.h"
+#include "avatar/imaging/synthetic_scan.h"
+
+#include <Eigen/Core>
 
 #include <cstdint>
 #include <string>
@@ -29,6 +32,25 @@ struct TrackingTrialResult {
 /// scanned at two stations: moved by up to 2 voxels and rotated by up to 5
 /// degrees about a random axis in between; both scans segmented, the grain tracked.
 TrackingTrialResult trackingTrial(const TrialScan& scan);
+
+/// The Cramer-Rao lower bound of tracking for the grain and pose of trackingTrial(scan): the
+/// mean error norms that no unbiased estimator beats when the grain's true shape is known and
+/// one scan with the trial's blur and white noise gives its pose (needs noise > 0; they scale
+/// with it). Comparing two noisy scans doubles the pose covariance (x sqrt 2 on the errors); not
+/// knowing the shape can only add to that. What the tracking errors are measured against.
+struct TrackingBound {
+  double translation_vox = 0.0, rotation_deg = 0.0;                ///< one scan
+  double twoScanTranslation_vox = 0.0, twoScanRotation_deg = 0.0;  ///< two scans
+};
+TrackingBound trackingBound(const TrialScan& scan);
+
+/// Fisher information of a grain's pose (translation in scan voxels, then rotation in radians
+/// about its position, applied on the left) from one scan of `options`' blur and white noise
+/// (noiseFraction > 0): F = J^T J / noise^2, J the derivatives of the noise-free voxel
+/// intensities. Any unbiased pose estimate has covariance >= F^-1 (Cramer-Rao).
+Eigen::Matrix<double, 6, 6> poseFisherInformation(const PlacedGrain& grain,
+                                                  const ScanGeometry& geometry,
+                                                  const ScanOptions& options);
 
 enum class ContactType { ConvexConvex, ConvexFlat, ConvexConcave };
 std::string contactTypeName(ContactType type);

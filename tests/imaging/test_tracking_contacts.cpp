@@ -81,3 +81,36 @@ TEST_CASE("contact normals from two level sets: error below target for convex co
   }
   CHECK(concave30 < 0.4);
 }
+
+TEST_CASE("pose Fisher information of a blurred sphere matches its closed form", "[imaging]") {
+  // A sphere of radius R under a Gaussian blur sigma: the image is the edge profile k of the
+  // signed distance, so F_xx = (1/n^2) sum (dI/dx)^2 = (1/n^2) int_S n_x^2 dA int k^2 ds
+  // = (4 pi R^2 / 3) / (2 sqrt(pi) s n^2), with s^2 = sigma^2 + 1/12 (the partial-volume voxel
+  // adds the variance of a unit cube projected on any direction); off-diagonal terms vanish, and
+  // rotating a sphere changes nothing (its rotation block is zero).
+  const double radius_vox = 10.0, voxel_m = 1e-5;
+  AvatarOptions ao;
+  ao.material.voxelSize_m = voxel_m;
+  const PlacedGrain sphere{makeSphereAvatar(2 * radius_vox, ao),
+                           Eigen::Vector3d(16.3, 15.8, 16.1) * voxel_m,
+                           Eigen::Quaterniond::Identity()};
+  ScanGeometry geometry;
+  geometry.dims = Eigen::Vector3i(33, 33, 33);
+  geometry.voxelSize_m = voxel_m;
+  ScanOptions so;
+  so.psfSigma_vox = 0.7;
+  so.noiseFraction = 0.05;
+  so.subdivisions = 4;
+  const Eigen::Matrix<double, 6, 6> f = poseFisherInformation(sphere, geometry, so);
+  const double s = std::sqrt(0.7 * 0.7 + 1.0 / 12.0);
+  const double expected = 4 * M_PI * radius_vox * radius_vox / 3 / (2 * std::sqrt(M_PI) * s) /
+                          (0.05 * 0.05);
+  for (int a = 0; a < 3; ++a) {
+    CHECK(f(a, a) == Approx(expected).epsilon(0.02));  // measured 0.9 % low
+    for (int b = 0; b < 3; ++b)
+      if (b != a) CHECK(std::abs(f(a, b)) < 0.01 * expected);
+    // A rotation of 1 rad moves the surface by R: a rotation term of R^2 F_xx would be a shape
+    // that shows its rotation as much as its position; a sphere's is (almost) none of it.
+    CHECK(f(3 + a, 3 + a) < 2e-3 * radius_vox * radius_vox * expected);
+  }
+}
