@@ -1,7 +1,8 @@
 // avatar-bench SUITE: benchmark programs that print machine-readable `BENCH` lines.
 // Suites: vdb (avatar memory, sampling speed, accuracy, mass properties); analysis [GRAINS]
 // (one station pair of a 53,939-grain specimen, from files to figures); imaging-accuracy,
-// imaging-segmentation, imaging-pipeline, imaging-contacts (LS-imaging: see imaging_bench.cpp).
+// imaging-segmentation, imaging-pipeline, imaging-contacts (LS-imaging: see imaging_bench.cpp);
+// diagnose-hidden (the hidden-mechanism diagnosis on LS-DEM runs: diagnose_hidden_bench.cpp).
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +18,9 @@ void runImagingSegmentation(std::size_t grains, double brightnessSpread,
                             const std::vector<std::string>& flags);
 void runImagingPipeline(std::size_t grains, int size);
 void runImagingContacts(int across);
+void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
+                       std::size_t evaluationsPerParameter, std::size_t realisations,
+                       double maxAxialStrain, std::string out);
 }  // namespace avatar::bench
 
 int main(int argc, char** argv) {
@@ -48,9 +52,18 @@ int main(int argc, char** argv) {
     avatar::bench::runImagingContacts(argc >= 3 ? std::atoi(argv[2]) : 5);
     return 0;
   }
+  if (argc >= 3 && std::strcmp(argv[1], "diagnose-hidden") == 0) {
+    avatar::bench::runDiagnoseHidden(argv[2], argc >= 4 ? std::strtoul(argv[3], nullptr, 10) : 100,
+                                     argc >= 5 ? std::strtoul(argv[4], nullptr, 10) : 6,
+                                     argc >= 6 ? std::strtoul(argv[5], nullptr, 10) : 2,
+                                     argc >= 7 ? std::atof(argv[6]) : 0.08, argc >= 8 ? argv[7] : "");
+    return 0;
+  }
   std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
                "[tracking|contacts|bound]\n"
                "       | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity] [blur=VOXELS]\n"
-               "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n";
+               "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n"
+               "       | diagnose-hidden baseline|hertz|rolling_resistance [GRAINS] "
+               "[EVALUATIONS_PER_PARAMETER] [REALISATIONS] [MAX_AXIAL_STRAIN] [OUT]\n";
   return 2;
 }

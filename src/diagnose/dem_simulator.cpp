@@ -56,6 +56,8 @@ PeriodicTriaxialOptions DemSimulator::periodicOptions(const ContactParameters& c
   p.axialStrain = axialStrain;
   p.axialStrainRate_1_s = o_.axialStrainRate_1_s;
   p.seed = seed;
+  p.resettleSteps = o_.resettleSteps;
+  p.maxServoRate_1_s = o_.maxServoRate_1_s;
   return p;
 }
 
@@ -164,6 +166,13 @@ std::string describe(const DemSimulatorOptions& o) {
                   exactText(o.density_kg_m3) + " strain_rate_1_s " +
                   exactText(o.axialStrainRate_1_s) + " friction_steps";
   for (double f : o.frictionSteps) s += " " + exactText(f);
+  // Options added later: written only where they differ from their defaults, so checkpoints
+  // written before them stay valid.
+  const DemSimulatorOptions defaults;
+  if (o.resettleSteps != defaults.resettleSteps)
+    s += " resettle_steps " + std::to_string(o.resettleSteps);
+  if (o.maxServoRate_1_s != defaults.maxServoRate_1_s)
+    s += " servo_rate_1_s " + exactText(o.maxServoRate_1_s);
   return s;
 }
 

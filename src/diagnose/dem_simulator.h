@@ -28,6 +28,9 @@ struct DemSimulatorOptions {
   double density_kg_m3 = 2650.0;
   double axialStrainRate_1_s = 15.0;  ///< periodic cell: inertial number ~8e-4 at 100 kPa
   std::vector<double> frictionSteps = {0.0, 0.1, 0.25, 0.5, 1.0};  ///< of the porosity curve
+  /// Periodic cell: steps a reused packing settles under a model's law before loading.
+  std::size_t resettleSteps = 2000;
+  double maxServoRate_1_s = 50.0;  ///< periodic cell: the packing servo's fastest strain rate
 };
 
 /// Every option on one line: what a checkpoint of this simulator's runs is valid for.

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <random>
 #include <sstream>
 
 namespace avatar {
@@ -229,6 +230,24 @@ TriaxialCurves curvesOf(const std::vector<TriaxialPoint>& points) {
     c.p_Pa.push_back(p.p_Pa);
   }
   return c;
+}
+
+MeasuredTest simulatedMeasurement(const std::string& id, double porosity0, double cellPressure_Pa,
+                                  TriaxialCurves curves, uint32_t noiseSeed, double ratioNoise,
+                                  double volumeNoise) {
+  MeasuredTest t;
+  t.id = id;
+  t.porosity0 = porosity0;
+  t.voidRatio0 = porosity0 / (1.0 - porosity0);
+  t.cellPressure_Pa = cellPressure_Pa;
+  t.curves = std::move(curves);
+  std::mt19937 rng(noiseSeed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (std::size_t i = 0; i < t.curves.size(); ++i) {
+    t.curves.stressRatio[i] += ratioNoise * noise(rng);
+    t.curves.volumetricStrain[i] += volumeNoise * noise(rng);
+  }
+  return t;
 }
 
 }  // namespace avatar

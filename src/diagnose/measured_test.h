@@ -49,6 +49,14 @@ MeasuredTest readMeasuredTest(const std::string& path);
 /// The curves of a simulated test (TriaxialRun / runTriaxialCurves).
 TriaxialCurves curvesOf(const std::vector<TriaxialPoint>& points);
 
+/// A "measured" test made by a simulation (the hidden-mechanism tests and benches): its initial
+/// state and the simulated curves with Gaussian measurement noise of standard deviation
+/// `ratioNoise` on the stress ratio and `volumeNoise` on the volumetric strain (std::mt19937
+/// seeded with `noiseSeed`, one draw each per point in that order).
+MeasuredTest simulatedMeasurement(const std::string& id, double porosity0, double cellPressure_Pa,
+                                  TriaxialCurves curves, uint32_t noiseSeed,
+                                  double ratioNoise = 0.01, double volumeNoise = 5e-5);
+
 /// Refuses curves a feature cannot be read from, naming `what` (file or test): fewer than 10
 /// points, non-finite values, an axial strain that never grows, non-positive stresses.
 void checkCurves(const TriaxialCurves& curves, const std::string& what);

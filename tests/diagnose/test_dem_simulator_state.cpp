@@ -40,3 +40,18 @@ TEST_CASE("DEM simulator state restored gives the same runs", "[diagnose][slow]"
   CHECK_THROWS_WITH(resumed.restoreState({{"packing@x@1@2", {1.0}}}),
                     Catch::Contains("packing@x@1@2"));
 }
+
+TEST_CASE("DEM simulator options that change runs change what a checkpoint is valid for",
+          "[diagnose]") {
+  const DemSimulatorOptions defaults;
+  // Options added after checkpoints existed are described only when set: old files stay valid.
+  CHECK(describe(defaults).find("resettle_steps") == std::string::npos);
+  CHECK(describe(defaults).find("servo_rate") == std::string::npos);
+  DemSimulatorOptions shorter = defaults;
+  shorter.resettleSteps = 500;
+  DemSimulatorOptions faster = defaults;
+  faster.maxServoRate_1_s = 100.0;
+  CHECK(describe(shorter) != describe(defaults));
+  CHECK(describe(faster) != describe(defaults));
+  CHECK(describe(shorter) != describe(faster));
+}

@@ -54,19 +54,10 @@ std::vector<MeasuredTest> measuredWith(const ModelSettings& hidden) {
       c.porosity0 = porosity;
       c.cellPressure_Pa = pressure;
       c.maxAxialStrain = 0.2;
-      MeasuredTest t;
-      t.id = c.id;
-      t.porosity0 = porosity;
-      t.voidRatio0 = porosity / (1 - porosity);
-      t.cellPressure_Pa = pressure;
-      t.curves = analyticSimulation(hidden, c, 1000 + uint32_t(tests.size()));
       // Measurement noise on top.
-      std::mt19937 rng(uint32_t(tests.size()) + 17);
-      std::normal_distribution<double> noise(0.0, 1.0);
-      for (std::size_t i = 0; i < t.curves.size(); ++i) {
-        t.curves.stressRatio[i] += 0.01 * noise(rng);
-        t.curves.volumetricStrain[i] += 5e-5 * noise(rng);
-      }
+      const MeasuredTest t = simulatedMeasurement(
+          c.id, porosity, pressure, analyticSimulation(hidden, c, 1000 + uint32_t(tests.size())),
+          uint32_t(tests.size()) + 17);
       tests.push_back(t);
     }
   return tests;

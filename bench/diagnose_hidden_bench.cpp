@@ -1,0 +1,131 @@
+// The hidden-mechanism diagnosis on LS-DEM runs (issue: model discrepancy), at sizes the test
+// suite cannot afford:
+//   avatar-bench diagnose-hidden MECHANISM [GRAINS] [EVALUATIONS_PER_PARAMETER] [REALISATIONS]
+//                               [MAX_AXIAL_STRAIN] [OUT]
+// "Measured" tests are periodic-cell LS-DEM runs with MECHANISM switched on (baseline: none;
+// hertz; rolling_resistance) at parameter values and seeds the diagnosis is not told, plus
+// measurement noise: 2 pressures (50 and 400 kPa) x 2 porosities (a quarter and three quarters
+// into what the avatars pack at each). The diagnosis gets only the curves and initial states,
+// calibrates the baseline and the hertz and rolling_resistance candidates on half the tests and
+// predicts the others. Prints
+//   BENCH diagnose tests=N candidates=N simulations=N wall_s=X cause=ID gain=X hidden=ID ...
+// (simulations: the triaxial runs, the measured ones included; wall_s: this invocation's), then
+// per model its errors, each test's curve error (c: calibration, p: predicted) and parameters.
+// Every run is kept in OUT/checkpoint.txt (default ./diagnose-hidden-MECHANISM): the same
+// command again resumes (a whole run replayed takes a second).
+#include "avatar/dem/diagnose/dem_simulator.h"
+#include "avatar/dem/diagnose/simulation_checkpoint.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+namespace avatar::bench {
+
+namespace {
+
+// The hidden model: the baseline's law at k_n = 3e4 N/m, mu = 0.5, with the mechanism on.
+ModelSettings hiddenModel(const std::string& mechanism) {
+  ModelSettings h;
+  h.contact.normalLaw = "linear";
+  h.contact.normalStiffness_N_m = 3e4;
+  h.contact.shearStiffness_N_m = 0.7 * 3e4;
+  h.contact.friction = 0.5;
+  if (mechanism == "rolling_resistance") {
+    h.contact.rollingFriction = 0.25;
+  } else if (mechanism == "hertz") {
+    h.contact.normalLaw = "hertz";
+    h.contact.youngModulus_Pa = 3e9;
+  } else if (mechanism != "baseline") {
+    throw std::invalid_argument("diagnose-hidden: MECHANISM is baseline, hertz or rolling_resistance, not " +
+                                mechanism);
+  }
+  return h;
+}
+
+}  // namespace
+
+void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
+                       std::size_t evaluationsPerParameter, std::size_t realisations,
+                       double maxAxialStrain, std::string out) {
+  const ModelSettings hidden = hiddenModel(mechanism);
+  if (out.empty()) out = "diagnose-hidden-" + mechanism;
+  std::filesystem::create_directories(out);
+  DemSimulatorOptions so;
+  so.grains = grains;
+  so.axialStrainRate_1_s = 30.0;
+  so.frictionSteps = {0.0, 0.5};
+  so.resettleSteps = 1000;
+  const auto simulator = std::make_shared<DemSimulator>(so, &std::cerr);
+  SimulationCheckpoint checkpoint(out + "/checkpoint.txt", describe(so));
+  simulator->restoreState(checkpoint.state());
+  const TestSimulator simulate = checkpoint.wrap(asTestSimulator(simulator), [&] {
+    for (const auto& [key, values] : simulator->state()) checkpoint.putState(key, values);
+  });
+  const auto start = std::chrono::steady_clock::now();
+
+  std::vector<MeasuredTest> tests;
+  for (double pressure : {5e4, 4e5}) {
+    simulator->compactionFriction(0.4, pressure);  // packs the porosity curve
+    const std::vector<double> curve = simulator->state().at("porosity_curve@" + exactText(pressure));
+    for (double along : {0.25, 0.75}) {
+      TestCondition c;
+      c.id = "T" + std::to_string(tests.size() + 1);
+      c.porosity0 = curve.front() + along * (curve.back() - curve.front());
+      c.cellPressure_Pa = pressure;
+      c.maxAxialStrain = maxAxialStrain;
+      // Seeds 900 + k: realisations the diagnosis (seeds 1, 2, ...) never runs.
+      tests.push_back(simulatedMeasurement(c.id, c.porosity0, pressure,
+                                           simulate(hidden, c, 900 + uint32_t(tests.size())),
+                                           17 + uint32_t(tests.size())));
+    }
+  }
+  DiagnosisOptions o;
+  o.candidates = {"hertz", "rolling_resistance"};
+  o.realisations = realisations;
+  o.evaluationsPerParameter = evaluationsPerParameter;
+  o.progress = &std::cerr;
+  const Diagnosis d = diagnose(tests, simulate, o);
+  writeDiagnosisJson(out + "/report.json", d);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cerr << d.summary;
+  const ModelFit* named = nullptr;
+  for (const ModelFit& f : d.candidates)
+    if (f.id == d.cause) named = &f;
+  double best = 0.0;
+  for (const ModelFit& f : d.candidates) best = std::max(best, f.gain);
+  std::printf(
+      "BENCH diagnose tests=%zu candidates=%zu simulations=%zu wall_s=%.1f cause=%s gain=%.3f "
+      "hidden=%s grains=%zu evaluations_per_parameter=%zu realisations=%zu "
+      "baseline_prediction_error=%.4f best_gain=%.3f replayed=%zu\n",
+      tests.size(), o.candidates.size(), d.simulations + tests.size(), wall,
+      d.cause.c_str(), named ? named->gain : 0.0, mechanism.c_str(), grains,
+      evaluationsPerParameter, realisations, d.baseline.predictionError, best,
+      checkpoint.replayed());
+  // Per model, its calibration and prediction errors and each test's curve error (first
+  // realisation, c: calibration test, p: predicted).
+  auto line = [&](const ModelFit& f) {
+    std::printf("  %s calibration_error=%.4f prediction_error=%.4f standard_error=%.4f gain=%.3f "
+                "significant=%d",
+                f.id.c_str(), f.calibrationError, f.predictionError, f.predictionStandardError,
+                f.gain, int(f.significant));
+    for (std::size_t t = 0; t < tests.size() && t < f.predicted.size(); ++t) {
+      const bool calibrated = std::find(d.calibrationTests.begin(), d.calibrationTests.end(),
+                                        tests[t].id) != d.calibrationTests.end();
+      std::printf(" %s%s=%.3f", tests[t].id.c_str(), calibrated ? "c" : "p",
+                  curveError(tests[t].curves, f.predicted[t], maxAxialStrain).combined);
+    }
+    for (std::size_t k = 0; k < f.parameters.size(); ++k)
+      std::printf(" %s=%.4g", f.parameterNames[k].c_str(), f.parameters[k]);
+    std::printf("\n");
+  };
+  line(d.baseline);
+  for (const ModelFit& f : d.candidates) line(f);
+}
+
+}  // namespace avatar::bench
