@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -38,9 +39,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-segmentation") == 0) {
-    avatar::bench::runImagingSegmentation(argc >= 3 ? std::strtoul(argv[2], nullptr, 10) : 500,
-                                          argc >= 4 ? std::atof(argv[3]) : 0.0,
-                                          std::vector<std::string>(argv + std::min(argc, 4), argv + argc));
+    avatar::bench::runImagingSegmentation(
+        argc >= 3 ? std::strtoul(argv[2], nullptr, 10) : 500, argc >= 4 ? std::atof(argv[3]) : 0.0,
+        std::vector<std::string>(argv + std::min(argc, 4), argv + argc));
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-pipeline") == 0) {
@@ -53,15 +54,22 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc >= 3 && std::strcmp(argv[1], "diagnose-hidden") == 0) {
-    avatar::bench::runDiagnoseHidden(argv[2], argc >= 4 ? std::strtoul(argv[3], nullptr, 10) : 100,
-                                     argc >= 5 ? std::strtoul(argv[4], nullptr, 10) : 6,
-                                     argc >= 6 ? std::strtoul(argv[5], nullptr, 10) : 2,
-                                     argc >= 7 ? std::atof(argv[6]) : 0.08, argc >= 8 ? argv[7] : "");
+    try {
+      avatar::bench::runDiagnoseHidden(
+          argv[2], argc >= 4 ? std::strtoul(argv[3], nullptr, 10) : 100,
+          argc >= 5 ? std::strtoul(argv[4], nullptr, 10) : 6,
+          argc >= 6 ? std::strtoul(argv[5], nullptr, 10) : 2, argc >= 7 ? std::atof(argv[6]) : 0.08,
+          argc >= 8 ? argv[7] : "");
+    } catch (const std::exception& e) {  // a bad mechanism, a checkpoint of other options
+      std::cerr << "avatar-bench diagnose-hidden: " << e.what() << "\n";
+      return 1;
+    }
     return 0;
   }
   std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
                "[tracking|contacts|bound]\n"
-               "       | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity] [blur=VOXELS]\n"
+               "       | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity] "
+               "[blur=VOXELS]\n"
                "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n"
                "       | diagnose-hidden baseline|hertz|rolling_resistance [GRAINS] "
                "[EVALUATIONS_PER_PARAMETER] [REALISATIONS] [MAX_AXIAL_STRAIN] [OUT]\n";

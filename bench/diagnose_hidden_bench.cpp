@@ -41,7 +41,7 @@ ModelSettings hiddenModel(const std::string& mechanism) {
     h.contact.normalLaw = "hertz";
     h.contact.youngModulus_Pa = 3e9;
   } else if (mechanism != "baseline") {
-    throw std::invalid_argument("diagnose-hidden: MECHANISM is baseline, hertz or rolling_resistance, not " +
+    throw std::invalid_argument("MECHANISM is baseline, hertz or rolling_resistance, not " +
                                 mechanism);
   }
   return h;
@@ -71,7 +71,8 @@ void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
   std::vector<MeasuredTest> tests;
   for (double pressure : {5e4, 4e5}) {
     simulator->compactionFriction(0.4, pressure);  // packs the porosity curve
-    const std::vector<double> curve = simulator->state().at("porosity_curve@" + exactText(pressure));
+    const std::vector<double> curve =
+        simulator->state().at("porosity_curve@" + exactText(pressure));
     for (double along : {0.25, 0.75}) {
       TestCondition c;
       c.id = "T" + std::to_string(tests.size() + 1);
@@ -103,17 +104,17 @@ void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
       "BENCH diagnose tests=%zu candidates=%zu simulations=%zu wall_s=%.1f cause=%s gain=%.3f "
       "hidden=%s grains=%zu evaluations_per_parameter=%zu realisations=%zu "
       "baseline_prediction_error=%.4f best_gain=%.3f replayed=%zu\n",
-      tests.size(), o.candidates.size(), d.simulations + tests.size(), wall,
-      d.cause.c_str(), named ? named->gain : 0.0, mechanism.c_str(), grains,
-      evaluationsPerParameter, realisations, d.baseline.predictionError, best,
-      checkpoint.replayed());
+      tests.size(), o.candidates.size(), d.simulations + tests.size(), wall, d.cause.c_str(),
+      named ? named->gain : 0.0, mechanism.c_str(), grains, evaluationsPerParameter, realisations,
+      d.baseline.predictionError, best, checkpoint.replayed());
   // Per model, its calibration and prediction errors and each test's curve error (first
   // realisation, c: calibration test, p: predicted).
   auto line = [&](const ModelFit& f) {
-    std::printf("  %s calibration_error=%.4f prediction_error=%.4f standard_error=%.4f gain=%.3f "
-                "significant=%d",
-                f.id.c_str(), f.calibrationError, f.predictionError, f.predictionStandardError,
-                f.gain, int(f.significant));
+    std::printf(
+        "  %s calibration_error=%.4f prediction_error=%.4f standard_error=%.4f gain=%.3f "
+        "significant=%d",
+        f.id.c_str(), f.calibrationError, f.predictionError, f.predictionStandardError, f.gain,
+        int(f.significant));
     for (std::size_t t = 0; t < tests.size() && t < f.predicted.size(); ++t) {
       const bool calibrated = std::find(d.calibrationTests.begin(), d.calibrationTests.end(),
                                         tests[t].id) != d.calibrationTests.end();
