@@ -70,9 +70,7 @@ void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
 
   std::vector<MeasuredTest> tests;
   for (double pressure : {5e4, 4e5}) {
-    simulator->compactionFriction(0.4, pressure);  // packs the porosity curve
-    const std::vector<double> curve =
-        simulator->state().at("porosity_curve@" + exactText(pressure));
+    const std::vector<double>& curve = simulator->porosityCurve(pressure);
     for (double along : {0.25, 0.75}) {
       TestCondition c;
       c.id = "T" + std::to_string(tests.size() + 1);

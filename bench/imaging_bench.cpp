@@ -91,6 +91,18 @@ std::vector<PlacedGrain> inScanFrame(std::vector<PlacedGrain> grains,
   return grains;
 }
 
+// Trial seeds: tracking trials (and their Cramer-Rao bound, which must see the same grains and
+// poses) from 1000, contact trials from 2000.
+constexpr uint32_t kTrackingSeed0 = 1000, kContactSeed0 = 2000;
+
+TrialScan trialScan(double diameter_vox, double noise, uint32_t seed) {
+  TrialScan t;
+  t.diameter_vox = diameter_vox;
+  t.noiseFraction = noise;
+  t.seed = seed;
+  return t;
+}
+
 }  // namespace
 
 // The Cramer-Rao bound of the tracking trials' grains and poses (the same seeds), one line per
@@ -100,11 +112,7 @@ void runTrackingBound(int trials) {
     for (double noise : {0.025, 0.05}) {
       std::vector<double> rotation, rotation2, translation2;
       for (int s = 0; s < trials; ++s) {
-        TrialScan t;
-        t.diameter_vox = d;
-        t.noiseFraction = noise;
-        t.seed = uint32_t(1000 + s);
-        const TrackingBound b = trackingBound(t);
+        const TrackingBound b = trackingBound(trialScan(d, noise, kTrackingSeed0 + uint32_t(s)));
         rotation.push_back(b.rotation_deg);
         rotation2.push_back(b.twoScanRotation_deg);
         translation2.push_back(b.twoScanTranslation_vox);
@@ -124,11 +132,8 @@ void runImagingAccuracy(int trials, const std::string& only) {
       std::vector<double> translation, rotation, ms;
       int converged = 0;
       for (int s = 0; s < trials && only != "contacts"; ++s) {
-        TrialScan t;
-        t.diameter_vox = d;
-        t.noiseFraction = noise;
-        t.seed = uint32_t(1000 + s);
-        const TrackingTrialResult r = trackingTrial(t);
+        const TrackingTrialResult r =
+            trackingTrial(trialScan(d, noise, kTrackingSeed0 + uint32_t(s)));
         translation.push_back(r.translationError_vox);
         rotation.push_back(r.rotationError_deg);
         ms.push_back(r.trackingTime_ms);
@@ -151,12 +156,9 @@ void runImagingAccuracy(int trials, const std::string& only) {
         std::vector<double> errors;
         int failed = 0;
         for (int s = 0; s < trials; ++s) {
-          TrialScan t;
-          t.diameter_vox = d;
-          t.noiseFraction = noise;
-          t.seed = uint32_t(2000 + s);
           try {
-            errors.push_back(contactNormalTrial(t, type));
+            errors.push_back(
+                contactNormalTrial(trialScan(d, noise, kContactSeed0 + uint32_t(s)), type));
           } catch (const std::exception&) {
             ++failed;  // the pair was not separated, or no contact found: counted, not averaged
           }

@@ -76,7 +76,7 @@ PeriodicTriaxialResult DemSimulator::periodic(const ContactParameters& contact, 
   return runPeriodicTriaxial(library_, p);
 }
 
-double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
+const std::vector<double>& DemSimulator::porosityCurve(double pressure_Pa) {
   std::vector<double>& curve = porosityCurves_[pressure_Pa];
   if (curve.empty()) {
     for (double friction : o_.frictionSteps) {
@@ -86,6 +86,11 @@ double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
                    << curve.back() << " at " << pressure_Pa << " Pa\n";
     }
   }
+  return curve;
+}
+
+double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
+  const std::vector<double>& curve = porosityCurve(pressure_Pa);
   // Porosity grows with the compaction friction (monotone within the scatter): interpolate to
   // the first step that reaches the target, or the loosest step.
   const std::vector<double>& f = o_.frictionSteps;
@@ -106,7 +111,7 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   const double decade = std::pow(10.0, std::floor(std::log10(test.cellPressure_Pa)) - 1);
   test.cellPressure_Pa = std::round(test.cellPressure_Pa / decade) * decade;
   const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa);
-  const std::vector<double>& curve = porosityCurves_[test.cellPressure_Pa];
+  const std::vector<double>& curve = porosityCurve(test.cellPressure_Pa);
   // With a hundred grains the curve is monotone only within its scatter (0.421, 0.414, 0.426 at
   // friction 0.25, 0.5, 1 measured at 50 kPa): the reach is its extremes.
   const double lo = *std::min_element(curve.begin(), curve.end());

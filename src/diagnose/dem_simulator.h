@@ -41,6 +41,9 @@ class DemSimulator {
   explicit DemSimulator(const DemSimulatorOptions& options, std::ostream* progress = nullptr);
   /// One realisation; throws std::invalid_argument for a form it cannot run.
   TriaxialCurves operator()(const ModelSettings& model, const TestCondition& test, uint32_t seed);
+  /// The porosity packed at each of the options' frictionSteps at `pressure_Pa` (seed 1), packed
+  /// on first use.
+  const std::vector<double>& porosityCurve(double pressure_Pa);
   /// The compaction friction that packs `porosity` at `pressure_Pa` (clamped to the curve).
   double compactionFriction(double porosity, double pressure_Pa);
   /// Porosity targets that were out of the avatars' reach (test id -> reachable bound).
