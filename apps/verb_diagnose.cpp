@@ -53,6 +53,11 @@ int runDiagnose(int argc, char** argv) {
   so.cylinderGrains = std::size_t(args.number("cylinder-grains", "", true, 300));
   so.d50_m = args.number("d50", "m", true, so.d50_m);
   so.shape = args.text("shape", so.shape);
+  // 0 packs every realisation at the porosity curve's friction (what checkpoints before the
+  // per-realisation match hold).
+  so.porosityTolerance = args.number("porosity-tolerance", "", false, so.porosityTolerance);
+  if (so.porosityTolerance < 0)
+    throw UsageError("--porosity-tolerance must be 0 (off) or a positive porosity, e.g. 0.003");
   if (so.shape != "sphere" && so.shape != "irregular")
     throw UsageError("--shape must be sphere or irregular");
   auto simulator = std::make_shared<DemSimulator>(so, &std::cerr);

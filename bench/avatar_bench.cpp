@@ -21,7 +21,7 @@ void runImagingPipeline(std::size_t grains, int size);
 void runImagingContacts(int across);
 void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
                        std::size_t evaluationsPerParameter, std::size_t realisations,
-                       double maxAxialStrain, std::string out);
+                       double maxAxialStrain, std::size_t measuredRealisations, std::string out);
 }  // namespace avatar::bench
 
 int main(int argc, char** argv) {
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
           argv[2], argc >= 4 ? std::strtoul(argv[3], nullptr, 10) : 100,
           argc >= 5 ? std::strtoul(argv[4], nullptr, 10) : 6,
           argc >= 6 ? std::strtoul(argv[5], nullptr, 10) : 2, argc >= 7 ? std::atof(argv[6]) : 0.08,
-          argc >= 8 ? argv[7] : "");
+          argc >= 8 ? std::strtoul(argv[7], nullptr, 10) : 3, argc >= 9 ? argv[8] : "");
     } catch (const std::exception& e) {  // a bad mechanism, a checkpoint of other options
       std::cerr << "avatar-bench diagnose-hidden: " << e.what() << "\n";
       return 1;

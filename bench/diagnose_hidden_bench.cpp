@@ -1,13 +1,14 @@
 // The hidden-mechanism diagnosis on LS-DEM runs (issue: model discrepancy), at sizes the test
 // suite cannot afford:
 //   avatar-bench diagnose-hidden MECHANISM [GRAINS] [EVALUATIONS_PER_PARAMETER] [REALISATIONS]
-//                               [MAX_AXIAL_STRAIN] [OUT]
+//                               [MAX_AXIAL_STRAIN] [MEASURED_REALISATIONS] [OUT]
 // "Measured" tests are periodic-cell LS-DEM runs with MECHANISM switched on (baseline: none;
-// hertz; rolling_resistance) at parameter values and seeds the diagnosis is not told, plus
-// measurement noise: 2 pressures (50 and 400 kPa) x 2 porosities (a quarter and three quarters
-// into what the avatars pack at each). The diagnosis gets only the curves and initial states,
-// calibrates the baseline and the hertz and rolling_resistance candidates on half the tests and
-// predicts the others. Prints
+// hertz; rolling_resistance) at parameter values and seeds the diagnosis is not told, the mean
+// curves of MEASURED_REALISATIONS (3) cells, as a laboratory specimen holds many cells' worth
+// of grains and scatters far less than one cell, plus measurement noise: 2 pressures (50 and 400
+// kPa) x 2 porosities (a quarter and three quarters into what the avatars pack at each). The
+// diagnosis gets only the curves and initial states, calibrates the baseline and the hertz and
+// rolling_resistance candidates on half the tests and predicts the others. Prints
 //   BENCH diagnose tests=N candidates=N simulations=N wall_s=X cause=ID gain=X hidden=ID ...
 // (simulations: the triaxial runs, the measured ones included; wall_s: this invocation's), then
 // per model its errors, each test's curve error (c: calibration, p: predicted) and parameters.
@@ -51,7 +52,8 @@ ModelSettings hiddenModel(const std::string& mechanism) {
 
 void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
                        std::size_t evaluationsPerParameter, std::size_t realisations,
-                       double maxAxialStrain, std::string out) {
+                       double maxAxialStrain, std::size_t measuredRealisations, std::string out) {
+  if (measuredRealisations < 1) throw std::invalid_argument("MEASURED_REALISATIONS is at least 1");
   const ModelSettings hidden = hiddenModel(mechanism);
   if (out.empty()) out = "diagnose-hidden-" + mechanism;
   std::filesystem::create_directories(out);
@@ -77,9 +79,11 @@ void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
       c.porosity0 = curve.front() + along * (curve.back() - curve.front());
       c.cellPressure_Pa = pressure;
       c.maxAxialStrain = maxAxialStrain;
-      // Seeds 900 + k: realisations the diagnosis (seeds 1, 2, ...) never runs.
-      tests.push_back(simulatedMeasurement(c.id, c.porosity0, pressure,
-                                           simulate(hidden, c, 900 + uint32_t(tests.size())),
+      // Seeds 900 + 10 m + k: realisations the diagnosis (seeds 1, 2, ...) never runs.
+      std::vector<TriaxialCurves> cells;
+      for (std::size_t m = 0; m < measuredRealisations; ++m)
+        cells.push_back(simulate(hidden, c, 900 + uint32_t(10 * m + tests.size())));
+      tests.push_back(simulatedMeasurement(c.id, c.porosity0, pressure, meanCurves(cells),
                                            17 + uint32_t(tests.size())));
     }
   }
@@ -101,23 +105,23 @@ void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
   std::printf(
       "BENCH diagnose tests=%zu candidates=%zu simulations=%zu wall_s=%.1f cause=%s gain=%.3f "
       "hidden=%s grains=%zu evaluations_per_parameter=%zu realisations=%zu "
-      "baseline_prediction_error=%.4f best_gain=%.3f replayed=%zu\n",
-      tests.size(), o.candidates.size(), d.simulations + tests.size(), wall, d.cause.c_str(),
-      named ? named->gain : 0.0, mechanism.c_str(), grains, evaluationsPerParameter, realisations,
-      d.baseline.predictionError, best, checkpoint.replayed());
-  // Per model, its calibration and prediction errors and each test's curve error (first
-  // realisation, c: calibration test, p: predicted).
+      "measured_realisations=%zu baseline_prediction_error=%.4f best_gain=%.3f replayed=%zu\n",
+      tests.size(), o.candidates.size(), d.simulations + tests.size() * measuredRealisations, wall,
+      d.cause.c_str(), named ? named->gain : 0.0, mechanism.c_str(), grains,
+      evaluationsPerParameter, realisations, measuredRealisations, d.baseline.predictionError, best,
+      checkpoint.replayed());
+  // Per model, its calibration and prediction errors and each test's curve error (of the
+  // realisations' mean curves; c: calibration test, p: predicted).
   auto line = [&](const ModelFit& f) {
     std::printf(
         "  %s calibration_error=%.4f prediction_error=%.4f standard_error=%.4f gain=%.3f "
         "significant=%d",
         f.id.c_str(), f.calibrationError, f.predictionError, f.predictionStandardError, f.gain,
         int(f.significant));
-    for (std::size_t t = 0; t < tests.size() && t < f.predicted.size(); ++t) {
+    for (std::size_t t = 0; t < tests.size() && t < f.testErrors.size(); ++t) {
       const bool calibrated = std::find(d.calibrationTests.begin(), d.calibrationTests.end(),
                                         tests[t].id) != d.calibrationTests.end();
-      std::printf(" %s%s=%.3f", tests[t].id.c_str(), calibrated ? "c" : "p",
-                  curveError(tests[t].curves, f.predicted[t], maxAxialStrain).combined);
+      std::printf(" %s%s=%.3f", tests[t].id.c_str(), calibrated ? "c" : "p", f.testErrors[t]);
     }
     for (std::size_t k = 0; k < f.parameters.size(); ++k)
       std::printf(" %s=%.4g", f.parameterNames[k].c_str(), f.parameters[k]);

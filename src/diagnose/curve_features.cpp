@@ -53,6 +53,36 @@ double interpolateCurve(const std::vector<double>& x, const std::vector<double>&
   return y[k - 1] + t * (y[k] - y[k - 1]);
 }
 
+TriaxialCurves meanCurves(const std::vector<TriaxialCurves>& r) {
+  if (r.empty()) throw std::invalid_argument("mean curves: no realisations");
+  if (r.size() == 1) return r.front();
+  double end = 1e300;
+  for (const TriaxialCurves& c : r) end = std::min(end, c.axialStrain.back());
+  bool stresses = true;  // q and p are averaged where every realisation has them
+  for (const TriaxialCurves& c : r)
+    stresses = stresses && c.q_Pa.size() == c.size() && c.p_Pa.size() == c.size();
+  TriaxialCurves m;
+  const double n = double(r.size());
+  for (double e : r.front().axialStrain) {
+    if (e > end) break;
+    double v = 0, ratio = 0, q = 0, p = 0;
+    for (const TriaxialCurves& c : r) {
+      v += interpolateCurve(c.axialStrain, c.volumetricStrain, e) / n;
+      ratio += interpolateCurve(c.axialStrain, c.stressRatio, e) / n;
+      if (!stresses) continue;
+      q += interpolateCurve(c.axialStrain, c.q_Pa, e) / n;
+      p += interpolateCurve(c.axialStrain, c.p_Pa, e) / n;
+    }
+    m.axialStrain.push_back(e);
+    m.volumetricStrain.push_back(v);
+    m.stressRatio.push_back(ratio);
+    if (!stresses) continue;
+    m.q_Pa.push_back(q);
+    m.p_Pa.push_back(p);
+  }
+  return m;
+}
+
 double& CurveFeatures::operator[](int k) {
   double* v[] = {&initialStiffness_Pa, &peakStressRatio,     &axialStrainAtPeak,
                  &maxDilatancyRate,    &criticalStressRatio, &finalVolumetricStrain};

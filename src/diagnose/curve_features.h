@@ -54,6 +54,12 @@ SmoothedCurves smoothCurves(const TriaxialCurves& curves, const FeatureOptions& 
 /// Linear interpolation of y(x) (x ascending) at `at`, held at the end values beyond the range.
 double interpolateCurve(const std::vector<double>& x, const std::vector<double>& y, double at);
 
+/// The mean of several realisations' curves, pointwise at the first one's axial strains up to
+/// where the shortest ends (one curve: itself). A diagnosis compares the measured curves with
+/// this mean: each realisation's error against them carries the realisations' scatter, which
+/// no number of realisations averages away; the mean's shrinks as 1 / realisations.
+TriaxialCurves meanCurves(const std::vector<TriaxialCurves>& realisations);
+
 /// Feature scatter from measurement noise alone, by a residual bootstrap: the curve's residuals
 /// about its smoothed form, resampled in blocks onto the smoothed curve, features re-read
 /// `samples` times; returns their standard deviations.

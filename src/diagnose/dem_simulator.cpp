@@ -103,6 +103,61 @@ double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
   return f[std::size_t(std::max_element(curve.begin(), curve.end()) - curve.begin())];
 }
 
+double DemSimulator::packedPorosity(double pressure_Pa, double friction, uint32_t seed) {
+  return porosityOf(packing(pressure_Pa, friction, seed));
+}
+
+double DemSimulator::realisationFriction(double porosity, double pressure_Pa, uint32_t seed) {
+  const std::vector<double>& curve = porosityCurve(pressure_Pa);
+  const std::vector<double>& f = o_.frictionSteps;
+  const double first = compactionFriction(porosity, pressure_Pa);
+  if (!(o_.porosityTolerance > 0)) return first;
+  const double lo = *std::min_element(curve.begin(), curve.end());
+  const double hi = *std::max_element(curve.begin(), curve.end());
+  const double target = std::clamp(porosity, lo, hi);
+  const auto key = std::make_tuple(pressure_Pa, target, seed);
+  const auto known = matchedFriction_.find(key);
+  if (known != matchedFriction_.end()) return known->second;
+  // Packings are keyed by the friction in 1/1000: steps are taken on that grid.
+  auto onGrid = [&](double x) { return std::lround(std::clamp(x, f.front(), f.back()) * 1000); };
+  // The slope of the curve's segment the first guess lies in until this seed gives two points of
+  // its own; a secant after. A seed's porosity is not smooth in the friction (60 spheres at
+  // 100 kPa: 0.37 at 0, then 0.39-0.42 from 0.1 to 0.7 within +-0.01 of noise), so the steps are
+  // in part a search, and the closest packing is kept.
+  std::size_t segment = 1;
+  while (segment + 1 < f.size() && f[segment] < first) ++segment;
+  const double curveSlope = std::max(
+      (curve[segment] - curve[segment - 1]) / std::max(f[segment] - f[segment - 1], 1e-9), 1e-3);
+  long x = onGrid(first), bestX = x;
+  double bestMiss = 1e300, previousFriction = 0.0, previousPorosity = 0.0;
+  for (std::size_t k = 0; k < std::max<std::size_t>(1, o_.maxPorosityPackings); ++k) {
+    const double friction = double(x) / 1000.0;
+    const double n = packedPorosity(pressure_Pa, friction, seed);
+    if (std::abs(n - target) < bestMiss) {
+      bestMiss = std::abs(n - target);
+      bestX = x;
+    }
+    if (bestMiss <= o_.porosityTolerance) break;
+    double slope = curveSlope;
+    if (k > 0 && friction != previousFriction) {
+      const double secant = (n - previousPorosity) / (friction - previousFriction);
+      // A seed's porosity grows with friction within its scatter: a secant that says otherwise
+      // is noise, and the curve's slope is kept.
+      if (secant > 0.2 * curveSlope) slope = secant;
+    }
+    previousFriction = friction;
+    previousPorosity = n;
+    const long next = onGrid(friction + (target - n) / slope);
+    if (next == x) break;  // at the end of the friction range, or within one grid step
+    x = next;
+  }
+  if (progress_ && bestX != onGrid(first))
+    *progress_ << "diagnose: seed " << seed << " packs porosity " << target << " at " << pressure_Pa
+               << " Pa with compaction friction " << double(bestX) / 1000.0 << " (the curve's "
+               << first << "; missed by " << bestMiss << ")\n";
+  return matchedFriction_[key] = double(bestX) / 1000.0;
+}
+
 TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCondition& given,
                                         uint32_t seed) {
   // Measured cell pressures scatter by a percent about their nominal value (TMD7 101.6 kPa,
@@ -110,7 +165,6 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   TestCondition test = given;
   const double decade = std::pow(10.0, std::floor(std::log10(test.cellPressure_Pa)) - 1);
   test.cellPressure_Pa = std::round(test.cellPressure_Pa / decade) * decade;
-  const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa);
   const std::vector<double>& curve = porosityCurve(test.cellPressure_Pa);
   // With a hundred grains the curve is monotone only within its scatter (0.421, 0.414, 0.426 at
   // friction 0.25, 0.5, 1 measured at 50 kPa): the reach is its extremes.
@@ -118,9 +172,12 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   const double hi = *std::max_element(curve.begin(), curve.end());
   if (test.porosity0 < lo || test.porosity0 > hi)
     clamped_[test.id] = std::clamp(test.porosity0, lo, hi);
-  if (model.form == "periodic")
+  if (model.form == "periodic") {
+    const double friction = realisationFriction(test.porosity0, test.cellPressure_Pa, seed);
     return curvesOf(
         periodic(model.contact, test.cellPressure_Pa, friction, test.maxAxialStrain, seed).points);
+  }
+  const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa);
   ++runs_;
   if (model.form != "rigid" && model.form != "membrane")
     throw std::invalid_argument("DEM simulator: unknown form " + model.form);
@@ -178,6 +235,11 @@ std::string describe(const DemSimulatorOptions& o) {
     s += " resettle_steps " + std::to_string(o.resettleSteps);
   if (o.maxServoRate_1_s != defaults.maxServoRate_1_s)
     s += " servo_rate_1_s " + exactText(o.maxServoRate_1_s);
+  // Written whenever on: checkpoints from before the per-realisation match (no such field) hold
+  // runs at the curve's friction, which are not the runs of this simulator.
+  if (o.porosityTolerance > 0)
+    s += " porosity_tolerance " + exactText(o.porosityTolerance) + " porosity_packings " +
+         std::to_string(o.maxPorosityPackings);
   return s;
 }
 

@@ -2,8 +2,10 @@
 // model. Grain-scale mechanisms run as the periodic element test (periodic_triaxial.h: about a
 // hundred grains, no boundaries); boundary mechanisms (membrane, platen rotation) as the
 // cylindrical test of triaxial_run.h. A test's initial porosity is matched by the compaction
-// friction, read off a porosity-friction curve packed once per cell pressure; porosities beyond
-// what the avatars can pack are clamped and reported.
+// friction, read off a porosity-friction curve packed once per cell pressure and then corrected
+// per realisation (a hundred grains pack +-0.015 about the curve from seed to seed, more than
+// the difference between a dense and a loose test); porosities beyond what the avatars can pack
+// are clamped and reported.
 #pragma once
 
 #include "avatar/dem/diagnose/diagnosis.h"
@@ -31,6 +33,11 @@ struct DemSimulatorOptions {
   /// Periodic cell: steps a reused packing settles under a model's law before loading.
   std::size_t resettleSteps = 2000;
   double maxServoRate_1_s = 50.0;  ///< periodic cell: the packing servo's fastest strain rate
+  /// Periodic cell: each realisation's packing is re-packed, with the compaction friction moved
+  /// by secant steps, until its porosity is within this of the test's (0: the curve's friction
+  /// for every seed), at most maxPorosityPackings packings per realisation, the closest kept.
+  double porosityTolerance = 0.003;
+  std::size_t maxPorosityPackings = 6;
 };
 
 /// Every option on one line: what a checkpoint of this simulator's runs is valid for.
@@ -46,6 +53,11 @@ class DemSimulator {
   const std::vector<double>& porosityCurve(double pressure_Pa);
   /// The compaction friction that packs `porosity` at `pressure_Pa` (clamped to the curve).
   double compactionFriction(double porosity, double pressure_Pa);
+  /// The compaction friction that packs `porosity` at `pressure_Pa` for realisation `seed`: the
+  /// curve's, corrected by secant steps on this seed's own packings (porosityTolerance).
+  double realisationFriction(double porosity, double pressure_Pa, uint32_t seed);
+  /// The porosity of realisation `seed`'s packing at that friction (packed on first use).
+  double packedPorosity(double pressure_Pa, double friction, uint32_t seed);
   /// Porosity targets that were out of the avatars' reach (test id -> reachable bound).
   const std::map<std::string, double>& clamped() const { return clamped_; }
   std::size_t runs() const { return runs_; }
@@ -63,6 +75,9 @@ class DemSimulator {
   std::vector<AvatarPtr> library_;
   std::map<double, std::vector<double>> porosityCurves_;  ///< pressure -> porosity per step
   std::map<std::string, double> clamped_;
+  /// realisationFriction's answers by (pressure, target porosity, seed): a function of the
+  /// packings, which are kept, so remembering them only saves the look-ups and repeated notes.
+  std::map<std::tuple<double, double, uint32_t>, double> matchedFriction_;
   /// Isotropic packings by (pressure, compaction friction in 1/1000, seed): packed once with the
   /// reference law, then re-settled with each model's contact law (packing is most of a run's
   /// steps).

@@ -17,33 +17,29 @@ namespace {
 /// models are 0.02-1.5), so calibrations avoid where runs fail.
 constexpr double kFailedRunError = 5.0;
 
-// One parameter set on a list of tests: per test (in the list's order), the curve error of each
-// realisation, the features' scatter (when asked for) and the first realisation's curves.
+// One parameter set on a list of tests: per test (in the list's order), the curve error of the
+// realisations' mean curves and that error's jackknife variance over the realisations, the
+// features' scatter (when asked for) and the first realisation's curves.
 struct Evaluation {
-  std::vector<std::vector<double>> errors;
+  std::vector<double> errors, variances;
   std::vector<FeatureScatter> features;
   std::vector<TriaxialCurves> first;
 
-  // Mean error over the realisations of the tests at `positions` (all: empty), and that mean's
-  // standard error from the realisations' scatter within each test.
+  // Mean error of the tests at `positions` (all: empty), and its standard error from the
+  // realisations' scatter within each test.
   void summarise(const std::vector<std::size_t>& positions, double& mean,
                  double& standardError) const {
-    double sum = 0.0, within = 0.0;
-    std::size_t count = 0, tests = 0;
+    double sum = 0.0, variance = 0.0;
+    std::size_t tests = 0;
     for (std::size_t k = 0; k < errors.size(); ++k) {
       if (!positions.empty() && std::find(positions.begin(), positions.end(), k) == positions.end())
         continue;
-      const std::vector<double>& x = errors[k];
-      double m = 0.0;
-      for (double v : x) m += v / double(x.size());
-      for (double v : x) within += (v - m) * (v - m);
-      sum += m * double(x.size());
-      count += x.size();
+      sum += errors[k];
+      variance += variances[k];
       ++tests;
     }
-    mean = sum / double(count);
-    const double dof = double(count - std::min(count, tests));
-    standardError = dof > 0 ? std::sqrt(within / dof / double(count)) : 0.0;
+    mean = sum / double(tests);
+    standardError = std::sqrt(variance) / double(tests);
   }
   double meanError() const {
     double mean, se;
@@ -51,6 +47,32 @@ struct Evaluation {
     return mean;
   }
 };
+
+// The curve error of the realisations' mean curves, failed runs scoring kFailedRunError in
+// proportion, and its jackknife variance (leave one realisation out; 0 for one realisation).
+void meanCurveError(const TriaxialCurves& measured, const std::vector<TriaxialCurves>& runs,
+                    std::size_t failures, double maxAxialStrain, double& error, double& variance) {
+  auto score = [&](const std::vector<TriaxialCurves>& some) {
+    const double n = double(some.size() + failures);
+    return (double(some.size()) * curveError(measured, meanCurves(some), maxAxialStrain).combined +
+            double(failures) * kFailedRunError) /
+           n;
+  };
+  error = runs.empty() ? kFailedRunError : score(runs);
+  variance = 0.0;
+  const std::size_t m = runs.size();
+  if (m < 2) return;
+  std::vector<double> leaveOneOut;
+  for (std::size_t i = 0; i < m; ++i) {
+    std::vector<TriaxialCurves> others;
+    for (std::size_t j = 0; j < m; ++j)
+      if (j != i) others.push_back(runs[j]);
+    leaveOneOut.push_back(score(others));
+  }
+  double mean = 0.0;
+  for (double e : leaveOneOut) mean += e / double(m);
+  for (double e : leaveOneOut) variance += (e - mean) * (e - mean) * double(m - 1) / double(m);
+}
 
 class Runner {
  public:
@@ -66,9 +88,9 @@ class Runner {
     const ModelSettings settings = model.settings(parameters);
     Evaluation e;
     for (std::size_t t : which) {
-      std::vector<double> errors;
+      std::vector<TriaxialCurves> runs;
+      std::size_t failures = 0;
       std::vector<CurveFeatures> features;
-      bool first = true;
       for (std::size_t r = 0; r < o_.realisations; ++r) {
         TriaxialCurves c;
         try {
@@ -83,21 +105,23 @@ class Runner {
           ++failedSimulations;
           if (firstFailure.empty())
             firstFailure = tests_[t].id + " (" + model.id + "): " + failure.what();
-          errors.push_back(kFailedRunError);
+          ++failures;
           continue;
         }
         ++simulations;
-        errors.push_back(curveError(tests_[t].curves, c, o_.maxAxialStrain).combined);
         if (withFeatures) {
           FeatureOptions f = o_.features;
           f.maxAxialStrain = conditions_[t].maxAxialStrain;
           features.push_back(curveFeatures(c, f, tests_[t].id + " (" + model.id + ")"));
         }
-        if (first) e.first.push_back(c);
-        first = false;
+        runs.push_back(std::move(c));
       }
-      if (first) e.first.emplace_back();  // every realisation failed: nothing to plot
-      e.errors.push_back(errors);
+      // every realisation failed: nothing to plot
+      e.first.push_back(runs.empty() ? TriaxialCurves() : runs.front());
+      double error, variance;
+      meanCurveError(tests_[t].curves, runs, failures, o_.maxAxialStrain, error, variance);
+      e.errors.push_back(error);
+      e.variances.push_back(variance);
       if (withFeatures) {
         if (features.empty())
           throw std::runtime_error("diagnose: every realisation of " + tests_[t].id + " with the " +
@@ -133,6 +157,7 @@ class Runner {
     const Evaluation e = evaluate(model, best.best, all, features != nullptr);
     e.summarise(prediction, f.predictionError, f.predictionStandardError);
     f.predicted = e.first;
+    f.testErrors = e.errors;
     if (features) *features = e.features;
     if (o_.progress)
       *o_.progress << "diagnose: " << model.id << " calibration error " << f.calibrationError
@@ -248,12 +273,18 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
   // What the baseline gets wrong, per test and feature, beyond its scatter and the measurement's.
   std::vector<TestState> states;
   std::vector<std::vector<Discrepancy>> perTest;
+  std::vector<CurveFeatures> measured;
   for (std::size_t t = 0; t < tests.size(); ++t) {
     FeatureOptions f = o.features;
     f.maxAxialStrain = runner.conditions()[t].maxAxialStrain;
-    const CurveFeatures measured = curveFeatures(tests[t].curves, f, tests[t].id);
+    measured.push_back(curveFeatures(tests[t].curves, f, tests[t].id));
+  }
+  poolScatter(simulatedFeatures, measured);
+  for (std::size_t t = 0; t < tests.size(); ++t) {
+    FeatureOptions f = o.features;
+    f.maxAxialStrain = runner.conditions()[t].maxAxialStrain;
     const CurveFeatures noise = featureNoise(tests[t].curves, f);
-    perTest.push_back(discrepancies(tests[t].id, measured, noise, simulatedFeatures[t]));
+    perTest.push_back(discrepancies(tests[t].id, measured[t], noise, simulatedFeatures[t]));
     d.discrepancies.insert(d.discrepancies.end(), perTest.back().begin(), perTest.back().end());
     states.push_back({tests[t].porosity0, tests[t].cellPressure_Pa});
   }
@@ -339,12 +370,15 @@ void writeDiagnosisJson(const std::string& path, const Diagnosis& d) {
         << ",\n  \"failed_simulations\": " << d.failedSimulations
         << ",\n  \"baseline\": {\"params\": " << params(d.baseline)
         << ", \"calibration_error\": " << number(d.baseline.calibrationError)
-        << ", \"prediction_error\": " << number(d.baseline.predictionError) << "},\n"
+        << ", \"prediction_error\": " << number(d.baseline.predictionError)
+        << ", \"prediction_standard_error\": " << number(d.baseline.predictionStandardError)
+        << "},\n"
         << "  \"candidates\": [";
     for (std::size_t k = 0; k < d.candidates.size(); ++k) {
       const ModelFit& f = d.candidates[k];
       out << (k ? ",\n    " : "\n    ") << "{\"id\": \"" << f.id << "\", \"params\": " << params(f)
           << ", \"prediction_error\": " << number(f.predictionError)
+          << ", \"prediction_standard_error\": " << number(f.predictionStandardError)
           << ", \"gain\": " << number(f.gain)
           << ", \"significant\": " << (f.significant ? "true" : "false") << "}";
     }

@@ -48,12 +48,14 @@ struct ModelFit {
   std::string id;
   std::vector<std::string> parameterNames;
   std::vector<double> parameters;
-  double calibrationError = 0.0;         ///< mean curve error on the calibration tests
-  double predictionError = 0.0;          ///< mean curve error on the other tests
+  /// Mean curve error, of the realisations' mean curves, on the calibration tests.
+  double calibrationError = 0.0;
+  double predictionError = 0.0;          ///< the same on the other tests
   double predictionStandardError = 0.0;  ///< of that mean, from the realisations' scatter
   double gain = 0.0;                     ///< 1 - prediction error / the baseline's
   bool significant = false;
   std::vector<TriaxialCurves> predicted;  ///< per test (first realisation), for the plots
+  std::vector<double> testErrors;         ///< per test, the mean curves' curve error
 };
 
 struct Diagnosis {

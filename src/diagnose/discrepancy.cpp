@@ -1,10 +1,21 @@
 #include "avatar/dem/diagnose/discrepancy.h"
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace avatar {
+
+double studentConfidence(double t, double nu) {
+  if (!(nu > 0)) throw std::invalid_argument("Student t: degrees of freedom must be positive");
+  if (!std::isfinite(nu) || nu > 1e7) return std::erf(std::abs(t) / std::sqrt(2.0));
+  const boost::math::students_t_distribution<double> student(nu);
+  return 2.0 * boost::math::cdf(student, std::abs(t)) - 1.0;
+}
+
 CurveError curveError(const TriaxialCurves& m, const TriaxialCurves& s, double maxAxialStrain,
                       double gridStep) {
   double end = std::min(m.axialStrain.back(), s.axialStrain.back());
@@ -48,7 +59,28 @@ FeatureScatter featureScatter(const std::vector<CurveFeatures>& r) {
       for (const CurveFeatures& f : r) sum += (f[k] - s.mean[k]) * (f[k] - s.mean[k]);
       s.sd[k] = std::sqrt(sum / (n - 1));
     }
+  s.degreesOfFreedom = n - 1;
   return s;
+}
+
+void poolScatter(std::vector<FeatureScatter>& perTest, const std::vector<CurveFeatures>& measured) {
+  if (perTest.size() != measured.size())
+    throw std::invalid_argument("pool scatter: one measured feature set per test");
+  for (int k = 0; k < CurveFeatures::kCount; ++k) {
+    double sum = 0.0, dof = 0.0;
+    for (std::size_t t = 0; t < perTest.size(); ++t) {
+      const double nu = double(perTest[t].realisations) - 1.0;
+      if (nu < 1) continue;
+      const double relative = perTest[t].sd[k] / CurveFeatures::scale(k, measured[t]);
+      sum += nu * relative * relative;
+      dof += nu;
+    }
+    if (dof < 1) continue;  // one realisation each: nothing to pool
+    for (std::size_t t = 0; t < perTest.size(); ++t) {
+      perTest[t].sd[k] = std::sqrt(sum / dof) * CurveFeatures::scale(k, measured[t]);
+      perTest[t].degreesOfFreedom = dof;
+    }
+  }
 }
 
 std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatures& measured,
@@ -65,10 +97,16 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
     const double difference = d.simulated - d.measured;
     d.relativeError = difference / CurveFeatures::scale(k, measured);
     // The realisations' spread (a new realisation's, and their mean's) and the measurement's.
-    const double s = std::sqrt(simulated.sd[k] * simulated.sd[k] * (1.0 + 1.0 / n) +
-                               measurementSd[k] * measurementSd[k]);
-    d.confidence = s > 0 ? std::erf(std::abs(difference) / (std::sqrt(2.0) * s))
-                         : (difference != 0 ? 1.0 : 0.0);
+    const double realisationVariance = simulated.sd[k] * simulated.sd[k] * (1.0 + 1.0 / n);
+    const double measurementVariance = measurementSd[k] * measurementSd[k];
+    const double variance = realisationVariance + measurementVariance;
+    // Welch-Satterthwaite: all the uncertainty in the estimated variance is the realisations'.
+    const double nu = simulated.degreesOfFreedom > 0 ? simulated.degreesOfFreedom : n - 1;
+    const double dof = realisationVariance > 0 && nu > 0
+                           ? variance * variance / (realisationVariance * realisationVariance / nu)
+                           : std::numeric_limits<double>::infinity();
+    d.confidence = variance > 0 ? studentConfidence(difference / std::sqrt(variance), dof)
+                                : (difference != 0 ? 1.0 : 0.0);
     out.push_back(d);
   }
   return out;
@@ -113,9 +151,8 @@ std::vector<DiscrepancyTrend> discrepancyTrends(
         sse += r * r;
       }
       t.standardError = std::sqrt(sse / (n - 2) / sxx);
-      t.confidence = t.standardError > 0
-                         ? std::erf(std::abs(t.slope) / (std::sqrt(2.0) * t.standardError))
-                         : 1.0;
+      t.confidence =
+          t.standardError > 0 ? studentConfidence(t.slope / t.standardError, n - 2) : 1.0;
       out.push_back(t);
     }
   return out;

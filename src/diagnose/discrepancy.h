@@ -24,15 +24,28 @@ CurveError curveError(const TriaxialCurves& measured, const TriaxialCurves& simu
 struct FeatureScatter {
   CurveFeatures mean, sd;
   std::size_t realisations = 0;
+  /// Of the variance sd^2: realisations - 1, unless pooled over tests (poolScatter).
+  double degreesOfFreedom = 0.0;
 };
 FeatureScatter featureScatter(const std::vector<CurveFeatures>& realisations);
+
+/// Each feature's scatter pooled over the tests, relative to its scale in each test's measured
+/// features (CurveFeatures::scale): the pooled relative variance weighted by each test's
+/// realisations - 1, and its degrees of freedom their sum. Two realisations give one degree of
+/// freedom per test, and a variance that may be tiny by chance (two seeds agreeing); a cell's
+/// relative scatter is much the same from test to test, so pooling gives an estimate the
+/// confidence can rest on.
+void poolScatter(std::vector<FeatureScatter>& perTest, const std::vector<CurveFeatures>& measured);
 
 struct Discrepancy {
   std::string test, feature;
   double measured = 0.0, simulated = 0.0;
   double relativeError = 0.0;  ///< (simulated - measured) / CurveFeatures::scale
-  /// Probability that the difference is not scatter: erf(|d| / (sqrt 2 s)), with s^2 the
-  /// realisations' variance (1 + 1/n) plus the measurement's (featureNoise).
+  /// Probability that the difference is not scatter: two-sided Student t of |d| / s, with s^2
+  /// the realisations' variance (1 + 1/n) plus the measurement's (featureNoise), and the
+  /// Welch-Satterthwaite degrees of freedom of that sum (n - 1 for the realisations' variance;
+  /// the bootstrap's taken as known). A variance from two realisations is one degree of freedom:
+  /// a normal confidence trusts it as if it were exact and flags scatter as discrepancy.
   double confidence = 0.0;
 };
 std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatures& measured,
@@ -41,7 +54,8 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
 
 /// How a feature's relative error changes across tests with a state variable (initial porosity
 /// for density, log10 of the cell pressure for pressure): least-squares slope, its standard
-/// error, and the confidence that the slope is not zero (two-sided, normal).
+/// error, and the confidence that the slope is not zero (two-sided Student t, tests - 2 degrees
+/// of freedom).
 struct DiscrepancyTrend {
   std::string feature, variable;  ///< variable: "density" (per unit porosity) | "pressure"
   double slope = 0.0, standardError = 0.0, confidence = 0.0;
@@ -51,5 +65,9 @@ struct TestState {
 };
 std::vector<DiscrepancyTrend> discrepancyTrends(
     const std::vector<TestState>& states, const std::vector<std::vector<Discrepancy>>& perTest);
+
+/// Two-sided confidence that a Student-t variable of `degreesOfFreedom` (> 0, not necessarily
+/// whole; infinite: normal) lies within |t|: 2 T(|t|) - 1.
+double studentConfidence(double t, double degreesOfFreedom);
 
 }  // namespace avatar

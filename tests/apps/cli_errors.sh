@@ -81,6 +81,7 @@ expect_error "2 labels given for 3 stations" analyze "$dir/whole/final_state.txt
 cp "$dir/m1.csv" "$dir/m2.csv"
 expect_error "at least two measured tests" diagnose --measured "$dir/m1.csv" -o "$dir/dg"
 expect_error "unknown model 'breakage'" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --candidates breakage -o "$dir/dg"
+expect_error "porosity-tolerance must be 0 (off)" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --porosity-tolerance -0.01 -o "$dir/dg"
 printf 'eps1 epsv eps3 epsq e q p eta\n[%%] [%%] [%%] [%%] [-] [MPa] [kPa] [-]\n\n' > "$dir/T1.dat"
 expect_error "column q is in [MPa]" diagnose --measured "$dir/T1.dat" "$dir/m2.csv" -o "$dir/dg"
 expect_error "T9" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --calibrate T9 --grains 8 -o "$dir/dg"

@@ -69,6 +69,80 @@ TEST_CASE("curve error of identical and offset curves", "[diagnose]") {
   CHECK(e.volumetricStrain == Approx(0.002 / (vhi - vlo)).epsilon(2e-3));
 }
 
+TEST_CASE("mean curves of realisations on different strain grids", "[diagnose]") {
+  // Two realisations of straight lines, sampled at different strains and ending apart: their
+  // mean is the mean line, at the first one's strains up to the shorter end.
+  TriaxialCurves a, b;
+  for (int i = 0; i <= 100; ++i) {
+    const double e = 1e-3 * i;  // to 0.1
+    a.axialStrain.push_back(e);
+    a.stressRatio.push_back(1.0 + 10.0 * e);
+    a.volumetricStrain.push_back(-0.1 * e);
+    a.q_Pa.push_back(1e5 + 1e6 * e);
+    a.p_Pa.push_back(1e5);
+  }
+  for (int i = 0; i <= 45; ++i) {
+    const double e = 1.7e-3 * i;  // to 0.0765
+    b.axialStrain.push_back(e);
+    b.stressRatio.push_back(3.0 + 20.0 * e);
+    b.volumetricStrain.push_back(0.3 * e);
+    b.q_Pa.push_back(3e5 + 1e6 * e);
+    b.p_Pa.push_back(2e5);
+  }
+  const TriaxialCurves m = meanCurves({a, b});
+  REQUIRE(m.size() == 77);  // a's strains 0 ... 0.076
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const double e = m.axialStrain[i];
+    CHECK(e == a.axialStrain[i]);
+    CHECK(m.stressRatio[i] == Approx(2.0 + 15.0 * e).margin(1e-12));
+    CHECK(m.volumetricStrain[i] == Approx(0.1 * e).margin(1e-12));
+    CHECK(m.q_Pa[i] == Approx(2e5 + 1e6 * e).epsilon(1e-12));
+    CHECK(m.p_Pa[i] == Approx(1.5e5).epsilon(1e-12));
+  }
+  // One realisation is itself, to the bit: a one-realisation diagnosis is unchanged by the mean.
+  CHECK(meanCurves({b}).axialStrain == b.axialStrain);
+  CHECK(meanCurves({b}).stressRatio == b.stressRatio);
+  CHECK_THROWS(meanCurves({}));
+}
+
+TEST_CASE("feature scatter pooled over tests relative to each test's scale", "[diagnose]") {
+  // Peak stress ratios of scale 2 and 4, standard deviations 0.2 and 0.8 from 3 realisations
+  // each: relative variances 0.01 and 0.04, pooled (2 x 0.01 + 2 x 0.04) / 4 = 0.025 on 4
+  // degrees of freedom. The strain at the peak, 0.002 (its scale floored to 1 %) and 0.05 with
+  // standard deviations 1e-4 and 1.5e-3, 0.01 and 0.03 relative, pools to
+  // sqrt((1e-4 + 9e-4) / 2) = 0.0224 relative.
+  std::vector<CurveFeatures> measured(2);
+  std::vector<FeatureScatter> scatter(2);
+  const double scale[] = {2.0, 4.0}, sd[] = {0.2, 0.8}, peak[] = {0.002, 0.05},
+               peakSd[] = {0.0001, 0.0015};
+  for (int t = 0; t < 2; ++t) {
+    measured[std::size_t(t)].peakStressRatio = scale[t];
+    measured[std::size_t(t)].axialStrainAtPeak = peak[t];
+    scatter[std::size_t(t)].realisations = 3;
+    scatter[std::size_t(t)].degreesOfFreedom = 2;
+    scatter[std::size_t(t)].sd.peakStressRatio = sd[t];
+    scatter[std::size_t(t)].sd.axialStrainAtPeak = peakSd[t];
+  }
+  poolScatter(scatter, measured);
+  for (int t = 0; t < 2; ++t) {
+    CHECK(scatter[std::size_t(t)].degreesOfFreedom == 4.0);
+    CHECK(scatter[std::size_t(t)].sd.peakStressRatio ==
+          Approx(std::sqrt(0.025) * scale[t]).epsilon(1e-12));
+    CHECK(scatter[std::size_t(t)].sd.axialStrainAtPeak ==
+          Approx(std::sqrt((1e-4 + 9e-4) / 2) * std::max(peak[t], 0.01)).epsilon(1e-12));
+  }
+  // One realisation per test: nothing to pool, nothing changed.
+  std::vector<FeatureScatter> single(2);
+  for (FeatureScatter& f : single) {
+    f.realisations = 1;
+    f.sd.peakStressRatio = 0.0;
+  }
+  poolScatter(single, measured);
+  CHECK(single[0].degreesOfFreedom == 0.0);
+  CHECK(single[1].sd.peakStressRatio == 0.0);
+  CHECK_THROWS(poolScatter(single, {measured[0]}));
+}
+
 TEST_CASE("discrepancy confidence and trends in closed form", "[diagnose]") {
   CurveFeatures measured, noise;
   FeatureScatter sim;
@@ -83,7 +157,27 @@ TEST_CASE("discrepancy confidence and trends in closed form", "[diagnose]") {
   REQUIRE(d.size() == std::size_t(CurveFeatures::kCount));
   CHECK(d[1].feature == std::string("peak_stress_ratio"));
   CHECK(d[1].relativeError == Approx(0.075));
-  CHECK(d[1].confidence == Approx(std::erf(3 / std::sqrt(2.0))).epsilon(1e-9));
+  // Welch-Satterthwaite: (0.04^2 + 0.03^2)^2 / (0.04^4 / 3) = 7.32 degrees of freedom, between
+  // the closed forms of 2 (t / sqrt(2 + t^2) = 0.905 at t = 3) and the normal (0.9973).
+  CHECK(d[1].confidence > 3 / std::sqrt(11.0));
+  CHECK(d[1].confidence < std::erf(3 / std::sqrt(2.0)));
+  CHECK(d[1].confidence ==
+        Approx(studentConfidence(3.0, 0.0025 * 0.0025 / (0.0016 * 0.0016 / 3))).epsilon(1e-9));
+
+  // Without measurement noise the degrees of freedom are the realisations' n - 1, and Student's
+  // t has closed forms: n = 3, two-sided t / sqrt(2 + t^2); n = 2 (Cauchy), (2 / pi) atan t;
+  // many realisations, the normal's erf(t / sqrt 2).
+  const CurveFeatures exact;  // zero noise
+  for (const std::size_t n : {std::size_t(2), std::size_t(3), std::size_t(100000000)}) {
+    FeatureScatter few = sim;
+    few.realisations = n;
+    for (int k = 0; k < CurveFeatures::kCount; ++k)
+      few.sd[k] = 0.05 / std::sqrt(1.0 + 1.0 / double(n));  // a variance of 0.05^2: t = 3
+    const double expected = n == 2   ? 2.0 / M_PI * std::atan(3.0)
+                            : n == 3 ? 3 / std::sqrt(11.0)
+                                     : std::erf(3 / std::sqrt(2.0));
+    CHECK(discrepancies("T", measured, exact, few)[1].confidence == Approx(expected).epsilon(1e-6));
+  }
 
   // Errors growing by 2 per unit porosity and not with pressure.
   std::vector<TestState> states;

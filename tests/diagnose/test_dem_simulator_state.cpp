@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 using namespace avatar;
 
 TEST_CASE("DEM simulator state restored gives the same runs", "[diagnose][slow]") {
@@ -54,4 +56,34 @@ TEST_CASE("DEM simulator options that change runs change what a checkpoint is va
   CHECK(describe(shorter) != describe(defaults));
   CHECK(describe(faster) != describe(defaults));
   CHECK(describe(shorter) != describe(faster));
+  // The per-realisation porosity match is on by default and always described: checkpoints
+  // without it hold runs at the curve's friction, and are refused.
+  DemSimulatorOptions unmatched = defaults;
+  unmatched.porosityTolerance = 0.0;
+  CHECK(describe(defaults).find("porosity_tolerance") != std::string::npos);
+  CHECK(describe(unmatched).find("porosity_tolerance") == std::string::npos);
+}
+
+TEST_CASE("each realisation is packed to the test's porosity, not only the curve's seed",
+          "[diagnose][slow]") {
+  DemSimulatorOptions so;
+  so.grains = 60;
+  so.frictionSteps = {0.0, 0.5};
+  so.porosityTolerance = 0.005;
+  DemSimulator simulator(so);
+  const double pressure_Pa = 1e5;
+  const std::vector<double>& curve = simulator.porosityCurve(pressure_Pa);  // seed 1
+  REQUIRE(curve.back() > curve.front() + 0.01);
+  const double target = 0.5 * (curve.front() + curve.back());
+  const uint32_t seed = 2;
+  const double curveMiss =
+      std::abs(simulator.packedPorosity(pressure_Pa,
+                                        simulator.compactionFriction(target, pressure_Pa), seed) -
+               target);
+  const double matched = simulator.packedPorosity(
+      pressure_Pa, simulator.realisationFriction(target, pressure_Pa, seed), seed);
+  INFO("target " << target << ", the curve's friction misses by " << curveMiss << ", matched "
+                 << matched);
+  CHECK(std::abs(matched - target) <= so.porosityTolerance);
+  CHECK(std::abs(matched - target) <= curveMiss);
 }
