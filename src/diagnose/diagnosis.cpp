@@ -19,11 +19,11 @@ constexpr double kFailedRunError = 5.0;
 
 // One parameter set on a list of tests: per test (in the list's order), the curve error of the
 // realisations' mean curves and that error's jackknife variance over the realisations, the
-// features' scatter (when asked for) and the first realisation's curves.
+// features' scatter (when asked for) and the realisations' mean curves.
 struct Evaluation {
   std::vector<double> errors, variances;
   std::vector<FeatureScatter> features;
-  std::vector<TriaxialCurves> first;
+  std::vector<TriaxialCurves> meanCurves;
 
   // Mean error of the tests at `positions` (all: empty), and its standard error from the
   // realisations' scatter within each test.
@@ -116,8 +116,8 @@ class Runner {
         }
         runs.push_back(std::move(c));
       }
-      // every realisation failed: nothing to plot
-      e.first.push_back(runs.empty() ? TriaxialCurves() : runs.front());
+      // What the error is of: the realisations' mean curves (every realisation failed: none).
+      e.meanCurves.push_back(runs.empty() ? TriaxialCurves() : meanCurves(runs));
       double error, variance;
       meanCurveError(tests_[t].curves, runs, failures, o_.maxAxialStrain, error, variance);
       e.errors.push_back(error);
@@ -156,7 +156,7 @@ class Runner {
     for (std::size_t t = 0; t < all.size(); ++t) all[t] = t;
     const Evaluation e = evaluate(model, best.best, all, features != nullptr);
     e.summarise(prediction, f.predictionError, f.predictionStandardError);
-    f.predicted = e.first;
+    f.predicted = e.meanCurves;
     f.testErrors = e.errors;
     if (features) *features = e.features;
     if (o_.progress)
