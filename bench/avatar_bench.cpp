@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
                "[blur=VOXELS]\n"
                "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n"
                "       | diagnose-hidden baseline|hertz|rolling_resistance [GRAINS] "
-               "[EVALUATIONS_PER_PARAMETER] [REALISATIONS] [MAX_AXIAL_STRAIN] [OUT]\n";
+               "[EVALUATIONS_PER_PARAMETER] [REALISATIONS] [MAX_AXIAL_STRAIN]\n"
+               "         [MEASURED_REALISATIONS] [OUT]\n";
   return 2;
 }

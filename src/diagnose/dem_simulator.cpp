@@ -103,6 +103,14 @@ double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
   return f[std::size_t(std::max_element(curve.begin(), curve.end()) - curve.begin())];
 }
 
+std::pair<double, double> DemSimulator::porosityReach(double pressure_Pa) {
+  // With a hundred grains the curve is monotone only within its scatter (0.421, 0.414, 0.426 at
+  // friction 0.25, 0.5, 1 measured at 50 kPa): the reach is its extremes.
+  const std::vector<double>& curve = porosityCurve(pressure_Pa);
+  const auto [lo, hi] = std::minmax_element(curve.begin(), curve.end());
+  return {*lo, *hi};
+}
+
 double DemSimulator::packedPorosity(double pressure_Pa, double friction, uint32_t seed) {
   return porosityOf(packing(pressure_Pa, friction, seed));
 }
@@ -112,8 +120,7 @@ double DemSimulator::realisationFriction(double porosity, double pressure_Pa, ui
   const std::vector<double>& f = o_.frictionSteps;
   const double first = compactionFriction(porosity, pressure_Pa);
   if (!(o_.porosityTolerance > 0)) return first;
-  const double lo = *std::min_element(curve.begin(), curve.end());
-  const double hi = *std::max_element(curve.begin(), curve.end());
+  const auto [lo, hi] = porosityReach(pressure_Pa);
   const double target = std::clamp(porosity, lo, hi);
   const auto key = std::make_tuple(pressure_Pa, target, seed);
   const auto known = matchedFriction_.find(key);
@@ -165,11 +172,7 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   TestCondition test = given;
   const double decade = std::pow(10.0, std::floor(std::log10(test.cellPressure_Pa)) - 1);
   test.cellPressure_Pa = std::round(test.cellPressure_Pa / decade) * decade;
-  const std::vector<double>& curve = porosityCurve(test.cellPressure_Pa);
-  // With a hundred grains the curve is monotone only within its scatter (0.421, 0.414, 0.426 at
-  // friction 0.25, 0.5, 1 measured at 50 kPa): the reach is its extremes.
-  const double lo = *std::min_element(curve.begin(), curve.end());
-  const double hi = *std::max_element(curve.begin(), curve.end());
+  const auto [lo, hi] = porosityReach(test.cellPressure_Pa);
   if (test.porosity0 < lo || test.porosity0 > hi)
     clamped_[test.id] = std::clamp(test.porosity0, lo, hi);
   if (model.form == "periodic") {

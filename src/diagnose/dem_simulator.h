@@ -16,6 +16,7 @@
 #include <memory>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace avatar {
@@ -86,6 +87,8 @@ class DemSimulator {
   /// reference contact law.
   const GrainState& packing(double pressure_Pa, double friction, uint32_t seed);
   double porosityOf(const GrainState& packing) const;
+  /// The lowest and highest porosity of the curve at `pressure_Pa`: what the avatars can pack.
+  std::pair<double, double> porosityReach(double pressure_Pa);
   PeriodicTriaxialOptions periodicOptions(const ContactParameters& contact, double pressure_Pa,
                                           double friction, double axialStrain, uint32_t seed) const;
   PeriodicTriaxialResult periodic(const ContactParameters& contact, double pressure_Pa,

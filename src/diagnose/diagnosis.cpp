@@ -48,17 +48,18 @@ struct Evaluation {
   }
 };
 
-// The curve error of the realisations' mean curves, failed runs scoring kFailedRunError in
-// proportion, and its jackknife variance (leave one realisation out; 0 for one realisation).
+// The curve error of `mean`, the mean curves of the realisations `runs`, failed runs scoring
+// kFailedRunError in proportion, and its jackknife variance (leave one realisation out; 0 for
+// one realisation).
 void meanCurveError(const TriaxialCurves& measured, const std::vector<TriaxialCurves>& runs,
-                    std::size_t failures, double maxAxialStrain, double& error, double& variance) {
-  auto score = [&](const std::vector<TriaxialCurves>& some) {
-    const double n = double(some.size() + failures);
-    return (double(some.size()) * curveError(measured, meanCurves(some), maxAxialStrain).combined +
+                    const TriaxialCurves& mean, std::size_t failures, double maxAxialStrain,
+                    double& error, double& variance) {
+  auto score = [&](std::size_t count, const TriaxialCurves& curves) {
+    return (double(count) * curveError(measured, curves, maxAxialStrain).combined +
             double(failures) * kFailedRunError) /
-           n;
+           double(count + failures);
   };
-  error = runs.empty() ? kFailedRunError : score(runs);
+  error = runs.empty() ? kFailedRunError : score(runs.size(), mean);
   variance = 0.0;
   const std::size_t m = runs.size();
   if (m < 2) return;
@@ -67,11 +68,12 @@ void meanCurveError(const TriaxialCurves& measured, const std::vector<TriaxialCu
     std::vector<TriaxialCurves> others;
     for (std::size_t j = 0; j < m; ++j)
       if (j != i) others.push_back(runs[j]);
-    leaveOneOut.push_back(score(others));
+    leaveOneOut.push_back(score(others.size(), meanCurves(others)));
   }
-  double mean = 0.0;
-  for (double e : leaveOneOut) mean += e / double(m);
-  for (double e : leaveOneOut) variance += (e - mean) * (e - mean) * double(m - 1) / double(m);
+  double average = 0.0;
+  for (double e : leaveOneOut) average += e / double(m);
+  for (double e : leaveOneOut)
+    variance += (e - average) * (e - average) * double(m - 1) / double(m);
 }
 
 class Runner {
@@ -119,7 +121,8 @@ class Runner {
       // What the error is of: the realisations' mean curves (every realisation failed: none).
       e.meanCurves.push_back(runs.empty() ? TriaxialCurves() : meanCurves(runs));
       double error, variance;
-      meanCurveError(tests_[t].curves, runs, failures, o_.maxAxialStrain, error, variance);
+      meanCurveError(tests_[t].curves, runs, e.meanCurves.back(), failures, o_.maxAxialStrain,
+                     error, variance);
       e.errors.push_back(error);
       e.variances.push_back(variance);
       if (withFeatures) {
@@ -273,18 +276,16 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
   // What the baseline gets wrong, per test and feature, beyond its scatter and the measurement's.
   std::vector<TestState> states;
   std::vector<std::vector<Discrepancy>> perTest;
-  std::vector<CurveFeatures> measured;
+  std::vector<CurveFeatures> measured, noise;
   for (std::size_t t = 0; t < tests.size(); ++t) {
     FeatureOptions f = o.features;
     f.maxAxialStrain = runner.conditions()[t].maxAxialStrain;
     measured.push_back(curveFeatures(tests[t].curves, f, tests[t].id));
+    noise.push_back(featureNoise(tests[t].curves, f));
   }
-  poolScatter(simulatedFeatures, measured);
+  poolScatter(simulatedFeatures, measured);  // needs every test's before any is compared
   for (std::size_t t = 0; t < tests.size(); ++t) {
-    FeatureOptions f = o.features;
-    f.maxAxialStrain = runner.conditions()[t].maxAxialStrain;
-    const CurveFeatures noise = featureNoise(tests[t].curves, f);
-    perTest.push_back(discrepancies(tests[t].id, measured[t], noise, simulatedFeatures[t]));
+    perTest.push_back(discrepancies(tests[t].id, measured[t], noise[t], simulatedFeatures[t]));
     d.discrepancies.insert(d.discrepancies.end(), perTest.back().begin(), perTest.back().end());
     states.push_back({tests[t].porosity0, tests[t].cellPressure_Pa});
   }

@@ -54,7 +54,7 @@ struct ModelFit {
   double predictionStandardError = 0.0;  ///< of that mean, from the realisations' scatter
   double gain = 0.0;                     ///< 1 - prediction error / the baseline's
   bool significant = false;
-  std::vector<TriaxialCurves> predicted;  ///< per test (first realisation), for the plots
+  std::vector<TriaxialCurves> predicted;  ///< per test, the realisations' mean, for the plots
   std::vector<double> testErrors;         ///< per test, the mean curves' curve error
 };
 
