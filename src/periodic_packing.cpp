@@ -4,11 +4,39 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <ostream>
 #include <random>
 #include <stdexcept>
 
 namespace avatar {
+namespace {
+
+// The friction ramp: from the compaction friction down by kRampStep per step while the porosity
+// is above the target. Lowered slowly, the packing creeps at the servo's pressure and its
+// porosity falls with the friction, so the ramp stops at the target within what the packing
+// moves in the steps it takes to come to rest (the next phase's higher friction arrests it).
+void densify(Simulation& sim, const std::function<double()>& porosity,
+             const PeriodicPackingOptions& o, PeriodicPacking& out) {
+  // 0.5 to 0 in 20,000 steps: about the compression's own length, slow enough that the miss is
+  // a few 1e-4 (measured at 100 spheres, 50 and 400 kPa).
+  constexpr double kRampStep = 2.5e-5;
+  ContactParameters c = sim.options().contact;
+  double friction = o.compactionFriction;
+  // At friction 0 it goes on: a packing jammed with friction creeps on towards the frictionless
+  // density for a while (100 spheres at 50 kPa: 0.386 when the ramp reaches 0).
+  for (std::size_t n = 0; porosity() > o.targetPorosity && n < o.maxSteps; ++n) {
+    friction = std::max(0.0, friction - kRampStep);
+    c.friction = friction;
+    sim.setContactParameters(c);
+    sim.step();
+    ++out.steps;
+  }
+  out.densifiedFriction = friction;
+}
+
+}  // namespace
+
 PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
                              const std::vector<std::string>& ids, const PeriodicPackingOptions& o) {
   if (o.grains < 2) throw std::invalid_argument("a periodic packing needs at least 2 grains");
@@ -61,8 +89,12 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
     return std::abs(p - o.pressure_Pa) < 0.02 * o.pressure_Pa &&
            2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) > 3.5;
   };
-  // Phase 1: frictionless servo compression; phase 2: switch friction on and settle.
+  for (const Body& b : sim.bodies()) solid += b.avatar->volume_m3();
+  auto porosity = [&] { return 1.0 - solid / sim.periodicCell().volume_m3(); };
+  // Phase 1: servo compression at the compaction friction; phase 2: switch friction on and
+  // settle. Between them, with a target porosity, the friction ramp.
   for (int phase = 0; phase < 2; ++phase) {
+    if (phase == 1 && o.targetPorosity > 0) densify(sim, porosity, o, out);
     if (phase == 1) {
       ContactParameters withFriction = sim.options().contact;
       withFriction.friction = o.contact.friction;
@@ -92,7 +124,6 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
   }
   out.pressure_Pa = meanStress();
   out.coordination = 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size());
-  for (const Body& b : sim.bodies()) solid += b.avatar->volume_m3();
   out.solidFraction = solid / sim.periodicCell().volume_m3();
   out.state.periodicCell_m = sim.periodicCell().size_m;
   for (std::size_t n = 0; n < sim.bodies().size(); ++n) {

@@ -19,6 +19,12 @@ struct PeriodicPackingOptions {
   double pressure_Pa = 1e4;         ///< isotropic target stress (compression > 0)
   ContactParameters contact;        ///< friction used after the compression
   double compactionFriction = 0.0;  ///< friction during the compression: 0 packs densest
+  /// > 0: after the compression, the friction is lowered step by step under the servo until
+  /// the porosity falls to this (a packing's porosity falls monotonically as its friction is
+  /// lowered, while one compaction friction packs +-0.015 from seed to seed at 100 grains).
+  /// Compact with a friction that packs looser than the target; a packing already denser is
+  /// kept as it is.
+  double targetPorosity = 0.0;
   double timeStep_s = 4.14e-5;
   double maxStrainRate_1_s = 2.0;
   std::size_t maxSteps = 20000;
@@ -31,6 +37,7 @@ struct PeriodicPacking {
   double coordination = 0.0;  ///< 2 x touching pairs / grains
   double solidFraction = 0.0;
   double pressure_Pa = 0.0;  ///< mean contact stress reached
+  double densifiedFriction = -1.0;  ///< where the friction ramp stopped (-1: no ramp)
   std::size_t steps = 0;
 };
 

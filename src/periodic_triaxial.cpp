@@ -55,6 +55,7 @@ PeriodicTriaxialResult runPeriodicTriaxial(const std::vector<AvatarPtr>& library
   po.pressure_Pa = o.cellPressure_Pa;
   po.contact = o.contact;
   po.compactionFriction = o.compactionFriction;
+  po.targetPorosity = o.targetPorosity;
   po.timeStep_s = dt;
   po.maxStrainRate_1_s = o.maxServoRate_1_s;
   po.maxSteps = o.maxIsotropicSteps;

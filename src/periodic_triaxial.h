@@ -21,6 +21,7 @@ struct PeriodicTriaxialOptions {
   double cellPressure_Pa = 1e5;
   ContactParameters contact;        ///< the grain contact law under test
   double compactionFriction = 0.0;  ///< friction during isotropic compression
+  double targetPorosity = 0.0;      ///< > 0: the packing's friction ramp (PeriodicPackingOptions)
   double axialStrainRate_1_s = 5.0;
   double axialStrain = 0.15;       ///< loading stops here
   double maxServoRate_1_s = 50.0;  ///< the packing servo's fastest strain rate

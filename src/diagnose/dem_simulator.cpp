@@ -29,8 +29,9 @@ DemSimulator::DemSimulator(const DemSimulatorOptions& o, std::ostream* progress)
   }
 }
 
-const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uint32_t seed) {
-  const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
+const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uint32_t seed,
+                                        double targetPorosity) {
+  const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed, targetPorosity);
   const auto known = packings_.find(key);
   if (known != packings_.end()) return known->second;
   // One reference contact law for every packing (ContactParameters' defaults: linear, 1e5 N/m,
@@ -39,8 +40,9 @@ const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uin
   // (5.7e3 N/m) packed every compaction friction to porosity 0.383 at 200 kPa, and the
   // porosity curve depended on the order of the calls.
   // 1e-4 strain: the isotropic state is what is wanted, loading stops at once.
-  const PeriodicTriaxialOptions p =
+  PeriodicTriaxialOptions p =
       periodicOptions(ContactParameters(), pressure_Pa, friction, 1e-4, seed);
+  p.targetPorosity = targetPorosity;
   ++runs_;
   return packings_[key] = runPeriodicTriaxial(library_, p).packing;
 }
@@ -69,9 +71,11 @@ double DemSimulator::porosityOf(const GrainState& packing) const {
 }
 
 PeriodicTriaxialResult DemSimulator::periodic(const ContactParameters& contact, double pressure_Pa,
-                                              double friction, double axialStrain, uint32_t seed) {
-  PeriodicTriaxialOptions p = periodicOptions(contact, pressure_Pa, friction, axialStrain, seed);
-  p.packing = &packing(pressure_Pa, friction, seed);
+                                              const GrainState& start, double axialStrain,
+                                              uint32_t seed) {
+  // The compaction friction is the packing's, which is given.
+  PeriodicTriaxialOptions p = periodicOptions(contact, pressure_Pa, 0.0, axialStrain, seed);
+  p.packing = &start;
   ++runs_;
   return runPeriodicTriaxial(library_, p);
 }
@@ -111,58 +115,30 @@ std::pair<double, double> DemSimulator::porosityReach(double pressure_Pa) {
   return {*lo, *hi};
 }
 
-double DemSimulator::packedPorosity(double pressure_Pa, double friction, uint32_t seed) {
-  return porosityOf(packing(pressure_Pa, friction, seed));
+double DemSimulator::realisationPorosity(double porosity, double pressure_Pa, uint32_t seed) {
+  return porosityOf(realisationPacking(porosity, pressure_Pa, seed));
 }
 
-double DemSimulator::realisationFriction(double porosity, double pressure_Pa, uint32_t seed) {
-  const std::vector<double>& curve = porosityCurve(pressure_Pa);
-  const std::vector<double>& f = o_.frictionSteps;
+const GrainState& DemSimulator::realisationPacking(double porosity, double pressure_Pa,
+                                                   uint32_t seed) {
   const double first = compactionFriction(porosity, pressure_Pa);
-  if (!(o_.porosityTolerance > 0)) return first;
+  if (!(o_.porosityTolerance > 0)) return packing(pressure_Pa, first, seed);
   const auto [lo, hi] = porosityReach(pressure_Pa);
   const double target = std::clamp(porosity, lo, hi);
-  const auto key = std::make_tuple(pressure_Pa, target, seed);
-  const auto known = matchedFriction_.find(key);
-  if (known != matchedFriction_.end()) return known->second;
-  // Packings are keyed by the friction in 1/1000: steps are taken on that grid.
-  auto onGrid = [&](double x) { return std::lround(std::clamp(x, f.front(), f.back()) * 1000); };
-  // The slope of the curve's segment the first guess lies in until this seed gives two points of
-  // its own; a secant after. A seed's porosity is not smooth in the friction (60 spheres at
-  // 100 kPa: 0.37 at 0, then 0.39-0.42 from 0.1 to 0.7 within +-0.01 of noise), so the steps are
-  // in part a search, and the closest packing is kept.
-  std::size_t segment = 1;
-  while (segment + 1 < f.size() && f[segment] < first) ++segment;
-  const double curveSlope = std::max(
-      (curve[segment] - curve[segment - 1]) / std::max(f[segment] - f[segment - 1], 1e-9), 1e-3);
-  long x = onGrid(first), bestX = x;
-  double bestMiss = 1e300, previousFriction = 0.0, previousPorosity = 0.0;
-  for (std::size_t k = 0; k < std::max<std::size_t>(1, o_.maxPorosityPackings); ++k) {
-    const double friction = double(x) / 1000.0;
-    const double n = packedPorosity(pressure_Pa, friction, seed);
-    if (std::abs(n - target) < bestMiss) {
-      bestMiss = std::abs(n - target);
-      bestX = x;
-    }
-    if (bestMiss <= o_.porosityTolerance) break;
-    double slope = curveSlope;
-    if (k > 0 && friction != previousFriction) {
-      const double secant = (n - previousPorosity) / (friction - previousFriction);
-      // A seed's porosity grows with friction within its scatter: a secant that says otherwise
-      // is noise, and the curve's slope is kept.
-      if (secant > 0.2 * curveSlope) slope = secant;
-    }
-    previousFriction = friction;
-    previousPorosity = n;
-    const long next = onGrid(friction + (target - n) / slope);
-    if (next == x) break;  // at the end of the friction range, or within one grid step
-    x = next;
-  }
-  if (progress_ && bestX != onGrid(first))
-    *progress_ << "diagnose: seed " << seed << " packs porosity " << target << " at " << pressure_Pa
-               << " Pa with compaction friction " << double(bestX) / 1000.0 << " (the curve's "
-               << first << "; missed by " << bestMiss << ")\n";
-  return matchedFriction_[key] = double(bestX) / 1000.0;
+  // Compacted looser than the target, then densified by the friction ramp down to it: a seed
+  // packs +-0.015 about the curve at one compaction friction, and its porosity is not smooth in
+  // that friction (60 spheres at 100 kPa: 0.37 at 0, then 0.39-0.42 from 0.1 to 0.7 within
+  // +-0.01), so a search over compaction frictions (6 packings) still missed by up to 0.009.
+  // The ramp lowers the porosity monotonically and stops at the target in one packing.
+  const double looser = compactionFriction(target + kSeedPorosityScatter, pressure_Pa);
+  const auto key = std::make_tuple(pressure_Pa, std::lround(looser * 1000), seed, target);
+  const bool known = packings_.count(key) > 0;
+  const GrainState& g = packing(pressure_Pa, looser, seed, target);
+  if (!known && progress_ && std::abs(porosityOf(g) - target) > o_.porosityTolerance)
+    *progress_ << "diagnose: seed " << seed << " packs porosity " << porosityOf(g) << " for "
+               << target << " at " << pressure_Pa << " Pa (compaction friction " << looser
+               << " packs it denser than the target)\n";
+  return g;
 }
 
 TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCondition& given,
@@ -176,9 +152,9 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   if (test.porosity0 < lo || test.porosity0 > hi)
     clamped_[test.id] = std::clamp(test.porosity0, lo, hi);
   if (model.form == "periodic") {
-    const double friction = realisationFriction(test.porosity0, test.cellPressure_Pa, seed);
+    const GrainState& start = realisationPacking(test.porosity0, test.cellPressure_Pa, seed);
     return curvesOf(
-        periodic(model.contact, test.cellPressure_Pa, friction, test.maxAxialStrain, seed).points);
+        periodic(model.contact, test.cellPressure_Pa, start, test.maxAxialStrain, seed).points);
   }
   const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa);
   ++runs_;
@@ -238,11 +214,11 @@ std::string describe(const DemSimulatorOptions& o) {
     s += " resettle_steps " + std::to_string(o.resettleSteps);
   if (o.maxServoRate_1_s != defaults.maxServoRate_1_s)
     s += " servo_rate_1_s " + exactText(o.maxServoRate_1_s);
-  // Written whenever on: checkpoints from before the per-realisation match (no such field) hold
+  // Written whenever on: checkpoints from before the per-realisation friction ramp hold
   // runs at the curve's friction, which are not the runs of this simulator.
-  if (o.porosityTolerance > 0)
-    s += " porosity_tolerance " + exactText(o.porosityTolerance) + " porosity_packings " +
-         std::to_string(o.maxPorosityPackings);
+  // runs at the curve's friction or from the earlier search over compaction frictions
+  // ("porosity_tolerance ... porosity_packings ..."), which are not the runs of this simulator.
+  if (o.porosityTolerance > 0) s += " porosity_ramp " + exactText(o.porosityTolerance);
   return s;
 }
 
@@ -264,8 +240,10 @@ std::map<std::string, std::vector<double>> DemSimulator::state() const {
       v.insert(v.end(), {g.position_m.x(), g.position_m.y(), g.position_m.z(), g.orientation.w(),
                          g.orientation.x(), g.orientation.y(), g.orientation.z()});
     }
+    // A ramped packing's key adds its target porosity (unramped keys are as before it).
+    const double target = std::get<3>(key);
     out["packing@" + exactText(std::get<0>(key)) + "@" + std::to_string(std::get<1>(key)) + "@" +
-        std::to_string(std::get<2>(key))] = v;
+        std::to_string(std::get<2>(key)) + (target > 0 ? "@" + exactText(target) : "")] = v;
   }
   return out;
 }
@@ -277,7 +255,8 @@ void DemSimulator::restoreState(const std::map<std::string, std::vector<double>>
         porosityCurves_[number(f[1], key)] = v;
       } else if (f[0] == "clamped" && f.size() == 2 && v.size() == 1) {
         clamped_[f[1]] = v[0];
-      } else if (f[0] == "packing" && f.size() == 4 && v.size() >= 3 && (v.size() - 3) % 8 == 0) {
+      } else if (f[0] == "packing" && (f.size() == 4 || f.size() == 5) && v.size() >= 3 &&
+                 (v.size() - 3) % 8 == 0) {
         GrainState g;
         g.periodicCell_m = Eigen::Vector3d(v[0], v[1], v[2]);
         for (std::size_t at = 3; at < v.size(); at += 8) {
@@ -289,8 +268,8 @@ void DemSimulator::restoreState(const std::map<std::string, std::vector<double>>
           p.orientation = Eigen::Quaterniond(v[at + 4], v[at + 5], v[at + 6], v[at + 7]);
           g.grains.push_back(p);
         }
-        packings_[std::make_tuple(number(f[1], key), std::stol(f[2]), uint32_t(std::stoul(f[3])))] =
-            g;
+        packings_[std::make_tuple(number(f[1], key), std::stol(f[2]), uint32_t(std::stoul(f[3])),
+                                  f.size() == 5 ? number(f[4], key) : 0.0)] = g;
       } else {
         throw std::runtime_error("DEM simulator state " + key + " (" + std::to_string(v.size()) +
                                  " values): not a state this simulator writes (other options?)");

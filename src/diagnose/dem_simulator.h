@@ -2,10 +2,10 @@
 // model. Grain-scale mechanisms run as the periodic element test (periodic_triaxial.h: about a
 // hundred grains, no boundaries); boundary mechanisms (membrane, platen rotation) as the
 // cylindrical test of triaxial_run.h. A test's initial porosity is matched by the compaction
-// friction, read off a porosity-friction curve packed once per cell pressure and then corrected
-// per realisation (a hundred grains pack +-0.015 about the curve from seed to seed, more than
-// the difference between a dense and a loose test); porosities beyond what the avatars can pack
-// are clamped and reported.
+// friction, read off a porosity-friction curve packed once per cell pressure; in the periodic
+// cell each realisation is then densified to it by a friction ramp (a hundred grains pack
+// +-0.015 about the curve from seed to seed, more than the difference between a dense and a
+// loose test); porosities beyond what the avatars can pack are clamped and reported.
 #pragma once
 
 #include "avatar/dem/diagnose/diagnosis.h"
@@ -34,11 +34,11 @@ struct DemSimulatorOptions {
   /// Periodic cell: steps a reused packing settles under a model's law before loading.
   std::size_t resettleSteps = 2000;
   double maxServoRate_1_s = 50.0;  ///< periodic cell: the packing servo's fastest strain rate
-  /// Periodic cell: each realisation's packing is re-packed, with the compaction friction moved
-  /// by secant steps, until its porosity is within this of the test's (0: the curve's friction
-  /// for every seed), at most maxPorosityPackings packings per realisation, the closest kept.
+  /// Periodic cell: > 0, each realisation is compacted looser than its test's porosity, then
+  /// densified by lowering its friction (PeriodicPackingOptions::targetPorosity) to that
+  /// porosity; a miss beyond this (a seed that packs denser than the target even compacted
+  /// loose) is noted. 0: the curve's compaction friction for every seed.
   double porosityTolerance = 0.003;
-  std::size_t maxPorosityPackings = 6;
 };
 
 /// Every option on one line: what a checkpoint of this simulator's runs is valid for.
@@ -54,11 +54,14 @@ class DemSimulator {
   const std::vector<double>& porosityCurve(double pressure_Pa);
   /// The compaction friction that packs `porosity` at `pressure_Pa` (clamped to the curve).
   double compactionFriction(double porosity, double pressure_Pa);
-  /// The compaction friction that packs `porosity` at `pressure_Pa` for realisation `seed`: the
-  /// curve's, corrected by secant steps on this seed's own packings (porosityTolerance).
-  double realisationFriction(double porosity, double pressure_Pa, uint32_t seed);
-  /// The porosity of realisation `seed`'s packing at that friction (packed on first use).
-  double packedPorosity(double pressure_Pa, double friction, uint32_t seed);
+  /// Realisation `seed`'s isotropic packing for a test at `porosity` and `pressure_Pa` (packed
+  /// on first use): the curve's compaction friction, or with porosityTolerance the friction ramp
+  /// to the porosity (clamped to the curve's reach).
+  const GrainState& realisationPacking(double porosity, double pressure_Pa, uint32_t seed);
+  double realisationPorosity(double porosity, double pressure_Pa, uint32_t seed);
+  /// How far a seed's porosity at one compaction friction strays from the curve's (seed 1's):
+  /// +-0.015 at 100 spheres. The friction ramp starts this much looser than its target.
+  static constexpr double kSeedPorosityScatter = 0.02;
   /// Porosity targets that were out of the avatars' reach (test id -> reachable bound).
   const std::map<std::string, double>& clamped() const { return clamped_; }
   std::size_t runs() const { return runs_; }
@@ -76,23 +79,21 @@ class DemSimulator {
   std::vector<AvatarPtr> library_;
   std::map<double, std::vector<double>> porosityCurves_;  ///< pressure -> porosity per step
   std::map<std::string, double> clamped_;
-  /// realisationFriction's answers by (pressure, target porosity, seed): a function of the
-  /// packings, which are kept, so remembering them only saves the look-ups and repeated notes.
-  std::map<std::tuple<double, double, uint32_t>, double> matchedFriction_;
-  /// Isotropic packings by (pressure, compaction friction in 1/1000, seed): packed once with the
-  /// reference law, then re-settled with each model's contact law (packing is most of a run's
-  /// steps).
-  std::map<std::tuple<double, long, uint32_t>, GrainState> packings_;
-  /// The isotropic packing of (pressure, compaction friction, seed), packed once with the
-  /// reference contact law.
-  const GrainState& packing(double pressure_Pa, double friction, uint32_t seed);
+  /// Isotropic packings by (pressure, compaction friction in 1/1000, seed, target porosity of
+  /// the friction ramp or 0): packed once with the reference law, then re-settled with each
+  /// model's contact law (packing is most of a run's steps).
+  std::map<std::tuple<double, long, uint32_t, double>, GrainState> packings_;
+  /// The isotropic packing of (pressure, compaction friction, seed[, ramp target]), packed once
+  /// with the reference contact law.
+  const GrainState& packing(double pressure_Pa, double friction, uint32_t seed,
+                            double targetPorosity = 0.0);
   double porosityOf(const GrainState& packing) const;
   /// The lowest and highest porosity of the curve at `pressure_Pa`: what the avatars can pack.
   std::pair<double, double> porosityReach(double pressure_Pa);
   PeriodicTriaxialOptions periodicOptions(const ContactParameters& contact, double pressure_Pa,
                                           double friction, double axialStrain, uint32_t seed) const;
   PeriodicTriaxialResult periodic(const ContactParameters& contact, double pressure_Pa,
-                                  double friction, double axialStrain, uint32_t seed);
+                                  const GrainState& start, double axialStrain, uint32_t seed);
   std::size_t runs_ = 0;
 };
 

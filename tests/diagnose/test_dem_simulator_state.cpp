@@ -56,34 +56,32 @@ TEST_CASE("DEM simulator options that change runs change what a checkpoint is va
   CHECK(describe(shorter) != describe(defaults));
   CHECK(describe(faster) != describe(defaults));
   CHECK(describe(shorter) != describe(faster));
-  // The per-realisation porosity match is on by default and always described: checkpoints
-  // without it hold runs at the curve's friction, and are refused.
+  // The per-realisation friction ramp is on by default and always described: checkpoints
+  // without it hold runs at the curve's friction (or the earlier search), and are refused.
   DemSimulatorOptions unmatched = defaults;
   unmatched.porosityTolerance = 0.0;
-  CHECK(describe(defaults).find("porosity_tolerance") != std::string::npos);
-  CHECK(describe(unmatched).find("porosity_tolerance") == std::string::npos);
+  CHECK(describe(defaults).find("porosity_ramp") != std::string::npos);
+  CHECK(describe(unmatched).find("porosity_ramp") == std::string::npos);
 }
 
-TEST_CASE("each realisation is packed to the test's porosity, not only the curve's seed",
+TEST_CASE("each realisation is densified to the test's porosity by the friction ramp",
           "[diagnose][slow]") {
+  // Without the ramp, seed 2 at the curve's compaction friction missed this mid-curve target by
+  // 0.0166, and a search over compaction frictions (6 packings) by 0.009.
   DemSimulatorOptions so;
   so.grains = 60;
   so.frictionSteps = {0.0, 0.5};
-  so.porosityTolerance = 0.005;
   DemSimulator simulator(so);
   const double pressure_Pa = 1e5;
   const std::vector<double>& curve = simulator.porosityCurve(pressure_Pa);  // seed 1
   REQUIRE(curve.back() > curve.front() + 0.01);
-  const double target = 0.5 * (curve.front() + curve.back());
   const uint32_t seed = 2;
-  const double curveMiss =
-      std::abs(simulator.packedPorosity(pressure_Pa,
-                                        simulator.compactionFriction(target, pressure_Pa), seed) -
-               target);
-  const double matched = simulator.packedPorosity(
-      pressure_Pa, simulator.realisationFriction(target, pressure_Pa, seed), seed);
-  INFO("target " << target << ", the curve's friction misses by " << curveMiss << ", matched "
-                 << matched);
-  CHECK(std::abs(matched - target) <= so.porosityTolerance);
-  CHECK(std::abs(matched - target) <= curveMiss);
+  // A dense and a loose target: the dense one needs the ramp to go on at friction 0.
+  for (double along : {0.25, 0.75}) {
+    const double target = curve.front() + along * (curve.back() - curve.front());
+    const double packed = simulator.realisationPorosity(target, pressure_Pa, seed);
+    INFO("target " << target << " (curve " << curve.front() << " to " << curve.back()
+                   << "), packed " << packed);
+    CHECK(std::abs(packed - target) <= 0.002);
+  }
 }
