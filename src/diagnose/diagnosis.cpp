@@ -93,6 +93,8 @@ class Runner {
       std::vector<TriaxialCurves> runs;
       std::size_t failures = 0;
       std::vector<CurveFeatures> features;
+      FeatureOptions f = o_.features;
+      f.maxAxialStrain = conditions_[t].maxAxialStrain;
       for (std::size_t r = 0; r < o_.realisations; ++r) {
         TriaxialCurves c;
         try {
@@ -112,8 +114,6 @@ class Runner {
         }
         ++simulations;
         if (withFeatures) {
-          FeatureOptions f = o_.features;
-          f.maxAxialStrain = conditions_[t].maxAxialStrain;
           features.push_back(curveFeatures(c, f, tests_[t].id + " (" + model.id + ")"));
         }
         runs.push_back(std::move(c));
@@ -129,7 +129,14 @@ class Runner {
         if (features.empty())
           throw std::runtime_error("diagnose: every realisation of " + tests_[t].id + " with the " +
                                    model.id + " model failed, the last: " + firstFailure);
+        // The features compared are the mean curve's, as the curve error is of the mean curve;
+        // the realisations' own give the scatter. Extremes (the strain at a plateau's peak, the
+        // largest dilatancy rate) of one noisy cell run high against a smooth specimen's: the
+        // mean of each cell's maximum dilatancy rate was 0.28 where 12 cells' mean curve gave
+        // 0.028 (hidden-control bench, 100 spheres).
         e.features.push_back(featureScatter(features));
+        e.features.back().mean =
+            curveFeatures(e.meanCurves.back(), f, tests_[t].id + " (" + model.id + ", mean)");
       }
     }
     return e;

@@ -119,6 +119,35 @@ TEST_CASE("diagnosis of baseline data: none, and report.json", "[diagnose]") {
                     Catch::Contains("T9"));
 }
 
+TEST_CASE("the features compared are the realisations' mean curve's, not each noisy cell's",
+          "[diagnose]") {
+  // Each realisation's volumetric strain carries a wiggle of opposite sign in seeds 1 and 2
+  // (amplitude 1e-3, period 4 % strain: +-0.16 on the dilatancy rate), which their mean curve
+  // cancels. Each cell's largest dilatancy rate runs high either way, so the mean of each cell's
+  // maximum overstated the baseline's against smooth data (the LS-DEM control: 0.28 against
+  // 0.028 measured) and a correct baseline was flagged.
+  const ModelSettings hidden = findModel("baseline").settings({3e4, 0.5});
+  const TestSimulator wiggly = [](const ModelSettings& m, const TestCondition& c, uint32_t seed) {
+    TriaxialCurves curves = analyticSimulation(m, c, seed);
+    const double sign = seed % 2 == 1 ? 1.0 : -1.0;
+    for (std::size_t i = 0; i < curves.size(); ++i)
+      curves.volumetricStrain[i] +=
+          sign * 1e-3 * std::sin(2.0 * M_PI * curves.axialStrain[i] / 0.04);
+    return curves;
+  };
+  const Diagnosis d = diagnose(measuredWith(hidden), wiggly, options());
+  INFO(d.summary);
+  std::size_t compared = 0;
+  for (const Discrepancy& x : d.discrepancies)
+    if (x.feature == "max_dilatancy_rate") {
+      INFO(x.test << ": measured " << x.measured << ", simulated " << x.simulated);
+      CHECK(std::abs(x.relativeError) < 0.1);  // each cell's own: 13-24 % high
+      ++compared;
+    }
+  CHECK(compared == 6);
+  CHECK(d.cause == "none");
+}
+
 namespace {
 struct Killed {};  ///< a kill, as opposed to a run that fails
 }  // namespace
