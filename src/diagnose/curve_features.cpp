@@ -138,7 +138,14 @@ CurveFeatures curveFeatures(const TriaxialCurves& c, const FeatureOptions& o,
   const std::size_t peak = std::size_t(
       std::max_element(s.stressRatio.begin(), s.stressRatio.end()) - s.stressRatio.begin());
   f.peakStressRatio = s.stressRatio[peak];
-  f.axialStrainAtPeak = s.axialStrain[peak];
+  // The strain where the curve first comes within 5 % of its rise to the peak: the argmax
+  // itself is ill-conditioned on a curve nearly flat after its peak (two 100-grain cells'
+  // mean curve peaked at 6.8 % where twelve cells' peaked at 1.3 %).
+  const double nearPeak =
+      s.stressRatio.front() + 0.95 * (f.peakStressRatio - s.stressRatio.front());
+  std::size_t reach = 0;
+  while (reach < peak && s.stressRatio[reach] < nearPeak) ++reach;
+  f.axialStrainAtPeak = s.axialStrain[reach];
   f.maxDilatancyRate = *std::max_element(s.dilatancyRate.begin(), s.dilatancyRate.end());
   f.finalVolumetricStrain = s.volumetricStrain.back();
   const double from =

@@ -24,6 +24,8 @@ struct CurveFeatures {
   static constexpr int kCount = 6;
   double initialStiffness_Pa = 0.0;  ///< E50: half the peak deviator over the strain reaching it
   double peakStressRatio = 0.0;      ///< max sigma1 / sigma3 (smoothed)
+  /// Where the (smoothed) stress ratio first comes within 5 % of its rise to the peak: robust
+  /// on a curve nearly flat after its peak, where the argmax wanders.
   double axialStrainAtPeak = 0.0;
   double maxDilatancyRate = 0.0;       ///< max d(eps_v) / d(eps_1), dilation positive
   double criticalStressRatio = 0.0;    ///< mean sigma1 / sigma3 over the last part of the range

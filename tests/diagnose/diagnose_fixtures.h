@@ -30,6 +30,8 @@ struct AnalyticCurve {
            contraction * e;
   }
   double maxDilatancyRate() const { return dilatancyPeak - contraction; }
+  /// Where the parabola first reaches 95 % of its rise to the peak: x (2 - x) = 0.95.
+  double nearPeakStrain() const { return peakStrain * (1 - std::sqrt(0.05)); }
   /// E50: half the peak deviator is reached on the parabola at eps_p (1 - 1/sqrt 2).
   double e50_Pa() const {
     return 0.5 * (peakRatio - 1) * sigma3_Pa / (peakStrain * (1 - 1 / std::sqrt(2.0)));

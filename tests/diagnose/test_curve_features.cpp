@@ -16,7 +16,7 @@ TEST_CASE("curve features of an analytic curve", "[diagnose]") {
   const CurveFeatures f = curveFeatures(a.curves());
   // A local linear fit over a window w lowers a parabola's top by f'' w^2 / 24: 0.005 here.
   CHECK(f.peakStressRatio == Approx(a.peakRatio).epsilon(0.005));
-  CHECK(std::abs(f.axialStrainAtPeak - a.peakStrain) <= 1e-3);
+  CHECK(std::abs(f.axialStrainAtPeak - a.nearPeakStrain()) <= 1e-3);  // 95 % of the rise
   CHECK(f.criticalStressRatio == Approx(a.criticalRatio).epsilon(1e-3));
   CHECK(f.maxDilatancyRate == Approx(a.maxDilatancyRate()).epsilon(0.01));
   CHECK(f.finalVolumetricStrain == Approx(a.volumetric(a.maxStrain)).margin(1e-4));
