@@ -17,7 +17,7 @@ namespace {
 // porosity falls with the friction, so the ramp stops at the target within what the packing
 // moves in the steps it takes to come to rest (the next phase's higher friction arrests it).
 void densify(Simulation& sim, const std::function<double()>& porosity,
-             const PeriodicPackingOptions& o, PeriodicPacking& out) {
+             const PeriodicPackingOptions& o, std::size_t& steps) {
   // 0.5 to 0 in 20,000 steps: about the compression's own length, slow enough that the miss is
   // a few 1e-4 (measured at 100 spheres, 50 and 400 kPa).
   constexpr double kRampStep = 2.5e-5;
@@ -26,13 +26,14 @@ void densify(Simulation& sim, const std::function<double()>& porosity,
   // At friction 0 it goes on: a packing jammed with friction creeps on towards the frictionless
   // density for a while (100 spheres at 50 kPa: 0.386 when the ramp reaches 0).
   for (std::size_t n = 0; porosity() > o.targetPorosity && n < o.maxSteps; ++n) {
-    friction = std::max(0.0, friction - kRampStep);
-    c.friction = friction;
-    sim.setContactParameters(c);
+    if (friction > 0.0) {  // at 0 the law stays as it is (setting it re-checks the time step)
+      friction = std::max(0.0, friction - kRampStep);
+      c.friction = friction;
+      sim.setContactParameters(c);
+    }
     sim.step();
-    ++out.steps;
+    ++steps;
   }
-  out.densifiedFriction = friction;
 }
 
 }  // namespace
@@ -94,7 +95,7 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
   // Phase 1: servo compression at the compaction friction; phase 2: switch friction on and
   // settle. Between them, with a target porosity, the friction ramp.
   for (int phase = 0; phase < 2; ++phase) {
-    if (phase == 1 && o.targetPorosity > 0) densify(sim, porosity, o, out);
+    if (phase == 1 && o.targetPorosity > 0) densify(sim, porosity, o, out.steps);
     if (phase == 1) {
       ContactParameters withFriction = sim.options().contact;
       withFriction.friction = o.contact.friction;

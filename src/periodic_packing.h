@@ -37,7 +37,6 @@ struct PeriodicPacking {
   double coordination = 0.0;  ///< 2 x touching pairs / grains
   double solidFraction = 0.0;
   double pressure_Pa = 0.0;  ///< mean contact stress reached
-  double densifiedFriction = -1.0;  ///< where the friction ramp stopped (-1: no ramp)
   std::size_t steps = 0;
 };
 

@@ -121,8 +121,8 @@ double DemSimulator::realisationPorosity(double porosity, double pressure_Pa, ui
 
 const GrainState& DemSimulator::realisationPacking(double porosity, double pressure_Pa,
                                                    uint32_t seed) {
-  const double first = compactionFriction(porosity, pressure_Pa);
-  if (!(o_.porosityTolerance > 0)) return packing(pressure_Pa, first, seed);
+  if (!(o_.porosityTolerance > 0))
+    return packing(pressure_Pa, compactionFriction(porosity, pressure_Pa), seed);
   const auto [lo, hi] = porosityReach(pressure_Pa);
   const double target = std::clamp(porosity, lo, hi);
   // Compacted looser than the target, then densified by the friction ramp down to it: a seed
@@ -131,10 +131,10 @@ const GrainState& DemSimulator::realisationPacking(double porosity, double press
   // +-0.01), so a search over compaction frictions (6 packings) still missed by up to 0.009.
   // The ramp lowers the porosity monotonically and stops at the target in one packing.
   const double looser = compactionFriction(target + kSeedPorosityScatter, pressure_Pa);
-  const auto key = std::make_tuple(pressure_Pa, std::lround(looser * 1000), seed, target);
-  const bool known = packings_.count(key) > 0;
+  const std::size_t runsBefore = runs_;  // packing() counts a run when it packs
   const GrainState& g = packing(pressure_Pa, looser, seed, target);
-  if (!known && progress_ && std::abs(porosityOf(g) - target) > o_.porosityTolerance)
+  const bool packedNow = runs_ != runsBefore;
+  if (packedNow && progress_ && std::abs(porosityOf(g) - target) > o_.porosityTolerance)
     *progress_ << "diagnose: seed " << seed << " packs porosity " << porosityOf(g) << " for "
                << target << " at " << pressure_Pa << " Pa (compaction friction " << looser
                << " packs it denser than the target)\n";
