@@ -22,9 +22,13 @@ namespace {
 // A model's curve for a test: friction sets the peak and critical stress ratios, density adds to
 // the peak and the dilatancy, the contact stiffness over the pressure sets the strain to the peak
 // (Hertz: a stiffness growing as p^(1/3)), rolling resistance raises the peak and the dilatancy.
+// The boundary forms leave the signatures the registry gives them: a membrane cylinder (against
+// the periodic cell's homogeneous strain) peaks 8 % lower, softens over a longer strain and
+// dilates 20 % less (bulging); a platen free to tilt peaks earlier and softens sooner and
+// further as one shear band takes the strain, which dilates 35 % less overall.
 // Realisations differ by 1 % in the peak.
 TriaxialCurves analyticSimulation(const ModelSettings& s, const TestCondition& c, uint32_t seed) {
-  if (s.form != "periodic") throw std::invalid_argument("the analytic simulator has no boundaries");
+  if (s.form == "rigid") throw std::invalid_argument("the analytic simulator has no rigid walls");
   const double density = (0.46 - c.porosity0) / 0.1, mu = s.contact.friction;
   const double rolling = s.contact.rollingFriction;
   const double stiffness = s.contact.normalLaw == "hertz" ? s.contact.youngModulus_Pa * 1e-6 *
@@ -42,7 +46,25 @@ TriaxialCurves analyticSimulation(const ModelSettings& s, const TestCondition& c
   a.peakStrain = 0.01 + 0.04 * (c.cellPressure_Pa / 1e5) * (3e4 / stiffness);
   a.dilatancyStrain = 1.2 * a.peakStrain;
   a.dilatancyPeak = 0.3 + 0.5 * density + 2 * rolling;
+  if (s.form == "membrane" && !s.platenTilts) {
+    a.peakRatio = 1 + 0.92 * (a.peakRatio - 1);
+    a.decay *= 1.6;
+    a.dilatancyPeak *= 0.8;
+  } else if (s.form == "membrane") {
+    a.peakStrain *= 0.75;
+    a.dilatancyStrain = 1.2 * a.peakStrain;
+    a.decay *= 0.5;
+    a.criticalRatio = 1 + 0.9 * (a.criticalRatio - 1);
+    a.dilatancyPeak *= 0.65;
+  }
   return a.curves();
+}
+
+// The same simulator without its boundary forms, as a grain-scale code without a cylinder.
+TriaxialCurves periodicOnlySimulation(const ModelSettings& s, const TestCondition& c,
+                                      uint32_t seed) {
+  if (s.form != "periodic") throw std::invalid_argument("the analytic simulator has no boundaries");
+  return analyticSimulation(s, c, seed);
 }
 
 std::vector<MeasuredTest> measuredWith(const ModelSettings& hidden) {
@@ -81,9 +103,48 @@ TEST_CASE("diagnosis finds a hidden rolling resistance", "[diagnose]") {
   REQUIRE(rolling.id == "rolling_resistance");
   CHECK(rolling.predictionError < 0.5 * d.baseline.predictionError);
   CHECK(rolling.significant);
-  // The boundary mechanisms cannot run on this simulator: reported, not chosen.
-  CHECK(std::isnan(d.candidates[2].predictionError));
+  // Nested in the baseline, its search starts from the baseline's optimum: it fits the
+  // calibration tests at least as well.
+  CHECK(rolling.calibrationError <= d.baseline.calibrationError);
   CHECK(d.simulations > 0);
+}
+
+TEST_CASE("boundary mechanisms a simulator cannot run are reported, not chosen", "[diagnose]") {
+  ModelSettings hidden = findModel("rolling_resistance").settings({3e4, 0.45, 0.12});
+  const Diagnosis d = diagnose(measuredWith(hidden), periodicOnlySimulation, options());
+  INFO(d.summary);
+  CHECK(d.cause == "rolling_resistance");
+  REQUIRE(d.candidates[2].id == "membrane");
+  CHECK(std::isnan(d.candidates[2].predictionError));
+  CHECK(std::isnan(d.candidates[3].predictionError));
+  CHECK_FALSE(d.candidates[3].significant);
+}
+
+// The boundary mechanisms hidden in turn: the baseline's periodic cell cannot lower the dilatancy
+// (no parameter of it does), each boundary candidate runs the cylinder with the baseline's two
+// parameters, and the other boundary form fits only part of the signature.
+TEST_CASE("diagnosis finds a hidden flexible membrane", "[diagnose]") {
+  const ModelSettings hidden = findModel("membrane").settings({3e4, 0.5});
+  const Diagnosis d = diagnose(measuredWith(hidden), analyticSimulation, options());
+  INFO(d.summary << "baseline prediction " << d.baseline.predictionError << " membrane "
+                 << d.candidates[2].predictionError << " platen "
+                 << d.candidates[3].predictionError);
+  CHECK(d.cause == "membrane");
+  REQUIRE(d.candidates[2].id == "membrane");
+  CHECK(d.candidates[2].predictionError < 0.5 * d.baseline.predictionError);
+  CHECK(d.candidates[2].parameters[1] == Approx(0.5).margin(0.05));
+}
+
+TEST_CASE("diagnosis finds a hidden tilting platen", "[diagnose]") {
+  const ModelSettings hidden = findModel("platen_rotation").settings({3e4, 0.5});
+  const Diagnosis d = diagnose(measuredWith(hidden), analyticSimulation, options());
+  INFO(d.summary << "baseline prediction " << d.baseline.predictionError << " membrane "
+                 << d.candidates[2].predictionError << " platen "
+                 << d.candidates[3].predictionError);
+  CHECK(d.cause == "platen_rotation");
+  REQUIRE(d.candidates[3].id == "platen_rotation");
+  CHECK(d.candidates[3].predictionError < 0.5 * d.baseline.predictionError);
+  CHECK(d.candidates[3].predictionError < d.candidates[2].predictionError);
 }
 
 TEST_CASE("diagnosis finds a hidden Hertzian stiffness", "[diagnose]") {
