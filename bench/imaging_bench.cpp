@@ -95,14 +95,6 @@ std::vector<PlacedGrain> inScanFrame(std::vector<PlacedGrain> grains,
 // poses) from 1000, contact trials from 2000.
 constexpr uint32_t kTrackingSeed0 = 1000, kContactSeed0 = 2000;
 
-TrialScan trialScan(double diameter_vox, double noise, uint32_t seed) {
-  TrialScan t;
-  t.diameter_vox = diameter_vox;
-  t.noiseFraction = noise;
-  t.seed = seed;
-  return t;
-}
-
 }  // namespace
 
 // The Cramer-Rao bound of the tracking trials' grains and poses (the same seeds), one line per

@@ -21,6 +21,16 @@ struct TrialScan {
   uint32_t seed = 1;
 };
 
+/// A trial of the tests' and the bench's sets: its diameter, noise and seed, the blur left at
+/// its default.
+inline TrialScan trialScan(double diameter_vox, double noiseFraction, uint32_t seed) {
+  TrialScan t;
+  t.diameter_vox = diameter_vox;
+  t.noiseFraction = noiseFraction;
+  t.seed = seed;
+  return t;
+}
+
 struct TrackingTrialResult {
   double translationError_vox = 0.0;
   double rotationError_deg = 0.0;

@@ -32,11 +32,7 @@ TEST_CASE("grain kinematics from two scans: translation and rotation errors belo
   double translation = 0.0, rotation = 0.0;
   const int trials = 4;
   for (int s = 0; s < trials; ++s) {
-    TrialScan t;
-    t.diameter_vox = 20.0;
-    t.noiseFraction = 0.02;
-    t.seed = uint32_t(100 + s);
-    const TrackingTrialResult r = trackingTrial(t);
+    const TrackingTrialResult r = trackingTrial(trialScan(20.0, 0.02, uint32_t(100 + s)));
     INFO("trial " << s << " translation " << r.translationError_vox << " vox, rotation "
                   << r.rotationError_deg << " deg");
     CHECK(r.converged);
@@ -57,11 +53,7 @@ TEST_CASE("contact normals from two level sets: error below target for convex co
     double mean = 0.0;
     const int trials = 3;
     for (int s = 0; s < trials; ++s) {
-      TrialScan t;
-      t.diameter_vox = 20.0;
-      t.noiseFraction = 0.02;
-      t.seed = uint32_t(200 + s);
-      const double e = contactNormalTrial(t, type);
+      const double e = contactNormalTrial(trialScan(20.0, 0.02, uint32_t(200 + s)), type);
       INFO(contactTypeName(type) << " trial " << s << ": " << e << " deg");
       CHECK(e < (type == ContactType::ConvexConcave ? 1.5 : 1.0));
       mean += e / trials;
@@ -71,11 +63,8 @@ TEST_CASE("contact normals from two level sets: error below target for convex co
   }
   double concave30 = 0.0;
   for (int s = 0; s < 3; ++s) {
-    TrialScan t;
-    t.diameter_vox = 30.0;
-    t.noiseFraction = 0.02;
-    t.seed = uint32_t(200 + s);
-    const double e = contactNormalTrial(t, ContactType::ConvexConcave);
+    const double e =
+        contactNormalTrial(trialScan(30.0, 0.02, uint32_t(200 + s)), ContactType::ConvexConcave);
     INFO("convex-concave D = 30 trial " << s << ": " << e << " deg");
     concave30 += e / 3;
   }
