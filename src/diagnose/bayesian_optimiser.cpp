@@ -100,6 +100,20 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
     }
     return p;
   };
+  auto toUnit = [&](const std::vector<double>& p) {
+    if (p.size() != d)
+      throw std::invalid_argument("optimiser: a start point needs " + std::to_string(d) +
+                                  " parameters, not " + std::to_string(p.size()));
+    Eigen::VectorXd u(static_cast<Eigen::Index>(d));
+    for (std::size_t a = 0; a < d; ++a) {
+      const double t = box.logScale[a]
+                           ? (std::log10(std::max(p[a], box.lower[a])) - std::log10(box.lower[a])) /
+                                 (std::log10(box.upper[a]) - std::log10(box.lower[a]))
+                           : (p[a] - box.lower[a]) / (box.upper[a] - box.lower[a]);
+      u[Eigen::Index(a)] = std::clamp(t, 0.0, 1.0);
+    }
+    return u;
+  };
   OptimiserResult r;
   std::vector<Eigen::VectorXd> unit;
   auto evaluate = [&](const Eigen::VectorXd& u) {
@@ -116,10 +130,13 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
     r.bestValue = r.values[0];
     return r;
   }
+  for (const std::vector<double>& p : o.start)
+    if (r.values.size() < o.evaluations) evaluate(toUnit(p));
   std::mt19937 rng(o.seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   // Latin hypercube: one point per stratum on each axis, strata shuffled per axis.
-  const std::size_t initial = std::min(o.evaluations, o.initial ? o.initial : 2 * d + 1);
+  const std::size_t initial =
+      std::min(o.evaluations - r.values.size(), o.initial ? o.initial : 2 * d + 1);
   std::vector<std::vector<std::size_t>> strata(d);
   for (std::size_t a = 0; a < d; ++a) {
     strata[a].resize(initial);

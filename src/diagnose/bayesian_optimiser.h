@@ -29,6 +29,10 @@ struct OptimiserOptions {
   /// Share of the evaluations kept for a compass search from the best point at the end: the
   /// surrogate finds the valley, the search its floor.
   double polish = 0.35;
+  /// Points (in the parameters' own units, clamped into the box) evaluated before the Latin
+  /// hypercube, within the same budget: a nested model's search starts from where the model it
+  /// extends was best, so it fits its calibration data at least as well.
+  std::vector<std::vector<double>> start;
   uint32_t seed = 1;
 };
 

@@ -76,6 +76,28 @@ void meanCurveError(const TriaxialCurves& measured, const std::vector<TriaxialCu
     variance += (e - average) * (e - average) * double(m - 1) / double(m);
 }
 
+// Where a candidate's calibration starts when it holds every baseline parameter (by name): at the
+// baseline's calibrated values, its extra parameters at their lower bound (which switches
+// rolling resistance off). Such a candidate then fits its calibration tests at least as well as
+// the baseline. Searched from scratch, the LS-DEM rolling-resistance calibration (18 noisy
+// evaluations for 3 parameters) ended worse on them than the baseline (0.228 against 0.203),
+// though mu_r = 0 is the baseline. Hertz replaces the stiffness and starts from scratch.
+std::vector<std::vector<double>> nestedStart(const Mechanism& model, const ModelFit& baseline) {
+  std::vector<double> start;
+  for (const ModelParameter& p : model.parameters) {
+    const auto at =
+        std::find(baseline.parameterNames.begin(), baseline.parameterNames.end(), p.name);
+    start.push_back(at == baseline.parameterNames.end()
+                        ? p.lower
+                        : baseline.parameters[std::size_t(at - baseline.parameterNames.begin())]);
+  }
+  for (const std::string& name : baseline.parameterNames)
+    if (std::none_of(model.parameters.begin(), model.parameters.end(),
+                     [&](const ModelParameter& p) { return p.name == name; }))
+      return {};
+  return {start};
+}
+
 class Runner {
  public:
   Runner(const std::vector<MeasuredTest>& tests, const TestSimulator& simulate,
@@ -145,13 +167,16 @@ class Runner {
   // Calibrates on `calibration`, then runs every test once at the calibrated parameters: the
   // prediction error from the tests in `prediction`, the curves for the figures and, when
   // `features` is given, every test's feature scatter.
+  // `baseline`, when given, is the fit of the model `model` may extend: see nestedStart.
   ModelFit fit(const Mechanism& model, const std::vector<std::size_t>& calibration,
                const std::vector<std::size_t>& prediction,
-               std::vector<FeatureScatter>* features = nullptr) {
+               std::vector<FeatureScatter>* features = nullptr,
+               const ModelFit* baseline = nullptr) {
     if (o_.progress) *o_.progress << "diagnose: calibrating " << model.id << "\n" << std::flush;
     OptimiserOptions oo;
     oo.evaluations = o_.evaluationsPerParameter * std::max<std::size_t>(1, model.parameters.size());
     oo.seed = o_.seed;
+    if (baseline) oo.start = nestedStart(model, *baseline);
     const OptimiserResult best = minimiseBayesian(
         [&](const std::vector<double>& p) {
           return evaluate(model, p, calibration, false).meanError();
@@ -303,7 +328,7 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
     const Mechanism& m = findModel(id);
     ModelFit f;
     try {
-      f = runner.fit(m, calibration, prediction);
+      f = runner.fit(m, calibration, prediction, nullptr, &d.baseline);
     } catch (const std::invalid_argument& e) {  // the simulator cannot run this mechanism
       if (o.progress) *o.progress << "diagnose: " << id << " skipped: " << e.what() << "\n";
       f.id = id;

@@ -64,13 +64,41 @@ TEST_CASE("Bayesian optimisation of the Branin function", "[diagnose]") {
   CHECK(r.bestValue < randomBest[10]);
   // Log-scaled axes and no parameters at all.
   ParameterBox logBox{{1e3}, {1e6}, {true}};
+  OptimiserOptions twelve;  // the Latin hypercube, then the compass search alone
+  twelve.evaluations = 12;
+  twelve.polish = 1.0;
   const OptimiserResult s = minimiseBayesian(
       [](const std::vector<double>& p) { return std::pow(std::log10(p[0]) - 4.5, 2); }, logBox,
-      {12, 0, 2000, 1});
+      twelve);
   CHECK(std::log10(s.best[0]) == Approx(4.5).margin(0.05));
   const OptimiserResult none =
       minimiseBayesian([](const std::vector<double>&) { return 2.0; }, ParameterBox{}, {});
   CHECK(none.values.size() == 1);
   CHECK_THROWS_WITH(minimiseBayesian(branin, ParameterBox{{1.0}, {0.5}, {false}}),
                     Catch::Contains("lower < upper"));
+}
+
+TEST_CASE("a start point is evaluated first and the search ends no worse than it", "[diagnose]") {
+  // Started at one of Branin's three minima (pi, 2.275), in a budget too small to find one from
+  // scratch: the start is the first evaluation and the best is at most its value.
+  ParameterBox box{{-5.0, 0.0}, {10.0, 15.0}, {false, false}};
+  OptimiserOptions o;
+  o.evaluations = 8;
+  o.start = {{M_PI, 2.275}};
+  const OptimiserResult r = minimiseBayesian(branin, box, o);
+  REQUIRE(r.values.size() == 8);
+  CHECK(r.evaluated[0][0] == Approx(M_PI));
+  CHECK(r.evaluated[0][1] == Approx(2.275));
+  CHECK(r.values[0] == Approx(0.397887).margin(1e-5));
+  CHECK(r.bestValue <= r.values[0]);
+  // Outside the box it is clamped onto it (the log axis too); a wrong size is refused.
+  ParameterBox logBox{{1e3}, {1e6}, {true}};
+  OptimiserOptions c;
+  c.evaluations = 3;
+  c.start = {{1e9}};
+  const OptimiserResult s =
+      minimiseBayesian([](const std::vector<double>& p) { return p[0]; }, logBox, c);
+  CHECK(s.evaluated[0][0] == Approx(1e6));
+  o.start = {{1.0}};
+  CHECK_THROWS_WITH(minimiseBayesian(branin, box, o), Catch::Contains("needs 2 parameters"));
 }
