@@ -116,8 +116,10 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
   };
   OptimiserResult r;
   std::vector<Eigen::VectorXd> unit;
-  auto evaluate = [&](const Eigen::VectorXd& u) {
-    const std::vector<double> p = toParameters(u);
+  // `exact`: the parameters themselves where u came from them (a start point), so a start run
+  // again is the same simulation to the bit (a DEM run is chaotic in its stiffness' last bit).
+  auto evaluate = [&](const Eigen::VectorXd& u, const std::vector<double>* exact = nullptr) {
+    const std::vector<double> p = exact ? *exact : toParameters(u);
     const double v = objective(p);
     if (!std::isfinite(v)) throw std::runtime_error("optimiser: the objective is not finite");
     unit.push_back(u);
@@ -131,7 +133,12 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
     return r;
   }
   for (const std::vector<double>& p : o.start)
-    if (r.values.size() < o.evaluations) evaluate(toUnit(p));
+    if (r.values.size() < o.evaluations) {
+      const Eigen::VectorXd u = toUnit(p);
+      std::vector<double> inBox = p;
+      for (std::size_t a = 0; a < d; ++a) inBox[a] = std::clamp(p[a], box.lower[a], box.upper[a]);
+      evaluate(u, &inBox);
+    }
   std::mt19937 rng(o.seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   // Latin hypercube: one point per stratum on each axis, strata shuffled per axis.

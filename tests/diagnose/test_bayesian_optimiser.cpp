@@ -87,8 +87,7 @@ TEST_CASE("a start point is evaluated first and the search ends no worse than it
   o.start = {{M_PI, 2.275}};
   const OptimiserResult r = minimiseBayesian(branin, box, o);
   REQUIRE(r.values.size() == 8);
-  CHECK(r.evaluated[0][0] == Approx(M_PI));
-  CHECK(r.evaluated[0][1] == Approx(2.275));
+  CHECK(r.evaluated[0] == o.start[0]);  // to the bit: a simulation run again is the same
   CHECK(r.values[0] == Approx(0.397887).margin(1e-5));
   CHECK(r.bestValue <= r.values[0]);
   // Outside the box it is clamped onto it (the log axis too); a wrong size is refused.
@@ -98,7 +97,7 @@ TEST_CASE("a start point is evaluated first and the search ends no worse than it
   c.start = {{1e9}};
   const OptimiserResult s =
       minimiseBayesian([](const std::vector<double>& p) { return p[0]; }, logBox, c);
-  CHECK(s.evaluated[0][0] == Approx(1e6));
+  CHECK(s.evaluated[0][0] == 1e6);
   o.start = {{1.0}};
   CHECK_THROWS_WITH(minimiseBayesian(branin, box, o), Catch::Contains("needs 2 parameters"));
 }
