@@ -2,7 +2,8 @@
 // Suites: vdb (avatar memory, sampling speed, accuracy, mass properties); analysis [GRAINS]
 // (one station pair of a 53,939-grain specimen, from files to figures); imaging-accuracy,
 // imaging-segmentation, imaging-pipeline, imaging-contacts (LS-imaging: see imaging_bench.cpp);
-// diagnose-hidden (the hidden-mechanism diagnosis on LS-DEM runs: diagnose_hidden_bench.cpp).
+// diagnose-hidden (the hidden-mechanism diagnosis on LS-DEM runs: diagnose_hidden_bench.cpp);
+// diagnose-signatures (the boundary forms' features against the periodic cell's).
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -22,6 +23,7 @@ void runImagingContacts(int across);
 void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
                        std::size_t evaluationsPerParameter, std::size_t realisations,
                        double maxAxialStrain, std::size_t measuredRealisations, std::string out);
+void runDiagnoseSignatures(double porosity, double cellPressure_Pa, int seeds);
 }  // namespace avatar::bench
 
 int main(int argc, char** argv) {
@@ -66,6 +68,12 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  if (argc >= 2 && std::strcmp(argv[1], "diagnose-signatures") == 0) {
+    avatar::bench::runDiagnoseSignatures(argc >= 3 ? std::atof(argv[2]) : 0.40,
+                                         argc >= 4 ? std::atof(argv[3]) : 1e5,
+                                         argc >= 5 ? std::atoi(argv[4]) : 2);
+    return 0;
+  }
   std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
                "[tracking|contacts|bound]\n"
                "       | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity] "
@@ -73,6 +81,7 @@ int main(int argc, char** argv) {
                "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n"
                "       | diagnose-hidden baseline|hertz|rolling_resistance [GRAINS] "
                "[EVALUATIONS_PER_PARAMETER] [REALISATIONS] [MAX_AXIAL_STRAIN]\n"
-               "         [MEASURED_REALISATIONS] [OUT]\n";
+               "         [MEASURED_REALISATIONS] [OUT]\n"
+               "       | diagnose-signatures [POROSITY] [CELL_PRESSURE_Pa] [SEEDS]\n";
   return 2;
 }

@@ -78,10 +78,12 @@ void meanCurveError(const TriaxialCurves& measured, const std::vector<TriaxialCu
 
 // Where a candidate's calibration starts when it holds every baseline parameter (by name): at the
 // baseline's calibrated values, its extra parameters at their lower bound (which switches
-// rolling resistance off). Such a candidate then fits its calibration tests at least as well as
-// the baseline. Searched from scratch, the LS-DEM rolling-resistance calibration (18 noisy
-// evaluations for 3 parameters) ended worse on them than the baseline (0.228 against 0.203),
-// though mu_r = 0 is the baseline. Hertz replaces the stiffness and starts from scratch.
+// rolling resistance off). Rolling resistance, nested in the baseline, then fits its calibration
+// tests at least as well as the baseline; the boundary forms (the same two parameters in a
+// cylinder) start there as a first guess. Searched from scratch, the LS-DEM rolling-resistance
+// calibration (18 noisy evaluations for 3 parameters) ended worse on them than the baseline (0.228
+// against 0.203), though mu_r = 0 is the baseline. Hertz replaces the stiffness and starts from
+// scratch.
 std::vector<std::vector<double>> nestedStart(const Mechanism& model, const ModelFit& baseline) {
   std::vector<double> start;
   for (const ModelParameter& p : model.parameters) {
