@@ -100,17 +100,14 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
     }
     return p;
   };
+  // The inverse of toParameters, for a point inside the box.
   auto toUnit = [&](const std::vector<double>& p) {
-    if (p.size() != d)
-      throw std::invalid_argument("optimiser: a start point needs " + std::to_string(d) +
-                                  " parameters, not " + std::to_string(p.size()));
     Eigen::VectorXd u(static_cast<Eigen::Index>(d));
     for (std::size_t a = 0; a < d; ++a) {
-      const double t = box.logScale[a]
-                           ? (std::log10(std::max(p[a], box.lower[a])) - std::log10(box.lower[a])) /
-                                 (std::log10(box.upper[a]) - std::log10(box.lower[a]))
-                           : (p[a] - box.lower[a]) / (box.upper[a] - box.lower[a]);
-      u[Eigen::Index(a)] = std::clamp(t, 0.0, 1.0);
+      const double t = box.logScale[a] ? (std::log10(p[a]) - std::log10(box.lower[a])) /
+                                             (std::log10(box.upper[a]) - std::log10(box.lower[a]))
+                                       : (p[a] - box.lower[a]) / (box.upper[a] - box.lower[a]);
+      u[Eigen::Index(a)] = std::clamp(t, 0.0, 1.0);  // rounding at the bounds
     }
     return u;
   };
@@ -132,13 +129,15 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
     r.bestValue = r.values[0];
     return r;
   }
-  for (const std::vector<double>& p : o.start)
-    if (r.values.size() < o.evaluations) {
-      const Eigen::VectorXd u = toUnit(p);
-      std::vector<double> inBox = p;
-      for (std::size_t a = 0; a < d; ++a) inBox[a] = std::clamp(p[a], box.lower[a], box.upper[a]);
-      evaluate(u, &inBox);
-    }
+  for (const std::vector<double>& p : o.start) {
+    if (r.values.size() == o.evaluations) break;
+    if (p.size() != d)
+      throw std::invalid_argument("optimiser: a start point needs " + std::to_string(d) +
+                                  " parameters, not " + std::to_string(p.size()));
+    std::vector<double> inBox(d);
+    for (std::size_t a = 0; a < d; ++a) inBox[a] = std::clamp(p[a], box.lower[a], box.upper[a]);
+    evaluate(toUnit(inBox), &inBox);
+  }
   std::mt19937 rng(o.seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   // Latin hypercube: one point per stratum on each axis, strata shuffled per axis.

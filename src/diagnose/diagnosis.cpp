@@ -86,17 +86,17 @@ void meanCurveError(const TriaxialCurves& measured, const std::vector<TriaxialCu
 // scratch.
 std::vector<std::vector<double>> nestedStart(const Mechanism& model, const ModelFit& baseline) {
   std::vector<double> start;
+  std::size_t shared = 0;
   for (const ModelParameter& p : model.parameters) {
     const auto at =
         std::find(baseline.parameterNames.begin(), baseline.parameterNames.end(), p.name);
-    start.push_back(at == baseline.parameterNames.end()
-                        ? p.lower
-                        : baseline.parameters[std::size_t(at - baseline.parameterNames.begin())]);
+    const bool inBaseline = at != baseline.parameterNames.end();
+    shared += inBaseline;
+    start.push_back(inBaseline
+                        ? baseline.parameters[std::size_t(at - baseline.parameterNames.begin())]
+                        : p.lower);
   }
-  for (const std::string& name : baseline.parameterNames)
-    if (std::none_of(model.parameters.begin(), model.parameters.end(),
-                     [&](const ModelParameter& p) { return p.name == name; }))
-      return {};
+  if (shared < baseline.parameterNames.size()) return {};
   return {start};
 }
 

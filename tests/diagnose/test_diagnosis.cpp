@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 using namespace avatar;
 
@@ -123,28 +124,22 @@ TEST_CASE("boundary mechanisms a simulator cannot run are reported, not chosen",
 // The boundary mechanisms hidden in turn: the baseline's periodic cell cannot lower the dilatancy
 // (no parameter of it does), each boundary candidate runs the cylinder with the baseline's two
 // parameters, and the other boundary form fits only part of the signature.
-TEST_CASE("diagnosis finds a hidden flexible membrane", "[diagnose]") {
-  const ModelSettings hidden = findModel("membrane").settings({3e4, 0.5});
-  const Diagnosis d = diagnose(measuredWith(hidden), analyticSimulation, options());
-  INFO(d.summary << "baseline prediction " << d.baseline.predictionError << " membrane "
-                 << d.candidates[2].predictionError << " platen "
-                 << d.candidates[3].predictionError);
-  CHECK(d.cause == "membrane");
-  REQUIRE(d.candidates[2].id == "membrane");
-  CHECK(d.candidates[2].predictionError < 0.5 * d.baseline.predictionError);
-  CHECK(d.candidates[2].parameters[1] == Approx(0.5).margin(0.05));
-}
-
-TEST_CASE("diagnosis finds a hidden tilting platen", "[diagnose]") {
-  const ModelSettings hidden = findModel("platen_rotation").settings({3e4, 0.5});
-  const Diagnosis d = diagnose(measuredWith(hidden), analyticSimulation, options());
-  INFO(d.summary << "baseline prediction " << d.baseline.predictionError << " membrane "
-                 << d.candidates[2].predictionError << " platen "
-                 << d.candidates[3].predictionError);
-  CHECK(d.cause == "platen_rotation");
-  REQUIRE(d.candidates[3].id == "platen_rotation");
-  CHECK(d.candidates[3].predictionError < 0.5 * d.baseline.predictionError);
-  CHECK(d.candidates[3].predictionError < d.candidates[2].predictionError);
+TEST_CASE("diagnosis finds a hidden flexible membrane and a hidden tilting platen", "[diagnose]") {
+  // candidates[2] is the membrane, [3] the platen (options()).
+  for (const auto& [id, own, other] :
+       {std::tuple<const char*, std::size_t, std::size_t>{"membrane", 2, 3},
+        {"platen_rotation", 3, 2}}) {
+    const ModelSettings hidden = findModel(id).settings({3e4, 0.5});
+    const Diagnosis d = diagnose(measuredWith(hidden), analyticSimulation, options());
+    INFO("hidden " << id << ": " << d.summary << "baseline prediction "
+                   << d.baseline.predictionError << " membrane " << d.candidates[2].predictionError
+                   << " platen " << d.candidates[3].predictionError);
+    CHECK(d.cause == id);
+    REQUIRE(d.candidates[own].id == id);
+    CHECK(d.candidates[own].predictionError < 0.5 * d.baseline.predictionError);
+    CHECK(d.candidates[own].predictionError < d.candidates[other].predictionError);
+    CHECK(d.candidates[own].parameters[1] == Approx(0.5).margin(0.05));  // friction found again
+  }
 }
 
 TEST_CASE("diagnosis finds a hidden Hertzian stiffness", "[diagnose]") {
