@@ -14,12 +14,6 @@
 #include <stdexcept>
 
 namespace avatar {
-namespace {
-
-constexpr std::size_t kMaxIsotropicSteps = 400000;
-
-}  // namespace
-
 std::vector<Body> givenSpecimenGrains(const TriaxialConfig& config) {
   AvatarOptions morphology;
   morphology.material.density_kg_m3 = config.density_kg_m3;
@@ -56,10 +50,15 @@ TriaxialRun::TriaxialRun(const TriaxialConfig& config, bool resuming, std::ostre
     specimen_ = std::make_unique<RigidTriaxial>(library, config.triaxial);
 }
 
+TriaxialRun::TriaxialRun(const TriaxialConfig& config, std::vector<Body> grains)
+    : config_(config),
+      specimen_(std::make_unique<RigidTriaxial>(std::move(grains), config.triaxial)),
+      compactionFriction_(config.triaxial.compactionFriction) {}
+
 void TriaxialRun::compactIsotropically(std::ostream* progress) {
   bool reached = false;
-  isotropicSteps_ =
-      specimen_->compactIsotropically(0.01, 500, kMaxIsotropicSteps, reached, progress);
+  isotropicSteps_ = specimen_->compactIsotropically(kIsotropicTolerance, kIsotropicCalmSteps,
+                                                    kMaxIsotropicSteps, reached, progress);
   if (!reached)
     throw std::runtime_error("isotropic compression did not reach the cell pressure in " +
                              std::to_string(kMaxIsotropicSteps) +
@@ -72,8 +71,8 @@ void TriaxialRun::compactIsotropically(std::ostream* progress) {
     *progress << "rigid isotropic state after " << isotropicSteps_ << " steps: radius "
               << specimen_->state().radius_m << " m, porosity " << specimen_->porosity()
               << "; membrane fitted: " << membrane_->membrane().spheres() << " spheres\n";
-  isotropicSteps_ +=
-      membrane_->compactIsotropically(0.01, 500, kMaxIsotropicSteps, reached, progress);
+  isotropicSteps_ += membrane_->compactIsotropically(kIsotropicTolerance, kIsotropicCalmSteps,
+                                                     kMaxIsotropicSteps, reached, progress);
   if (!reached)
     throw std::runtime_error("isotropic compression in the membrane did not settle in " +
                              std::to_string(kMaxIsotropicSteps) + " steps; raise servo_gain");
@@ -128,9 +127,14 @@ TriaxialPoint TriaxialRun::point() const {
 std::vector<TriaxialPoint> runTriaxialCurves(const TriaxialConfig& config,
                                              std::size_t stepsPerPoint, std::ostream* progress) {
   TriaxialRun run(config, false, progress);
+  return runTriaxialCurves(run, config.axialStrain, stepsPerPoint, progress);
+}
+
+std::vector<TriaxialPoint> runTriaxialCurves(TriaxialRun& run, double axialStrain,
+                                             std::size_t stepsPerPoint, std::ostream* progress) {
   run.compactIsotropically(progress);
   std::vector<TriaxialPoint> rows{run.point()};
-  for (std::size_t step = 1; rows.back().axialStrain < config.axialStrain; ++step) {
+  for (std::size_t step = 1; rows.back().axialStrain < axialStrain; ++step) {
     run.stepAxial();
     if (step % stepsPerPoint == 0) rows.push_back(run.point());
   }

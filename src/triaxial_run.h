@@ -23,11 +23,20 @@ std::vector<Body> givenSpecimenGrains(const TriaxialConfig& config);
 /// The config's avatar library: `shapes` sand-like grains (or spheres) of D50.
 std::vector<AvatarPtr> specimenLibrary(const TriaxialConfig& config);
 
+/// How a run compacts isotropically (both forms): the stresses' relative tolerance, the calm
+/// window (StressWindow, steps) and the most steps before it gives up.
+constexpr double kIsotropicTolerance = 0.01;
+constexpr std::size_t kIsotropicCalmSteps = 500;
+constexpr std::size_t kMaxIsotropicSteps = 400000;
+
 class TriaxialRun {
  public:
   /// Builds the rigid-form specimen: given, or generated and (target_porosity > 0 and not
   /// `resuming`) compacted to the target by bisection on the compaction friction.
   TriaxialRun(const TriaxialConfig& config, bool resuming, std::ostream* progress = nullptr);
+  /// The rigid-form specimen of `grains` as placed (a packing kept from an earlier run; the
+  /// config's grain count, shape and target porosity are not used): walls just clear of them.
+  TriaxialRun(const TriaxialConfig& config, std::vector<Body> grains);
   TriaxialRun(const TriaxialRun&) = delete;
   TriaxialRun& operator=(const TriaxialRun&) = delete;
 
@@ -60,6 +69,10 @@ class TriaxialRun {
 /// A whole test without files: isotropic compression, then loading to config.axialStrain with
 /// a curve point every `stepsPerPoint` steps (the first at the isotropic state).
 std::vector<TriaxialPoint> runTriaxialCurves(const TriaxialConfig& config,
+                                             std::size_t stepsPerPoint = 50,
+                                             std::ostream* progress = nullptr);
+/// The same for a run already built (from given grains, say), loaded to `axialStrain`.
+std::vector<TriaxialPoint> runTriaxialCurves(TriaxialRun& run, double axialStrain,
                                              std::size_t stepsPerPoint = 50,
                                              std::ostream* progress = nullptr);
 

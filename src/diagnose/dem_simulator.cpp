@@ -3,6 +3,7 @@
 #include "avatar/dem/diagnose/simulation_checkpoint.h"
 
 #include "avatar/dem/box_deposition.h"
+#include "avatar/dem/step_benchmark.h"
 #include "avatar/dem/triaxial_run.h"
 #include "avatar/vdb/avatar_builders.h"
 
@@ -20,6 +21,7 @@ DemSimulator::DemSimulator(const DemSimulatorOptions& o, std::ostream* progress)
   AvatarOptions ao;
   ao.material.voxelSize_m = o.d50_m / o.voxelsPerDiameter;
   ao.material.density_kg_m3 = o.density_kg_m3;
+  cylinderLibrary_ = specimenLibrary(cylinderConfig({}, 1e5, 0.0, 0.0, 1));
   for (std::size_t k = 0; k < o.shapes; ++k) {
     // Spheres of D50 (1 +- 0.18): equal spheres crystallise in a small periodic cell.
     const double scale = o.shapes > 1 ? 0.82 + 0.36 * double(k) / double(o.shapes - 1) : 1.0;
@@ -156,10 +158,23 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
     return curvesOf(
         periodic(model.contact, test.cellPressure_Pa, start, test.maxAxialStrain, seed).points);
   }
-  const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa);
-  ++runs_;
   if (model.form != "rigid" && model.form != "membrane")
     throw std::invalid_argument("DEM simulator: unknown form " + model.form);
+  const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa);
+  const GrainState& packed = cylinderPacking(test.cellPressure_Pa, friction, seed);
+  std::map<std::string, AvatarPtr> avatars;
+  for (std::size_t k = 0; k < cylinderLibrary_.size(); ++k)
+    avatars["a" + std::to_string(k)] = cylinderLibrary_[k];
+  const TriaxialConfig c =
+      cylinderConfig(model, test.cellPressure_Pa, friction, test.maxAxialStrain, seed);
+  TriaxialRun run(c, bodiesFromState(packed, avatars));
+  ++runs_;
+  return curvesOf(runTriaxialCurves(run, c.axialStrain, 50));
+}
+
+TriaxialConfig DemSimulator::cylinderConfig(const ModelSettings& model, double pressure_Pa,
+                                            double friction, double axialStrain,
+                                            uint32_t seed) const {
   TriaxialConfig c;
   c.form = model.form;
   c.shape = o_.shape;
@@ -167,15 +182,44 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   c.d50_m = o_.d50_m;
   c.voxelsPerDiameter = o_.voxelsPerDiameter;
   c.density_kg_m3 = o_.density_kg_m3;
-  c.axialStrain = test.maxAxialStrain;
+  c.axialStrain = axialStrain;
   c.triaxial.grains = o_.cylinderGrains;
   c.triaxial.grainsAcross = 7;
-  c.triaxial.cellPressure_Pa = test.cellPressure_Pa;
+  c.triaxial.axialStrainRate_1_s = o_.cylinderStrainRate_1_s;
+  c.triaxial.cellPressure_Pa = pressure_Pa;
   c.triaxial.contact = model.contact;
   c.triaxial.compactionFriction = friction;
   c.triaxial.seed = seed;
   c.membrane.platenTilts = model.platenTilts;
-  return curvesOf(runTriaxialCurves(c, 50, nullptr));
+  return c;
+}
+
+const GrainState& DemSimulator::cylinderPacking(double pressure_Pa, double friction,
+                                                uint32_t seed) {
+  const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
+  const auto known = cylinderPackings_.find(key);
+  if (known != cylinderPackings_.end()) return known->second;
+  // The reference contact law of the periodic packings (see packing()), in the rigid form.
+  RigidTriaxial specimen(cylinderLibrary_,
+                         cylinderConfig({}, pressure_Pa, friction, 0.0, seed).triaxial);
+  bool reached = false;
+  specimen.compactIsotropically(kIsotropicTolerance, kIsotropicCalmSteps, kMaxIsotropicSteps,
+                                reached);
+  if (!reached)
+    throw std::runtime_error("DEM simulator: the cylinder did not reach " +
+                             std::to_string(pressure_Pa) + " Pa isotropically in " +
+                             std::to_string(kMaxIsotropicSteps) + " steps");
+  GrainState g;
+  for (const Body& b : specimen.simulation().bodies()) {
+    if (b.group != 0) continue;
+    const auto at = std::find(cylinderLibrary_.begin(), cylinderLibrary_.end(), b.avatar);
+    if (at == cylinderLibrary_.end())
+      throw std::logic_error("DEM simulator: a cylinder grain of another library");
+    g.grains.push_back(
+        {"a" + std::to_string(at - cylinderLibrary_.begin()), b.position_m, b.orientation});
+  }
+  ++runs_;
+  return cylinderPackings_[key] = std::move(g);
 }
 
 namespace {
@@ -194,6 +238,41 @@ std::vector<std::string> fields(const std::string& key) {
     out.push_back(key.substr(begin, at - begin));
   out.push_back(key.substr(begin));
   return out;
+}
+
+// A packing as numbers: the periodic cell (3; zeros without one), then per grain its library
+// index (the avatars are named a0, a1, ...), position (3) and quaternion w x y z.
+std::vector<double> placementValues(const GrainState& packing) {
+  std::vector<double> v;
+  for (int a = 0; a < 3; ++a)
+    v.push_back(packing.periodicCell_m ? (*packing.periodicCell_m)[a] : 0.0);
+  for (const GrainPlacement& g : packing.grains) {
+    if (g.avatarId.size() < 2 || g.avatarId[0] != 'a')
+      throw std::logic_error("DEM simulator: a packing grain of avatar " + g.avatarId);
+    v.push_back(double(std::stoul(g.avatarId.substr(1))));
+    v.insert(v.end(), {g.position_m.x(), g.position_m.y(), g.position_m.z(), g.orientation.w(),
+                       g.orientation.x(), g.orientation.y(), g.orientation.z()});
+  }
+  return v;
+}
+
+// placementValues read back (no periodic cell set), indices checked against `librarySize`.
+GrainState placementsOf(const std::vector<double>& v, std::size_t librarySize,
+                        const std::string& key) {
+  if (v.size() < 3 || (v.size() - 3) % 8 != 0)
+    throw std::runtime_error("DEM simulator state " + key + " (" + std::to_string(v.size()) +
+                             " values): not a packing");
+  GrainState g;
+  for (std::size_t at = 3; at < v.size(); at += 8) {
+    if (!(v[at] >= 0 && v[at] < double(librarySize)))
+      throw std::runtime_error("DEM simulator state " + key + ": avatar index out of range");
+    GrainPlacement p;
+    p.avatarId = "a" + std::to_string(std::size_t(v[at]));
+    p.position_m = Eigen::Vector3d(v[at + 1], v[at + 2], v[at + 3]);
+    p.orientation = Eigen::Quaterniond(v[at + 4], v[at + 5], v[at + 6], v[at + 7]);
+    g.grains.push_back(p);
+  }
+  return g;
 }
 
 }  // namespace
@@ -215,10 +294,16 @@ std::string describe(const DemSimulatorOptions& o) {
   if (o.maxServoRate_1_s != defaults.maxServoRate_1_s)
     s += " servo_rate_1_s " + exactText(o.maxServoRate_1_s);
   // Written whenever on: checkpoints from before the per-realisation friction ramp hold
-  // runs at the curve's friction, which are not the runs of this simulator.
   // runs at the curve's friction or from the earlier search over compaction frictions
   // ("porosity_tolerance ... porosity_packings ..."), which are not the runs of this simulator.
   if (o.porosityTolerance > 0) s += " porosity_ramp " + exactText(o.porosityTolerance);
+  // Cylinders ran at the triaxial config's 5 /s before this option: a checkpoint without it
+  // holds such runs.
+  if (o.cylinderStrainRate_1_s != 5.0)
+    s += " cylinder_strain_rate_1_s " + exactText(o.cylinderStrainRate_1_s);
+  // Cylinders re-settled from a packing kept per (pressure, friction, seed), not compressed
+  // from the lattice under each model's law.
+  s += " cylinder_packings 1";
   return s;
 }
 
@@ -228,23 +313,15 @@ std::map<std::string, std::vector<double>> DemSimulator::state() const {
     out["porosity_curve@" + exactText(pressure)] = curve;
   for (const auto& [id, porosity] : clamped_) out["clamped@" + id] = {porosity};
   for (const auto& [key, packing] : packings_) {
-    // cell (3), then per grain: library index, position (3), quaternion w x y z.
-    std::vector<double> v;
-    for (int a = 0; a < 3; ++a)
-      v.push_back(packing.periodicCell_m ? (*packing.periodicCell_m)[a] : 0.0);
-    for (const GrainPlacement& g : packing.grains) {
-      // runPeriodicTriaxial names the library's avatars a0, a1, ...
-      if (g.avatarId.size() < 2 || g.avatarId[0] != 'a')
-        throw std::logic_error("DEM simulator: a packing grain of avatar " + g.avatarId);
-      v.push_back(double(std::stoul(g.avatarId.substr(1))));
-      v.insert(v.end(), {g.position_m.x(), g.position_m.y(), g.position_m.z(), g.orientation.w(),
-                         g.orientation.x(), g.orientation.y(), g.orientation.z()});
-    }
     // A ramped packing's key adds its target porosity (unramped keys are as before it).
     const double target = std::get<3>(key);
     out["packing@" + exactText(std::get<0>(key)) + "@" + std::to_string(std::get<1>(key)) + "@" +
-        std::to_string(std::get<2>(key)) + (target > 0 ? "@" + exactText(target) : "")] = v;
+        std::to_string(std::get<2>(key)) + (target > 0 ? "@" + exactText(target) : "")] =
+        placementValues(packing);
   }
+  for (const auto& [key, packing] : cylinderPackings_)
+    out["cylinder_packing@" + exactText(std::get<0>(key)) + "@" + std::to_string(std::get<1>(key)) +
+        "@" + std::to_string(std::get<2>(key))] = placementValues(packing);
   return out;
 }
 
@@ -255,21 +332,15 @@ void DemSimulator::restoreState(const std::map<std::string, std::vector<double>>
         porosityCurves_[number(f[1], key)] = v;
       } else if (f[0] == "clamped" && f.size() == 2 && v.size() == 1) {
         clamped_[f[1]] = v[0];
-      } else if (f[0] == "packing" && (f.size() == 4 || f.size() == 5) && v.size() >= 3 &&
-                 (v.size() - 3) % 8 == 0) {
-        GrainState g;
+      } else if (f[0] == "packing" && (f.size() == 4 || f.size() == 5)) {
+        GrainState g = placementsOf(v, library_.size(), key);
         g.periodicCell_m = Eigen::Vector3d(v[0], v[1], v[2]);
-        for (std::size_t at = 3; at < v.size(); at += 8) {
-          if (!(v[at] >= 0 && v[at] < double(library_.size())))
-            throw std::runtime_error("DEM simulator state " + key + ": avatar index out of range");
-          GrainPlacement p;
-          p.avatarId = "a" + std::to_string(std::size_t(v[at]));
-          p.position_m = Eigen::Vector3d(v[at + 1], v[at + 2], v[at + 3]);
-          p.orientation = Eigen::Quaterniond(v[at + 4], v[at + 5], v[at + 6], v[at + 7]);
-          g.grains.push_back(p);
-        }
         packings_[std::make_tuple(number(f[1], key), std::stol(f[2]), uint32_t(std::stoul(f[3])),
                                   f.size() == 5 ? number(f[4], key) : 0.0)] = g;
+      } else if (f[0] == "cylinder_packing" && f.size() == 4) {
+        cylinderPackings_[std::make_tuple(number(f[1], key), std::stol(f[2]),
+                                          uint32_t(std::stoul(f[3])))] =
+            placementsOf(v, cylinderLibrary_.size(), key);
       } else {
         throw std::runtime_error("DEM simulator state " + key + " (" + std::to_string(v.size()) +
                                  " values): not a state this simulator writes (other options?)");

@@ -10,6 +10,7 @@
 
 #include "avatar/dem/diagnose/diagnosis.h"
 #include "avatar/dem/periodic_triaxial.h"
+#include "avatar/dem/triaxial_config.h"
 
 #include <iosfwd>
 #include <map>
@@ -30,6 +31,12 @@ struct DemSimulatorOptions {
   double voxelsPerDiameter = 8.0;
   double density_kg_m3 = 2650.0;
   double axialStrainRate_1_s = 15.0;  ///< periodic cell: inertial number ~8e-4 at 100 kPa
+  /// Cylinder (boundary mechanisms): the periodic cell's inertial number, so that a boundary
+  /// candidate and the baseline are loaded alike. Measured (300-sphere membrane cylinder,
+  /// porosity 0.48, 100 kPa, to 8 %): 15 /s against 5 /s (the triaxial verb's default) gave a
+  /// peak stress ratio 3.5 % and 10 % higher on seeds 1 and 2, whose peaks differ by 25 %, the
+  /// same final volumetric strain on seed 2, and loading in a third of the steps.
+  double cylinderStrainRate_1_s = 15.0;
   std::vector<double> frictionSteps = {0.0, 0.1, 0.25, 0.5, 1.0};  ///< of the porosity curve
   /// Periodic cell: steps a reused packing settles under a model's law before loading.
   std::size_t resettleSteps = 2000;
@@ -77,6 +84,7 @@ class DemSimulator {
   DemSimulatorOptions o_;
   std::ostream* progress_;
   std::vector<AvatarPtr> library_;
+  std::vector<AvatarPtr> cylinderLibrary_;  ///< the cylinder's avatars (specimenLibrary)
   std::map<double, std::vector<double>> porosityCurves_;  ///< pressure -> porosity per step
   std::map<std::string, double> clamped_;
   /// Isotropic packings by (pressure, compaction friction in 1/1000, seed, target porosity of
@@ -88,6 +96,14 @@ class DemSimulator {
   const GrainState& packing(double pressure_Pa, double friction, uint32_t seed,
                             double targetPorosity = 0.0);
   double porosityOf(const GrainState& packing) const;
+  /// The cylinder's rigid isotropic state at (pressure, compaction friction in 1/1000, seed),
+  /// packed once with the reference law from the lattice, as the periodic packings are; each
+  /// model's law re-settles it (compression from the lattice was 15,000-35,000 of a 300-grain
+  /// run's ~50,000 steps).
+  std::map<std::tuple<double, long, uint32_t>, GrainState> cylinderPackings_;
+  const GrainState& cylinderPacking(double pressure_Pa, double friction, uint32_t seed);
+  TriaxialConfig cylinderConfig(const ModelSettings& model, double pressure_Pa, double friction,
+                                double axialStrain, uint32_t seed) const;
   /// The lowest and highest porosity of the curve at `pressure_Pa`: what the avatars can pack.
   std::pair<double, double> porosityReach(double pressure_Pa);
   PeriodicTriaxialOptions periodicOptions(const ContactParameters& contact, double pressure_Pa,

@@ -43,6 +43,57 @@ TEST_CASE("DEM simulator state restored gives the same runs", "[diagnose][slow]"
                     Catch::Contains("packing@x@1@2"));
 }
 
+TEST_CASE("cylinder packings are packed once, re-settled per model and restored",
+          "[diagnose][slow]") {
+  DemSimulatorOptions so;
+  so.grains = 60;
+  // One periodic packing (the curve the compaction friction reads), frictional: 100 frictionless
+  // spheres in a cylinder rearrange without end and never hold the 1 % window.
+  so.frictionSteps = {0.5, 0.5};
+  so.cylinderGrains = 100;
+  // The rigid form: the membrane form shares the packing and the re-settling (then fits its
+  // membrane as before), and only the rigid form's isotropic state is the cell pressure on every
+  // side (a membrane's end rows are fixed to the platens and carry part of the pressure).
+  ModelSettings rigid;
+  rigid.form = "rigid";
+  ModelSettings stiffer = rigid;
+  stiffer.contact.normalStiffness_N_m = 3.0 * rigid.contact.normalStiffness_N_m;
+  TestCondition test;
+  test.id = "T1";
+  test.porosity0 = 0.40;
+  test.cellPressure_Pa = 1e5;
+  test.maxAxialStrain = 0.002;
+
+  DemSimulator first(so);
+  first.porosityCurve(test.cellPressure_Pa);
+  const std::size_t packed = first.runs();
+  const TriaxialCurves soft = first(rigid, test, 1);
+  CHECK(first.runs() == packed + 2);  // the cylinder packing, then the run
+  const auto state = first.state();
+  const TriaxialCurves stiff = first(stiffer, test, 1);
+  CHECK(first.runs() == packed + 3);  // the same packing, re-settled under the stiffer law
+  std::size_t cylinderKeys = 0;
+  for (const auto& [key, values] : state) cylinderKeys += key.rfind("cylinder_packing@", 0) == 0;
+  CHECK(cylinderKeys == 1);
+  // Each law's isotropic state is its own, at the cell pressure on both servos (their 1 % window
+  // admits 3 % at a step).
+  for (const TriaxialCurves* c : {&soft, &stiff}) {
+    REQUIRE(c->size() > 1);
+    CHECK(c->p_Pa.front() == Approx(test.cellPressure_Pa).epsilon(0.03));
+    CHECK(std::abs(c->q_Pa.front()) < 0.06 * test.cellPressure_Pa);
+  }
+  CHECK(stiff.stressRatio != soft.stressRatio);
+
+  DemSimulator resumed(so);
+  resumed.restoreState(state);
+  CHECK(resumed.state() == state);
+  const TriaxialCurves again = resumed(stiffer, test, 1);
+  CHECK(resumed.runs() == 1);  // nothing packed again
+  CHECK(again.axialStrain == stiff.axialStrain);
+  CHECK(again.stressRatio == stiff.stressRatio);
+  CHECK(again.volumetricStrain == stiff.volumetricStrain);
+}
+
 TEST_CASE("DEM simulator options that change runs change what a checkpoint is valid for",
           "[diagnose]") {
   const DemSimulatorOptions defaults;
@@ -62,6 +113,12 @@ TEST_CASE("DEM simulator options that change runs change what a checkpoint is va
   unmatched.porosityTolerance = 0.0;
   CHECK(describe(defaults).find("porosity_ramp") != std::string::npos);
   CHECK(describe(unmatched).find("porosity_ramp") == std::string::npos);
+  // Cylinders ran at 5 /s before their strain rate was an option: a checkpoint without it holds
+  // such runs, so the default (15 /s) is described and 5 /s is not.
+  DemSimulatorOptions slowCylinders = defaults;
+  slowCylinders.cylinderStrainRate_1_s = 5.0;
+  CHECK(describe(defaults).find("cylinder_strain_rate_1_s") != std::string::npos);
+  CHECK(describe(slowCylinders).find("cylinder_strain_rate_1_s") == std::string::npos);
 }
 
 TEST_CASE("each realisation is densified to the test's porosity by the friction ramp",
