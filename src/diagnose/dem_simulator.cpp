@@ -146,7 +146,8 @@ const GrainState& DemSimulator::realisationPacking(double porosity, double press
 TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCondition& given,
                                         uint32_t seed) {
   // Measured cell pressures scatter by a percent about their nominal value (TMD7 101.6 kPa,
-  // TMD12 101.0 kPa): simulated at two significant digits, so tests share packings.
+  // TMD12 101.0 kPa): simulated at two significant digits, so tests share packings (a diagnosis
+  // first gives tests within 10 % one pressure: shareCellPressures).
   TestCondition test = given;
   const double decade = std::pow(10.0, std::floor(std::log10(test.cellPressure_Pa)) - 1);
   test.cellPressure_Pa = std::round(test.cellPressure_Pa / decade) * decade;

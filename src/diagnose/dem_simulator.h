@@ -1,11 +1,12 @@
 // The LS-DEM side of a diagnosis: a TestSimulator that runs a measured test's conditions with a
 // model. Grain-scale mechanisms run as the periodic element test (periodic_triaxial.h: about a
 // hundred grains, no boundaries); boundary mechanisms (membrane, platen rotation) as the
-// cylindrical test of triaxial_run.h. A test's initial porosity is matched by the compaction
-// friction, read off a porosity-friction curve packed once per cell pressure; in the periodic
-// cell each realisation is then densified to it by a friction ramp (a hundred grains pack
-// +-0.015 about the curve from seed to seed, more than the difference between a dense and a
-// loose test); porosities beyond what the avatars can pack are clamped and reported.
+// cylindrical test of triaxial_run.h, from a rigid isotropic packing kept per test and seed. A
+// test's initial porosity is matched by the compaction friction, read off a porosity-friction
+// curve packed once per cell pressure; in the periodic cell each realisation is then densified
+// to it by a friction ramp (a hundred grains pack +-0.015 about the curve from seed to seed,
+// more than the difference between a dense and a loose test); porosities beyond what the
+// avatars can pack are clamped and reported.
 #pragma once
 
 #include "avatar/dem/diagnose/diagnosis.h"
@@ -98,8 +99,8 @@ class DemSimulator {
   double porosityOf(const GrainState& packing) const;
   /// The cylinder's rigid isotropic state at (pressure, compaction friction in 1/1000, seed),
   /// packed once with the reference law from the lattice, as the periodic packings are; each
-  /// model's law re-settles it (compression from the lattice was 15,000-35,000 of a 300-grain
-  /// run's ~50,000 steps).
+  /// model's law re-settles it (compressing each run from the lattice took 15,000-35,000 of a
+  /// 300-grain run's steps; the re-settling 2,500-4,000).
   std::map<std::tuple<double, long, uint32_t>, GrainState> cylinderPackings_;
   const GrainState& cylinderPacking(double pressure_Pa, double friction, uint32_t seed);
   TriaxialConfig cylinderConfig(const ModelSettings& model, double pressure_Pa, double friction,

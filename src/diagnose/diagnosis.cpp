@@ -106,6 +106,7 @@ class Runner {
          const DiagnosisOptions& o)
       : tests_(tests), simulate_(simulate), o_(o) {
     for (const MeasuredTest& t : tests) conditions_.push_back(conditionOf(t, o.maxAxialStrain));
+    shareCellPressures(conditions_, o.pressureGroupWidth);
   }
 
   // Curve errors of one model's parameters on a set of tests, over the realisations.
@@ -281,6 +282,25 @@ TestCondition conditionOf(const MeasuredTest& test, double maxAxialStrain) {
   c.maxAxialStrain = maxAxialStrain > 0 ? std::min(maxAxialStrain, test.curves.axialStrain.back())
                                         : test.curves.axialStrain.back();
   return c;
+}
+
+void shareCellPressures(std::vector<TestCondition>& conditions, double relativeWidth) {
+  if (!(relativeWidth > 0)) return;
+  std::vector<std::size_t> order(conditions.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return conditions[a].cellPressure_Pa < conditions[b].cellPressure_Pa;
+  });
+  for (std::size_t begin = 0, end; begin < order.size(); begin = end) {
+    const double lowest = conditions[order[begin]].cellPressure_Pa;
+    for (end = begin + 1; end < order.size() &&
+                          conditions[order[end]].cellPressure_Pa <= lowest * (1 + relativeWidth);
+         ++end) {
+    }
+    // The median of the group (the lower middle of an even count: a pressure measured).
+    const double median = conditions[order[begin + (end - begin - 1) / 2]].cellPressure_Pa;
+    for (std::size_t k = begin; k < end; ++k) conditions[order[k]].cellPressure_Pa = median;
+  }
 }
 
 Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& simulate,

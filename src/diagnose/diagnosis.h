@@ -22,6 +22,12 @@ struct TestCondition {
   double porosity0 = 0.0, cellPressure_Pa = 0.0, maxAxialStrain = 0.0;
 };
 TestCondition conditionOf(const MeasuredTest& test, double maxAxialStrain = 0.0);
+/// Cell pressures within `relativeWidth` of the lowest of their group (sorted, each group opened
+/// by the lowest pressure not yet grouped) set to the group's median: tests run at the same
+/// nominal pressure then share what a simulator prepares per pressure (the porosity curve).
+/// Measured pressures scatter by several percent about their nominal value (the Karlsruhe 50 kPa
+/// tests read 50.4-54.3 kPa).
+void shareCellPressures(std::vector<TestCondition>& conditions, double relativeWidth);
 
 /// One realisation (seed) of a test under a model.
 using TestSimulator =
@@ -39,6 +45,9 @@ struct DiagnosisOptions {
   double minimumGain = 0.3;     ///< a cause must cut the prediction error by this fraction
   double significance = 2.0;    ///< and by this many standard errors (+1 per extra parameter)
   double maxAxialStrain = 0.0;  ///< > 0: compare up to here
+  /// Tests whose cell pressures lie within this fraction are simulated at one pressure
+  /// (shareCellPressures); 0: each at its own.
+  double pressureGroupWidth = 0.1;
   FeatureOptions features;
   uint32_t seed = 1;
   std::ostream* progress = nullptr;

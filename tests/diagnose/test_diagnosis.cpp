@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -329,4 +330,56 @@ TEST_CASE("simulations that fail are scored, reported, and do not end the diagno
   CHECK(resumed.summary.find("grain reach") != std::string::npos);
   CHECK(resumed.baseline.predictionError == d.baseline.predictionError);
   CHECK(resumed.candidates[1].predictionError == d.candidates[1].predictionError);
+}
+
+TEST_CASE("tests at one nominal cell pressure are simulated at one pressure", "[diagnose]") {
+  // The Karlsruhe 50 kPa tests read 50.4-54.3 kPa: each its own pressure would pack its own
+  // porosity curve in LS-DEM (5 packings of 20-30 s each).
+  std::vector<TestCondition> c(7);
+  const double measured_Pa[] = {54331, 102710, 50407, 52869, 199739, 99778, 51034};
+  for (std::size_t k = 0; k < c.size(); ++k) c[k].cellPressure_Pa = measured_Pa[k];
+  shareCellPressures(c, 0.1);
+  // Groups: {50407, 51034, 52869, 54331} -> the lower middle 51034; {99778, 102710} -> 99778;
+  // {199739} alone.
+  for (std::size_t k : {0, 2, 3, 6}) CHECK(c[k].cellPressure_Pa == 51034);
+  for (std::size_t k : {1, 5}) CHECK(c[k].cellPressure_Pa == 99778);
+  CHECK(c[4].cellPressure_Pa == 199739);
+  // A group is as wide as the option, from its lowest pressure: 110 % joins, 111 % does not.
+  std::vector<TestCondition> edge(3);
+  edge[0].cellPressure_Pa = 1e5;
+  edge[1].cellPressure_Pa = 1.1e5;
+  edge[2].cellPressure_Pa = 1.11e5;
+  shareCellPressures(edge, 0.1);
+  CHECK(edge[1].cellPressure_Pa == 1e5);
+  CHECK(edge[2].cellPressure_Pa == 1.11e5);
+  std::vector<TestCondition> off = edge;
+  off[1].cellPressure_Pa = 1.1e5;
+  shareCellPressures(off, 0.0);
+  CHECK(off[1].cellPressure_Pa == 1.1e5);
+
+  // The diagnosis hands the simulator the shared pressures.
+  std::vector<MeasuredTest> tests;
+  for (double pressure : {50407.0, 54331.0, 99778.0, 102710.0}) {
+    TestCondition t;
+    t.id = "T" + std::to_string(tests.size() + 1);
+    t.porosity0 = 0.40;
+    t.cellPressure_Pa = pressure;
+    t.maxAxialStrain = 0.2;
+    tests.push_back(simulatedMeasurement(t.id, t.porosity0, pressure,
+                                         analyticSimulation(ModelSettings(), t, 7),
+                                         uint32_t(tests.size()) + 3));
+  }
+  std::set<double> asked;
+  DiagnosisOptions o;
+  o.candidates = {};
+  o.evaluationsPerParameter = 2;
+  o.realisations = 1;
+  diagnose(
+      tests,
+      [&](const ModelSettings& m, const TestCondition& t, uint32_t seed) {
+        asked.insert(t.cellPressure_Pa);
+        return analyticSimulation(m, t, seed);
+      },
+      o);
+  CHECK(asked == std::set<double>{50407.0, 99778.0});
 }
