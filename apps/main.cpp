@@ -51,7 +51,7 @@ void usage(std::ostream& out) {
       << "  diagnose --measured FILE FILE... [--calibrate T1,T2] [--candidates hertz,...]\n"
       << "        [--grains 100] [--cylinder-grains 300] [--realisations 2]\n"
       << "        [--evaluations-per-parameter 15] [--max-axial-strain 0.15] [--d50 M]\n"
-      << "        [--porosity-tolerance 0.003] -o DIR\n"
+      << "        [--porosity-tolerance 0.003] [--pressure-group 0.1] -o DIR\n"
       << "        what LS-DEM gets wrong against measured tests (KFSDB .dat or CSV), the cause\n"
       << "        among the model extensions and its gain: report.json, summary.txt, PNGs\n"
       << "  image SCAN [--voxel-size M] [--denoise VOX] [--edge-blur VOX] [--density KG_M3]\n"

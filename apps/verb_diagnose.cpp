@@ -47,6 +47,10 @@ int runDiagnose(int argc, char** argv) {
   o.realisations = std::size_t(args.number("realisations", "", true, 2));
   o.evaluationsPerParameter = std::size_t(args.number("evaluations-per-parameter", "", true, 15));
   o.maxAxialStrain = args.number("max-axial-strain", "", true, 0.15);
+  // 0: each test at its own measured pressure (what checkpoints before the sharing hold).
+  o.pressureGroupWidth = args.number("pressure-group", "", false, o.pressureGroupWidth);
+  if (o.pressureGroupWidth < 0)
+    throw UsageError("--pressure-group must be 0 (off) or a positive fraction, e.g. 0.1");
   o.progress = &std::cerr;
   DemSimulatorOptions so;
   so.grains = std::size_t(args.number("grains", "", true, 100));
