@@ -7,7 +7,8 @@
 //   BENCH signature model=ID seed=N e50_Pa=X peak_stress_ratio=X axial_strain_at_peak=X
 //         max_dilatancy_rate=X critical_stress_ratio=X final_volumetric_strain=X wall_s=X
 // (the cylinder is packed at the periodic cell's compaction friction: its porosity is not
-// matched). About 2 minutes per cylinder run on 2 cores.
+// matched). About a minute per cylinder run on 2 cores (52-62 s to 8 % with its packing kept;
+// the first run of a seed packs it too).
 #include "avatar/dem/diagnose/curve_features.h"
 #include "avatar/dem/diagnose/dem_simulator.h"
 #include "avatar/dem/diagnose/mechanisms.h"

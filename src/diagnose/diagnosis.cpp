@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <numeric>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -287,7 +288,7 @@ TestCondition conditionOf(const MeasuredTest& test, double maxAxialStrain) {
 void shareCellPressures(std::vector<TestCondition>& conditions, double relativeWidth) {
   if (!(relativeWidth > 0)) return;
   std::vector<std::size_t> order(conditions.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::iota(order.begin(), order.end(), std::size_t(0));
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return conditions[a].cellPressure_Pa < conditions[b].cellPressure_Pa;
   });
