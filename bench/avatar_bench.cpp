@@ -15,7 +15,7 @@
 namespace avatar::bench {
 void runVdbSuite();
 void runAnalysisSuite(std::size_t grains);
-void runImagingAccuracy(int trials, const std::string& only);
+void runImagingAccuracy(int trials, std::string only);
 void runImagingSegmentation(std::size_t grains, double brightnessSpread,
                             const std::vector<std::string>& flags);
 void runImagingPipeline(std::size_t grains, int size);
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
-               "[tracking|contacts|bound]\n"
+               "[tracking|tracking-distance|contacts|bound]\n"
                "       | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity] "
                "[blur=VOXELS]\n"
                "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n"

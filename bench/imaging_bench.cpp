@@ -1,8 +1,10 @@
 // LS-imaging benchmarks (issue: LS-imaging):
-//   imaging-accuracy [TRIALS] [tracking|contacts|bound]  tracking and contact-normal errors on
-//                              synthetic scans, D = 20, 30, 40 voxels, noise 0, 2.5 and 5 % of
-//                              the contrast (histograms: CSV files in ./imaging-bench/); bound:
-//                              the Cramer-Rao bound of the tracking trials instead;
+//   imaging-accuracy [TRIALS] [tracking|tracking-distance|contacts|bound]  tracking and
+//                              contact-normal errors on synthetic scans, D = 20, 30, 40 voxels,
+//                              noise 0, 2.5 and 5 % of the contrast (histograms: CSV files in
+//                              ./imaging-bench/); tracking-distance: the tracking with the
+//                              previous (Distance) fit; bound: the Cramer-Rao bound of the
+//                              tracking trials instead;
 //   imaging-segmentation [N] [SPREAD] [gac|region] [global-intensity]  a deposited specimen of
 //                              N irregular grains, scanned and segmented; SPREAD > 0: grain
 //                              brightness uniform in [1 - SPREAD, 1] of the contrast (mixed
@@ -117,15 +119,24 @@ void runTrackingBound(int trials) {
     }
 }
 
-void runImagingAccuracy(int trials, const std::string& only) {
+void runImagingAccuracy(int trials, std::string only) {
   if (only == "bound") return runTrackingBound(trials);
+  // "tracking-distance": the tracking trials with the previous fit (the avatar's shell against
+  // the inverted edge profile), to compare in one run.
+  TrackingOptions tracking;
+  if (only == "tracking-distance") {
+    tracking.imageFit = TrackingOptions::ImageFit::Distance;
+    only = "tracking";
+  }
+  const char* fitName =
+      tracking.imageFit == TrackingOptions::ImageFit::Images ? "images" : "distance";
   for (double d : {20.0, 30.0, 40.0})
     for (double noise : {0.0, 0.025, 0.05}) {
       std::vector<double> translation, rotation, ms;
       int converged = 0;
       for (int s = 0; s < trials && only != "contacts"; ++s) {
         const TrackingTrialResult r =
-            trackingTrial(trialScan(d, noise, kTrackingSeed0 + uint32_t(s)));
+            trackingTrial(trialScan(d, noise, kTrackingSeed0 + uint32_t(s)), tracking);
         translation.push_back(r.translationError_vox);
         rotation.push_back(r.rotationError_deg);
         ms.push_back(r.trackingTime_ms);
@@ -139,8 +150,8 @@ void runImagingAccuracy(int trials, const std::string& only) {
         std::printf(
             "BENCH tracking diameter_vox=%.0f noise=%.3f trials=%d translation_mean_vox=%.4f "
             "rotation_mean_deg=%.4f "
-            "ms_per_grain=%.2f converged=%d\n",
-            d, noise, trials, mean(translation), mean(rotation), mean(ms), converged);
+            "ms_per_grain=%.2f converged=%d fit=%s\n",
+            d, noise, trials, mean(translation), mean(rotation), mean(ms), converged, fitName);
       std::fflush(stdout);
       for (ContactType type :
            {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {

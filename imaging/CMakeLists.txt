@@ -13,6 +13,7 @@ add_library(avatar_imaging
   contact_splits.cpp
   grain_level_set.cpp
   edge_profile.cpp
+  cubic_interpolation.cpp
   scan_to_avatars.cpp
   grain_tracking.cpp
   image_contacts.cpp

@@ -135,7 +135,7 @@ std::string contactTypeName(ContactType type) {
   return "convex-convex";
 }
 
-TrackingTrialResult trackingTrial(const TrialScan& t) {
+TrackingTrialResult trackingTrial(const TrialScan& t, const TrackingOptions& options) {
   const TrackingTrialSetup s = trackingTrialSetup(t);
   const AvatarPtr& grain = s.grain;
   const Eigen::Vector3d &centre = s.centre, &shift_vox = s.shift_vox;
@@ -154,7 +154,7 @@ TrackingTrialResult trackingTrial(const TrialScan& t) {
   const auto start = std::chrono::steady_clock::now();
   const GrainMotion m =
       trackGrainBetweenImages(ga.grain, ImageLevelSet{&ra.filtered, grainPhases(ra, ga)}, gb.grain,
-                              ImageLevelSet{&rb.filtered, grainPhases(rb, gb)});
+                              ImageLevelSet{&rb.filtered, grainPhases(rb, gb)}, {}, {}, options);
   const auto stop = std::chrono::steady_clock::now();
   // True motion about the segmented old centroid c': t = T + (R - I)(c' - c).
   const Eigen::Vector3d cFound = ga.grain.position_m / kVoxel_m;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "avatar/dem/scene.h"
+#include "avatar/imaging/grain_tracking.h"
 #include "avatar/imaging/synthetic_scan.h"
 
 #include <Eigen/Core>
@@ -41,7 +42,7 @@ struct TrackingTrialResult {
 /// One irregular grain of sand-like proportions (semi-axes 1 : 0.78 : 0.6 with random bumps)
 /// scanned at two stations: moved by up to 2 voxels and rotated by up to 5
 /// degrees about a random axis in between; both scans segmented, the grain tracked.
-TrackingTrialResult trackingTrial(const TrialScan& scan);
+TrackingTrialResult trackingTrial(const TrialScan& scan, const TrackingOptions& options = {});
 
 /// The Cramer-Rao lower bound of tracking for the grain and pose of trackingTrial(scan): the
 /// mean error norms that no unbiased estimator beats when the grain's true shape is known and

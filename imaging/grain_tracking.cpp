@@ -1,5 +1,6 @@
 #include "avatar/imaging/grain_tracking.h"
 
+#include "avatar/imaging/cubic_interpolation.h"
 #include "avatar/imaging/edge_profile.h"
 
 #include <unsupported/Eigen/NonLinearOptimization>
@@ -15,7 +16,7 @@ namespace {
 
 struct ShellPoint {
   Eigen::Vector3d offset_vox;  ///< x_a - c, image axes, old avatar voxels
-  double phiOld = 0.0;
+  double phiOld = 0.0;  ///< the value phi_new must match there (an intensity in the images fit)
   double weight = 1.0;  ///< of its residual: the inverse of phi_new's noise there (image tracking)
 };
 
@@ -26,8 +27,9 @@ Eigen::Vector3d rotate(const Eigen::Vector3d& r, const Eigen::Vector3d& p) {
   return p + 2.0 * w * rp + 2.0 * r.cross(rp);
 }
 
-/// phi_new (old avatar voxels) and, when `gradient` is given, its gradient at a point given in
-/// old avatar voxels, world axes (residual-only evaluations of the fit skip the gradient).
+/// phi_new (old avatar voxels; the new image's normalised intensity in the images fit) and,
+/// when `gradient` is given, its gradient at a point given in old avatar voxels, world axes
+/// (residual-only evaluations of the fit skip the gradient).
 using NewLevelSet =
     std::function<bool(const Eigen::Vector3d& x_vox, double& phi, Eigen::Vector3d* gradient)>;
 
@@ -185,6 +187,106 @@ GrainMotion fitMotion(const std::vector<ShellPoint>& points, const NewLevelSet& 
   return motion;
 }
 
+// The old image's own voxels in the old grain's edge band against the new image at the moved
+// points: no segmented surface in the residual at all, only the two scans' intensities, each
+// normalised by its grain's contrast (u = (I - v) / (g - v)).
+GrainMotion trackGrainImageToImage(const PlacedGrain& before, const ImageLevelSet& beforeImage,
+                                   const ImageLevelSet& afterImage, const Eigen::Vector3d& guess_m,
+                                   const std::function<bool(const Eigen::Vector3d&)>& usableBefore,
+                                   const std::function<bool(const Eigen::Vector3d&)>& usableAfter,
+                                   const TrackingOptions& options) {
+  const Volume& oldImage = *beforeImage.image;
+  const Volume& newImage = *afterImage.image;
+  const Avatar& old = *before.avatar;
+  const double v0 = old.voxelSize_m(), vi = oldImage.voxelSize_m;
+  const double scale = vi / v0;  // old avatar voxels per image voxel
+  const double sigmaOld = std::max(0.3, beforeImage.phases.edgeBlur_vox) * scale;
+  const Eigen::Matrix3d toFrame = before.orientation.conjugate().toRotationMatrix();
+  const Eigen::Vector3d centreOld = before.position_m / v0;
+  const double reachIn = options.imagesFitBand * sigmaOld;
+  const double reachOut = std::min(reachIn, double(old.field().band().exterior_vox) - 0.1);
+  const double radius_img = (old.boundingRadius_vox() + reachOut + 1.0) / scale;
+  const Eigen::Vector3d centre_img = centreOld / scale;
+  const Eigen::Vector3d guess_img = guess_m / vi;
+  const Eigen::Vector3i lo = (centre_img.array() - radius_img).floor().cast<int>().max(0);
+  const Eigen::Vector3i hi =
+      (centre_img.array() + radius_img).ceil().cast<int>().min((oldImage.dims.array() - 1));
+  const double vOld = beforeImage.phases.voidMean, cOld = beforeImage.phases.grainMean - vOld;
+  const double vNew = afterImage.phases.voidMean, cNew = afterImage.phases.grainMean - vNew;
+  // The voxels of the old image whose centres lie in the old avatar's edge band, found in
+  // blocks of 2^3: a block is sampled only where the field stores a block within a voxel of it
+  // (a sample is real only where all its stencil's values are, the nearest among them too;
+  // beyond the band the clamped values bound no distance, so they cannot cull), then each voxel
+  // by one lookup of its nearest value before its full stencil is sampled. A grain accessor:
+  // image voxels visit the frame obliquely, which its 32^3 cache suits better than the 8^3 one.
+  const auto accessor = std::make_unique<SparseSdf::GrainAccessor>(old.field());
+  constexpr int kBlock = 2;
+  const double blockReach = 0.5 * std::sqrt(3.0) * (kBlock - 1) * scale + 1.0;
+  std::vector<ShellPoint> points;
+  for (int K = lo.z(); K <= hi.z(); K += kBlock)
+    for (int J = lo.y(); J <= hi.y(); J += kBlock)
+      for (int I = lo.x(); I <= hi.x(); I += kBlock) {
+        const Eigen::Vector3d blockCentre =
+            (Eigen::Vector3d(I, J, K).array() + 0.5 * (kBlock - 1)).matrix() * scale - centreOld;
+        const Eigen::Vector3d centreIndex =
+            toFrame * blockCentre + old.originIndex().cast<double>();
+        if (!old.field().anyBlockStored(
+                (centreIndex.array() - blockReach).floor().cast<int>().matrix(),
+                (centreIndex.array() + blockReach).ceil().cast<int>().matrix()))
+          continue;
+        for (int k = K; k < std::min(K + kBlock, hi.z() + 1); ++k)
+          for (int j = J; j < std::min(J + kBlock, hi.y() + 1); ++j)
+            for (int i = I; i < std::min(I + kBlock, hi.x() + 1); ++i) {
+              const Eigen::Vector3d y_img(i, j, k);
+              const Eigen::Vector3d offset = y_img * scale - centreOld;
+              const Eigen::Vector3d frame = toFrame * offset;
+              // One lookup first: the nearest voxel's value, within 0.96 of phi here (half a
+              // diagonal, 1.1 for the interpolant's slope); not real means the sample is not.
+              const Eigen::Vector3d index = frame + old.originIndex().cast<double>();
+              float nearest = 0.f;
+              if (!old.field().value(int(std::lround(index.x())), int(std::lround(index.y())),
+                                     int(std::lround(index.z())), nearest) ||
+                  nearest < -reachIn - 0.96 || nearest > reachOut + 0.96)
+                continue;
+              const PhiGrad s = old.sampleFrame(*accessor, frame);
+              if (s.outsideBand || s.phi < -reachIn || s.phi > reachOut) continue;
+              if (usableBefore && !usableBefore(y_img)) continue;
+              if (usableAfter && !usableAfter(y_img + guess_img)) continue;
+              points.push_back({offset, (double(oldImage.at(i, j, k)) - vOld) / cOld, 1.0});
+            }
+      }
+  if (options.imagesFitMaxPoints > 0 && points.size() > options.imagesFitMaxPoints) {
+    // Every k-th voxel (lattice order spreads them over the whole surface).
+    const double stride = double(points.size()) / double(options.imagesFitMaxPoints);
+    std::vector<ShellPoint> kept;
+    for (double q = 0.0; std::size_t(q) < points.size(); q += stride)
+      kept.push_back(points[std::size_t(q)]);
+    points = std::move(kept);
+  }
+  // The new image about where the grain went, as cubic B-spline coefficients. The box reaches
+  // 3 voxels beyond the grain's bounding sphere and band: the prefilter's mirrored ends fade as
+  // 0.27 per voxel, from where the image is mostly void already.
+  const Eigen::Vector3d newCentre_img = centre_img + guess_img;
+  const Eigen::Vector3i boxLo =
+      (newCentre_img.array() - radius_img - 3.0).floor().cast<int>().max(0);
+  const Eigen::Vector3i boxHi =
+      (newCentre_img.array() + radius_img + 3.0).ceil().cast<int>().min(newImage.dims.array() - 1);
+  const std::shared_ptr<const Volume> coefficients =
+      std::make_shared<const Volume>(bSplineCoefficients(newImage, boxLo, boxHi));
+  const Eigen::Vector3d boxOrigin = boxLo.cast<double>();
+  const NewLevelSet intensity = [coefficients, boxOrigin, scale, vNew, cNew](
+                                    const Eigen::Vector3d& x, double& value,
+                                    Eigen::Vector3d* gradient) {
+    Eigen::Vector3d dI;
+    value = (bSplineAt(*coefficients, x / scale - boxOrigin, dI) - vNew) / cNew;
+    if (gradient) *gradient = dI / (scale * cNew);
+    return true;
+  };
+  GrainMotion m = fitMotion(points, intensity, centreOld, guess_m / v0, v0, options);
+  m.residual_vox *= sigmaOld * std::sqrt(2.0 * M_PI);  // at the edge's steepest slope
+  return m;
+}
+
 }  // namespace
 
 GrainMotion trackGrain(const PlacedGrain& before, const PlacedGrain& after,
@@ -227,41 +329,11 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
   const PhaseModel phases = after.phases;
   const NewLevelSet phiNew = [&image, phases, scale](const Eigen::Vector3d& x, double& phi,
                                                      Eigen::Vector3d* grad) {
-    // Catmull-Rom (C1, exact for quadratics) intensity and its analytic gradient. Trilinear
-    // interpolation of a blurred edge errs by ~0.08 voxel of distance between voxel centres, a
-    // pattern tied to the image grid that pulled fitted rotations back to where the shell points
-    // fall on voxel centres. Separable: each of the 16 rows along x is summed once.
-    const Eigen::Vector3d p = x / scale;  // image index coordinates
-    const Eigen::Vector3i base = p.array().floor().cast<int>();
-    const Eigen::Vector3d f = p - base.cast<double>();
-    double w[3][4], dw[3][4];
-    int index[3][4];
-    for (int a = 0; a < 3; ++a) {
-      const double t = f[a], t2 = t * t, t3 = t2 * t;
-      w[a][0] = 0.5 * (-t3 + 2 * t2 - t), w[a][1] = 0.5 * (3 * t3 - 5 * t2 + 2);
-      w[a][2] = 0.5 * (-3 * t3 + 4 * t2 + t), w[a][3] = 0.5 * (t3 - t2);
-      dw[a][0] = 0.5 * (-3 * t2 + 4 * t - 1), dw[a][1] = 0.5 * (9 * t2 - 10 * t);
-      dw[a][2] = 0.5 * (-9 * t2 + 8 * t + 1), dw[a][3] = 0.5 * (3 * t2 - 2 * t);
-      for (int q = 0; q < 4; ++q) index[a][q] = std::clamp(base[a] - 1 + q, 0, image.dims[a] - 1);
-    }
-    double I = 0.0, dIx = 0.0, dIy = 0.0, dIz = 0.0;
-    for (int c = 0; c < 4; ++c)
-      for (int b2 = 0; b2 < 4; ++b2) {
-        double row = 0.0, rowDx = 0.0;
-        for (int a = 0; a < 4; ++a) {
-          const double v = image.at(index[0][a], index[1][b2], index[2][c]);
-          row += w[0][a] * v;
-          rowDx += dw[0][a] * v;
-        }
-        const double wyz = w[1][b2] * w[2][c];
-        I += wyz * row;
-        dIx += wyz * rowDx;
-        dIy += dw[1][b2] * w[2][c] * row;
-        dIz += w[1][b2] * dw[2][c] * row;
-      }
+    Eigen::Vector3d dI;
+    const double I = catmullRom(image, x / scale, dI);
     double slope = 0.0;
     phi = edgeDistance_vox(I, phases, &slope) * scale;         // image voxels -> old avatar voxels
-    if (grad) *grad = slope * Eigen::Vector3d(dIx, dIy, dIz);  // the voxel scales cancel
+    if (grad) *grad = slope * dI;                              // the voxel scales cancel
     return true;
   };
   // Weighted least squares: phi_new = -sigma Phi^-1(I) amplifies the image noise by
@@ -278,11 +350,14 @@ GrainMotion trackGrainBetweenImages(const PlacedGrain& before, const ImageLevelS
                                     const std::function<bool(const Eigen::Vector3d&)>& usableAfter,
                                     const TrackingOptions& options) {
   const Eigen::Vector3d guess = after.position_m - before.position_m;
+  if (options.imageFit == TrackingOptions::ImageFit::Images)
+    return trackGrainImageToImage(before, beforeImage, afterImage, guess, usableBefore, usableAfter,
+                                  options);
   const GrainMotion forward = trackGrainInImage(before, afterImage, guess, usableBefore, options);
   if (before.avatar->equivalentDiameter_vox() >= options.bothWaysBelowDiameter_vox) return forward;
+  const GrainMotion back = trackGrainInImage(after, beforeImage, -guess, usableAfter, options);
   // x -> cB + tB + RB (x - cB) carries the new avatar into the old image; its inverse, about the
   // old centroid cA: R = RB^T, t = cB + RB^T (cA - cB - tB) - cA. Averaged with the forward fit.
-  const GrainMotion back = trackGrainInImage(after, beforeImage, -guess, usableAfter, options);
   const Eigen::Vector3d& cA = before.position_m;
   const Eigen::Vector3d& cB = after.position_m;
   const Eigen::Matrix3d backT = back.rotation.toRotationMatrix().transpose();

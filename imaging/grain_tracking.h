@@ -11,6 +11,15 @@
 // a level set with no segmentation in it. Two segmentations of the same grid share grid-locked
 // errors of a few hundredths of a voxel that pull the fitted rotation towards zero (measured:
 // 3 degrees came out as 1-2.5 on D = 20 grains); the image level set has none.
+//
+// Between two images (trackGrainBetweenImages) both level sets can be the images': the old
+// image's normalised intensity u = (I - v) / (g - v) = Phi(-d / sigma) is a monotone function
+// of its own level set d, so C = 1/2 sum_a [u_new(c + t + R (x_a - c)) - u_old(x_a)]^2 over the
+// old image's voxels x_a in the grain's edge band is the mismatch of the two scans' level sets
+// weighted by the edge's slope, the weight that least squares on the inverted profile
+// approximates. The segmented avatar then only chooses the voxels: its surface errors (the old
+// scan's noise, segmented) leave the residual, which is what kept the Distance fit at 1.3 times
+// the Cramer-Rao bound at D = 20 with 5 % noise (1.14 times now).
 #pragma once
 
 #include "avatar/dem/scene.h"
@@ -35,18 +44,38 @@ struct TrackingOptions {
   /// six parameters well).
   std::size_t maxPoints = 1500;
   int maxIterations = 60;
-  /// trackGrainBetweenImages: grains smaller than this (equivalent diameter, old avatar voxels)
-  /// are tracked both ways. Measured on 10 trials with 5 % noise: rotation error 0.26 -> 0.19
-  /// degree at D = 20, where one way misses 0.2; one way gives 0.11-0.14 at D = 30 and 0.09 at
-  /// D = 40 at half the cost.
+  /// trackGrainBetweenImages with the Distance fit: grains smaller than this (equivalent
+  /// diameter, old avatar voxels) are tracked both ways. Measured on 10 trials with 5 % noise:
+  /// rotation error 0.26 -> 0.19 degree at D = 20, where one way misses 0.2; one way gives
+  /// 0.11-0.14 at D = 30 and 0.09 at D = 40 at half the cost.
   double bothWaysBelowDiameter_vox = 25.0;
+  /// trackGrainBetweenImages: what it fits (measured on the trials of `avatar-bench
+  /// imaging-accuracy`, 5 % noise, 50 trials: rotation error 0.213 degree with Images against
+  /// 0.240 with Distance at D = 20 voxels, 0.093 against 0.120 at D = 30, 0.056 against 0.080 at
+  /// D = 40).
+  ///   Images: the old image's voxels in the old grain's edge band against the new image at the
+  ///   moved points (both intensities normalised by their grain's contrast; the new image by
+  ///   cubic B-splines), one way: the segmented surface only chooses the voxels, its errors are
+  ///   not in the residual.
+  ///   Distance: the old avatar's shell against the new image's inverted edge profile
+  ///   (trackGrainInImage), both ways below bothWaysBelowDiameter_vox.
+  enum class ImageFit { Images, Distance } imageFit = ImageFit::Images;
+  /// Images fit: voxels where the old avatar's phi is within this many edge-blur sigmas (the
+  /// edge's (dI/dphi)^2 ~ exp(-phi^2 / sigma^2) holds all but 0.2 % of the pose information
+  /// there), outside also within the avatar's stored band.
+  double imagesFitBand = 2.2;
+  /// Images fit: at most this many voxels, every k-th (a D = 20 grain has about 3,600, D = 40
+  /// about 15,000; there 4,000 gave 0.035 degree against 0.037 with all, 10 trials at 5 % noise,
+  /// for a quarter of the fit's cost).
+  std::size_t imagesFitMaxPoints = 4000;
 };
 
 struct GrainMotion {
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();  ///< of the centroid
   Eigen::AngleAxisd rotation{0.0, Eigen::Vector3d::UnitZ()};
-  double residual_vox =
-      0.0;  ///< RMS mismatch of phi at the points after the fit, old avatar voxels
+  /// RMS mismatch of phi at the points after the fit, old avatar voxels (the Images fit: of the
+  /// normalised intensities, as a distance at the edge's steepest slope).
+  double residual_vox = 0.0;
   std::size_t points = 0;
   int iterations = 0;
   bool converged = false;
@@ -73,11 +102,13 @@ GrainMotion trackGrainInImage(const PlacedGrain& before, const ImageLevelSet& af
                               const std::function<bool(const Eigen::Vector3d&)>& usable = {},
                               const TrackingOptions& options = {});
 
-/// The motion of one grain between two stations with both images: into `afterImage` from
-/// `before`, and, for grains below options.bothWaysBelowDiameter_vox, also the inverse of
-/// `after`'s motion into `beforeImage`, averaged with it (the two stations' segmentation and
-/// noise errors are independent). usableBefore / usableAfter: as `usable` above, in each
-/// station's image voxel coordinates.
+/// The motion of one grain between two stations with both (denoised) images, by
+/// options.imageFit: Images (the default) fits `beforeImage`'s voxels in `before`'s edge band
+/// to `afterImage` at the moved points; Distance tracks `before` into `afterImage` and, for
+/// grains below options.bothWaysBelowDiameter_vox, also `after` into `beforeImage`, and averages
+/// the first with the inverse of the second. usableBefore / usableAfter: as `usable` above, in
+/// each station's image voxel coordinates (the Images fit asks usableAfter at a voxel moved by
+/// the centroid displacement).
 GrainMotion trackGrainBetweenImages(
     const PlacedGrain& before, const ImageLevelSet& beforeImage, const PlacedGrain& after,
     const ImageLevelSet& afterImage,

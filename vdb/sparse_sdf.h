@@ -140,6 +140,11 @@ class SparseSdf {
     return sampleStencil([this](int i, int j, int k, float& v) { return value(i, j, k, v); }, x, y, z);
   }
 
+  /// Whether any 4^3 block overlapping the voxel index box [lo, hi] stores values: false means
+  /// every sample whose stencil lies in the box is beyond the band (a screen before sampling
+  /// many points, where the clamped values beyond the band bound nothing).
+  bool anyBlockStored(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) const;
+
   const Eigen::Vector3i& loIndex() const { return lo_; }
   Eigen::Vector3i voxelDims() const { return blockDims_ * kBlock; }
   const BandWidth& band() const { return band_; }
@@ -313,6 +318,21 @@ inline float SparseSdf::BasicAccessor<L, D>::nearestValue(float x, float y, floa
   const int lk = int(std::floor(z + 0.5f)) - field_->lo_.z();
   unsigned real = 1;
   return valueOf(resolve(li >> 1, lj >> 1, lk >> 1), (li & 1) | ((lj & 1) << 1) | ((lk & 1) << 2), real);
+}
+
+inline bool SparseSdf::anyBlockStored(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) const {
+  int b0[3], b1[3];
+  for (int a = 0; a < 3; ++a) {
+    b0[a] = std::max(0, lo[a] - lo_[a]) >> kBlockLog2;
+    const int last = hi[a] - lo_[a];
+    if (last < 0) return false;
+    b1[a] = std::min(last >> kBlockLog2, blockDims_[a] - 1);
+  }
+  for (int bz = b0[2]; bz <= b1[2]; ++bz)
+    for (int by = b0[1]; by <= b1[1]; ++by)
+      for (int bx = b0[0]; bx <= b1[0]; ++bx)
+        if (blockEntry(unsigned(bx), unsigned(by), unsigned(bz)) < kInsideTile) return true;
+  return false;
 }
 
 // Inline: the slow path of sample() and every exact voxel query.

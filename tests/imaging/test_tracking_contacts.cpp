@@ -1,5 +1,7 @@
 #include "avatar/imaging/accuracy_trials.h"
 #include "avatar/imaging/grain_tracking.h"
+#include "avatar/imaging/scan_to_avatars.h"
+#include "avatar/imaging/synthetic_scan.h"
 #include "avatar/vdb/avatar_builders.h"
 
 #include <catch2/catch.hpp>
@@ -41,6 +43,60 @@ TEST_CASE("grain kinematics from two scans: translation and rotation errors belo
   }
   CHECK(translation < 0.05);
   CHECK(rotation < 0.2);
+}
+
+TEST_CASE("tracking between two images: the avatar only chooses the voxels", "[imaging]") {
+  // The Images fit compares the two scans' own intensities; the old avatar only selects which
+  // voxels of the old scan take part. So tracking with the segmented avatar and with the true
+  // shape must give nearly the same rotation (the selections differ by the segmentation's
+  // surface error, ~0.1 voxel), and both the true one (noise-free scans: what is left is the
+  // interpolation of the new scan and the voxels' partial volume).
+  AvatarOptions o;
+  o.material.voxelSize_m = 1e-5;
+  const AvatarPtr truth = makeEllipsoidAvatar(Eigen::Vector3d(10, 7.8, 6), o);
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -2, 0.5).normalized()));
+  const Eigen::AngleAxisd turn(3.0 * M_PI / 180.0, Eigen::Vector3d(2, 1, -1).normalized());
+  const Eigen::Vector3d centre_vox(17.3, 16.8, 17.1), shift_vox(0.6, -1.1, 0.35);
+  const PlacedGrain a{truth, centre_vox * 1e-5, q0};
+  const PlacedGrain b{truth, (centre_vox + shift_vox) * 1e-5, Eigen::Quaterniond(turn) * q0};
+  ScanGeometry geometry;
+  geometry.dims = Eigen::Vector3i::Constant(35);
+  geometry.voxelSize_m = 1e-5;
+  ScanOptions scan;
+  scan.psfSigma_vox = 0.7;
+  ImagingOptions imaging;
+  imaging.keepFilteredImage = true;
+  const ImagingResult ra =
+      scanToAvatars(renderScan(scanObjects({a}, geometry), geometry, scan), imaging);
+  const ImagingResult rb =
+      scanToAvatars(renderScan(scanObjects({b}, geometry), geometry, scan), imaging);
+  REQUIRE(ra.grains.size() == 1);
+  REQUIRE(rb.grains.size() == 1);
+  const ImageLevelSet imageA{&ra.filtered, grainPhases(ra, ra.grains[0])};
+  const ImageLevelSet imageB{&rb.filtered, grainPhases(rb, rb.grains[0])};
+  auto rotationError_deg = [&](const GrainMotion& m) {
+    return Eigen::AngleAxisd(m.rotation.toRotationMatrix() * turn.toRotationMatrix().transpose())
+               .angle() *
+           180.0 / M_PI;
+  };
+  const GrainMotion segmented =
+      trackGrainBetweenImages(ra.grains[0].grain, imageA, rb.grains[0].grain, imageB);
+  const GrainMotion trueShape = trackGrainBetweenImages(a, imageA, b, imageB);
+  CHECK(segmented.converged);
+  CHECK(trueShape.converged);
+  const double apart_deg = Eigen::AngleAxisd(segmented.rotation.toRotationMatrix() *
+                                             trueShape.rotation.toRotationMatrix().transpose())
+                               .angle() *
+                           180.0 / M_PI;
+  INFO("segmented " << rotationError_deg(segmented) << " deg, true shape "
+                    << rotationError_deg(trueShape) << " deg off, " << apart_deg << " apart");
+  // Measured: 0.018 apart, 0.056 and 0.040 degree off (the Distance fit with the segmented
+  // avatar: 0.064 on this pose; over 8 random poses of this grain the Images fit is 0.027 off).
+  CHECK(apart_deg < 0.03);
+  CHECK(rotationError_deg(segmented) < 0.1);
+  CHECK(rotationError_deg(trueShape) < 0.1);
+  // About the true centroid the translation is the true shift.
+  CHECK((trueShape.translation_m / 1e-5 - shift_vox).norm() < 0.01);
 }
 
 TEST_CASE("contact normals from two level sets: error below target for convex contacts",

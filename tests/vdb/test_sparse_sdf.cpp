@@ -102,3 +102,37 @@ TEST_CASE("the cached accessors return exactly the per-voxel samples", "[vdb]") 
   CHECK(flagged > 2000);  // the points cover deep, far and off-grid samples too
   CHECK(flagged < 38000);
 }
+
+TEST_CASE("the stored-block screen never hides a real sample", "[vdb]") {
+  // anyBlockStored(lo, hi) false must mean no real (unflagged) sample has its nearest voxels in
+  // the box: callers skip such boxes without sampling them. Points of random offset from the
+  // grid: the screen of grain_tracking.cpp's images fit.
+  const SparseSdf f = SparseSdf::fromDense(sphereDense(9.5, 16, 0.21));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-16.f, 16.f);
+  int real = 0, screenedOut = 0;
+  for (int s = 0; s < 20000; ++s) {
+    const Eigen::Vector3f p(u(rng), u(rng), u(rng));
+    const Eigen::Vector3i below = p.array().floor().cast<int>();
+    const bool stored = f.anyBlockStored(below, below + Eigen::Vector3i::Ones());
+    const PhiGrad sample = f.sampleByValue(p.x(), p.y(), p.z());
+    float nearest = 0.f;
+    const bool nearestReal =
+        f.value(int(std::lround(p.x())), int(std::lround(p.y())), int(std::lround(p.z())), nearest);
+    if (!sample.outsideBand) {
+      ++real;
+      REQUIRE(stored);
+      // The one-lookup screen of grain tracking: a real sample has a real nearest voxel, within
+      // half a voxel diagonal (x 1.1) of its value.
+      REQUIRE(nearestReal);
+      REQUIRE(std::abs(nearest - sample.phi) <= 0.96f);
+    }
+    screenedOut += !stored;
+  }
+  CHECK(real > 1000);
+  CHECK(screenedOut > 5000);  // the screen does cull: the sphere's inside and the far corners
+  CHECK_FALSE(f.anyBlockStored(Eigen::Vector3i::Constant(40), Eigen::Vector3i::Constant(50)));
+  CHECK_FALSE(
+      f.anyBlockStored(Eigen::Vector3i::Constant(0), Eigen::Vector3i::Constant(2)));  // deep inside
+  CHECK(f.anyBlockStored(Eigen::Vector3i::Constant(-16), Eigen::Vector3i::Constant(16)));
+}
