@@ -15,7 +15,8 @@
 namespace avatar::bench {
 void runVdbSuite();
 void runAnalysisSuite(std::size_t grains);
-void runImagingAccuracy(int trials, std::string only);
+void runImagingAccuracy(int trials, std::string only, double onlyDiameter_vox, double onlyNoise,
+                        int firstTrial);
 void runImagingSegmentation(std::size_t grains, double brightnessSpread,
                             const std::vector<std::string>& flags);
 void runImagingPipeline(std::size_t grains, int size);
@@ -36,8 +37,10 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-accuracy") == 0) {
-    avatar::bench::runImagingAccuracy(argc >= 3 ? std::atoi(argv[2]) : 20,
-                                      argc >= 4 ? argv[3] : "");
+    avatar::bench::runImagingAccuracy(argc >= 3 ? std::atoi(argv[2]) : 20, argc >= 4 ? argv[3] : "",
+                                      argc >= 5 ? std::atof(argv[4]) : 0.0,
+                                      argc >= 6 ? std::atof(argv[5]) : -1.0,
+                                      argc >= 7 ? std::atoi(argv[6]) : 0);
     return 0;
   }
   if (argc >= 2 && std::strcmp(argv[1], "imaging-segmentation") == 0) {
@@ -75,7 +78,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
-               "[tracking|tracking-distance|contacts|bound]\n"
+               "[all|tracking|tracking-distance|contacts|bound]\n"
+               "         [DIAMETER_VOX] [NOISE] [FIRST_TRIAL]\n"
                "       | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity] "
                "[blur=VOXELS]\n"
                "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n"

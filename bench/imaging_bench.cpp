@@ -1,10 +1,13 @@
 // LS-imaging benchmarks (issue: LS-imaging):
-//   imaging-accuracy [TRIALS] [tracking|tracking-distance|contacts|bound]  tracking and
+//   imaging-accuracy [TRIALS] [all|tracking|tracking-distance|contacts|bound] [DIAMETER_VOX]
+//                    [NOISE] [FIRST_TRIAL]  tracking and
 //                              contact-normal errors on synthetic scans, D = 20, 30, 40 voxels,
 //                              noise 0, 2.5 and 5 % of the contrast (histograms: CSV files in
 //                              ./imaging-bench/); tracking-distance: the tracking with the
 //                              previous (Distance) fit; bound: the Cramer-Rao bound of the
-//                              tracking trials instead;
+//                              tracking trials instead; DIAMETER_VOX / NOISE (> 0 / >= 0): only
+//                              that line; FIRST_TRIAL: trials FIRST_TRIAL.. (a 1,000-trial set
+//                              run in parts, each trial's seed fixed by its number);
 //   imaging-segmentation [N] [SPREAD] [gac|region] [global-intensity]  a deposited specimen of
 //                              N irregular grains, scanned and segmented; SPREAD > 0: grain
 //                              brightness uniform in [1 - SPREAD, 1] of the contrast (mixed
@@ -119,7 +122,9 @@ void runTrackingBound(int trials) {
     }
 }
 
-void runImagingAccuracy(int trials, std::string only) {
+void runImagingAccuracy(int trials, std::string only, double onlyDiameter_vox, double onlyNoise,
+                        int firstTrial) {
+  if (only == "all") only.clear();
   if (only == "bound") return runTrackingBound(trials);
   // "tracking-distance": the tracking trials with the previous fit (the avatar's shell against
   // the inverted edge profile), to compare in one run.
@@ -132,9 +137,12 @@ void runImagingAccuracy(int trials, std::string only) {
       tracking.imageFit == TrackingOptions::ImageFit::Images ? "images" : "distance";
   for (double d : {20.0, 30.0, 40.0})
     for (double noise : {0.0, 0.025, 0.05}) {
+      if ((onlyDiameter_vox > 0.0 && d != onlyDiameter_vox) ||
+          (onlyNoise >= 0.0 && std::abs(noise - onlyNoise) > 1e-9))
+        continue;
       std::vector<double> translation, rotation, ms;
       int converged = 0;
-      for (int s = 0; s < trials && only != "contacts"; ++s) {
+      for (int s = firstTrial; s < firstTrial + trials && only != "contacts"; ++s) {
         const TrackingTrialResult r =
             trackingTrial(trialScan(d, noise, kTrackingSeed0 + uint32_t(s)), tracking);
         translation.push_back(r.translationError_vox);
@@ -142,23 +150,28 @@ void runImagingAccuracy(int trials, std::string only) {
         ms.push_back(r.trackingTime_ms);
         converged += r.converged;
       }
+      // A set run in parts keeps each part's histograms (named by its first trial).
+      const std::string part = firstTrial > 0 ? "_from" + std::to_string(firstTrial) : "";
       char name[96];
       std::snprintf(name, sizeof(name), "tracking_d%.0f_noise%.3f", d, noise);
-      writeHistogram(std::string(name) + "_translation_vox", translation, 0.01);
-      writeHistogram(std::string(name) + "_rotation_deg", rotation, 0.05);
+      if (only != "contacts") {
+        writeHistogram(std::string(name) + part + "_translation_vox", translation, 0.01);
+        writeHistogram(std::string(name) + part + "_rotation_deg", rotation, 0.05);
+      }
       if (only != "contacts")
         std::printf(
             "BENCH tracking diameter_vox=%.0f noise=%.3f trials=%d translation_mean_vox=%.4f "
             "rotation_mean_deg=%.4f "
-            "ms_per_grain=%.2f converged=%d fit=%s\n",
-            d, noise, trials, mean(translation), mean(rotation), mean(ms), converged, fitName);
+            "ms_per_grain=%.2f converged=%d fit=%s first_trial=%d\n",
+            d, noise, trials, mean(translation), mean(rotation), mean(ms), converged, fitName,
+            firstTrial);
       std::fflush(stdout);
       for (ContactType type :
            {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
         if (only == "tracking") break;
         std::vector<double> errors;
         int failed = 0;
-        for (int s = 0; s < trials; ++s) {
+        for (int s = firstTrial; s < firstTrial + trials; ++s) {
           try {
             errors.push_back(
                 contactNormalTrial(trialScan(d, noise, kContactSeed0 + uint32_t(s)), type));
@@ -168,11 +181,11 @@ void runImagingAccuracy(int trials, std::string only) {
         }
         std::snprintf(name, sizeof(name), "contact_%s_d%.0f_noise%.3f",
                       contactTypeName(type).c_str(), d, noise);
-        writeHistogram(name, errors, 0.05);
+        writeHistogram(name + part, errors, 0.05);
         std::printf(
             "BENCH contact_normal diameter_vox=%.0f noise=%.3f type=%s trials=%d mean_deg=%.4f "
-            "failed=%d\n",
-            d, noise, contactTypeName(type).c_str(), trials, mean(errors), failed);
+            "failed=%d first_trial=%d\n",
+            d, noise, contactTypeName(type).c_str(), trials, mean(errors), failed, firstTrial);
         std::fflush(stdout);
       }
     }

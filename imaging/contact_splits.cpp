@@ -222,7 +222,15 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
           outward[side].push_back(-g.normalized() *
                                   (phases.grainMean > phases.voidMean ? 1.0 : -1.0));
         }
-    // Only the faces that look at each other: a plate's far side lies within the ring too.
+    // Only the faces that look at each other: a plate's far side lies within the ring too. A
+    // grain with few of them on the ring is a ball nested in a cup: most of its underside is
+    // neck. Measured on the accuracy trials: a D = 20 ball in a cup has 0.02-0.14 facing edge
+    // points per voxel^2 of the ring's (flat) area, every other contact (D = 20 and 40,
+    // convex-convex, -flat, -concave) 0.9-2.2; fitted on its few (12-80) the ball came out of
+    // radius 10.7-11.8 for 10, or a plane, and the split cut 11 % off it in 1 trial in 8 (its
+    // contact normal erred by 1.2 degrees on average there).
+    constexpr double kMinFacingPerRingArea = 0.5;
+    const double ringArea = M_PI * (outer * outer - inner * inner);
     if (ownVoxels[0].empty() || ownVoxels[1].empty()) return;
     Eigen::Vector3d towards = Eigen::Vector3d::Zero();
     for (const auto& v : ownVoxels[1]) towards += v / double(ownVoxels[1].size());
@@ -233,7 +241,9 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
       for (std::size_t q = 0; q < points[side].size(); ++q)
         if (outward[side][q].dot(side == 0 ? towards : -towards) > 0.3)
           facing.push_back(points[side][q]);
-      points[side] = facing.size() >= 12 ? std::move(facing) : std::move(anywhere[side]);
+      const bool enough =
+          facing.size() >= 12 && double(facing.size()) >= kMinFacingPerRingArea * ringArea;
+      points[side] = enough ? std::move(facing) : std::move(anywhere[side]);
     }
     if (points[0].size() < 12 || points[1].size() < 12) return;
     LocalSurface* surface[2] = {&c.firstSurface, &c.secondSurface};

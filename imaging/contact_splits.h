@@ -42,8 +42,9 @@ struct ContactSplit {
 };
 
 /// One split per pair of labels sharing watershed faces whose two fits succeeded (at least 12
-/// edge points each: on the ring, facing the other grain; else anywhere on the grain's free
-/// surface within 12 voxels of the neck), from the denoised image and its phases.
+/// edge points each: on the ring, facing the other grain, where at least half a point per
+/// voxel^2 of the ring does; else anywhere on the grain's free surface within 12 voxels of the
+/// neck), from the denoised image and its phases.
 /// TBB-parallel over pairs. A cup's ring mixes the dimple with its rim and outer surface: its
 /// sphere is the better of a trimmed least-squares fit and a consensus (RANSAC) fit.
 /// grainMeans (optional, index label - 1): each grain's own intensity (grain_intensity.h), whose

@@ -127,6 +127,18 @@ TEST_CASE("contact normals from two level sets: error below target for convex co
   CHECK(concave30 < 0.4);
 }
 
+TEST_CASE("a ball nested in a cup is split by its whole free surface", "[imaging]") {
+  // Noise-free D = 20 trials where the ball had only 12-80 edge points facing the cup on the
+  // contact's ring: fitted on those, its sphere came out a plane or of radius 10.7-11.8 for 10,
+  // the split cut 11 % off the ball and the normal erred by 1.14 and 5.63 degrees. Fitted on its
+  // free surface (contact_splits.cpp): 0.32 and 0.27.
+  for (uint32_t seed : {2003u, 2153u}) {
+    const double e = contactNormalTrial(trialScan(20.0, 0.0, seed), ContactType::ConvexConcave);
+    INFO("seed " << seed << ": " << e << " deg");
+    CHECK(e < 0.6);
+  }
+}
+
 TEST_CASE("pose Fisher information of a blurred sphere matches its closed form", "[imaging]") {
   // A sphere of radius R under a Gaussian blur sigma: the image is the edge profile k of the
   // signed distance, so F_xx = (1/n^2) sum (dI/dx)^2 = (1/n^2) int_S n_x^2 dA int k^2 ds
