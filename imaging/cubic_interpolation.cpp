@@ -65,35 +65,55 @@ Volume bSplineCoefficients(const Volume& image, Eigen::Vector3i lo, Eigen::Vecto
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) c.at(i, j, k) = image.at(lo.x() + i, lo.y() + j, lo.z() + k);
   const double z = std::sqrt(3.0) - 2.0;
-  std::vector<double> line;
+  // Each axis filters the lines along it in bundles of nx (one per x index, x innermost, so the
+  // recursion walks contiguous rows): one line at a time along y and z, each value a stride away,
+  // took a quarter of a D = 40 grain's tracking (7 of 28 ms). Per value the arithmetic is the same
+  // as one line at a time. Along x the bundle is a single line.
+  std::vector<double> lines;
+  const std::size_t strideOf[3] = {1, std::size_t(n.x()), std::size_t(n.x()) * std::size_t(n.y())};
   for (int axis = 0; axis < 3; ++axis) {
     const int len = n[axis];
     if (len < 2) continue;
-    line.resize(std::size_t(len));
-    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    for (int b = 0; b < n[v]; ++b)
-      for (int a = 0; a < n[u]; ++a) {
-        Eigen::Vector3i q;
-        q[u] = a, q[v] = b;
-        for (int t = 0; t < len; ++t) {
-          q[axis] = t;
-          line[std::size_t(t)] = 6.0 * c.at(q.x(), q.y(), q.z());  // the gain (1 - z)(1 - 1/z)
-        }
-        // Causal pass, started from the mirrored sum (z^24 < 1e-13).
-        double sum = line[0], zk = z;
-        for (int t = 1; t < std::min(len, 24); ++t, zk *= z) sum += zk * line[std::size_t(t)];
-        line[0] = sum;
-        for (int t = 1; t < len; ++t) line[std::size_t(t)] += z * line[std::size_t(t - 1)];
-        // Anti-causal pass.
-        line[std::size_t(len - 1)] =
-            z / (z * z - 1.0) * (line[std::size_t(len - 1)] + z * line[std::size_t(len - 2)]);
-        for (int t = len - 2; t >= 0; --t)
-          line[std::size_t(t)] = z * (line[std::size_t(t + 1)] - line[std::size_t(t)]);
-        for (int t = 0; t < len; ++t) {
-          q[axis] = t;
-          c.at(q.x(), q.y(), q.z()) = float(line[std::size_t(t)]);
-        }
+    const int width = axis == 0 ? 1 : n.x();  // lines per bundle
+    // Bundles: along x one per (j, k); along y one per k; along z one per j. first: the linear
+    // index of a bundle's first value, each line i further on by i, each step along it by step.
+    const int bundles = axis == 0 ? n.y() * n.z() : (axis == 1 ? n.z() : n.y());
+    const std::size_t step = strideOf[axis];
+    auto first = [&](int bundle) {
+      return axis == 1 ? std::size_t(bundle) * strideOf[2]
+                       : std::size_t(bundle) * strideOf[1];  // x: (j, k) in order; z: j
+    };
+    lines.resize(std::size_t(len) * std::size_t(width));
+    for (int bundle = 0; bundle < bundles; ++bundle) {
+      float* values = c.values.data() + first(bundle);
+      for (int t = 0; t < len; ++t)
+        for (int i = 0; i < width; ++i)
+          lines[std::size_t(t) * width + i] =
+              6.0 * values[std::size_t(t) * step + i];  // gain (1 - z)(1 - 1/z)
+      double* row0 = lines.data();
+      // Causal pass, started from the mirrored sum (z^24 < 1e-13).
+      double zk = z;
+      for (int t = 1; t < std::min(len, 24); ++t, zk *= z) {
+        const double* row = row0 + std::size_t(t) * width;
+        for (int i = 0; i < width; ++i) row0[i] += zk * row[i];
       }
+      for (int t = 1; t < len; ++t) {
+        double* row = row0 + std::size_t(t) * width;
+        const double* previous = row - width;
+        for (int i = 0; i < width; ++i) row[i] += z * previous[i];
+      }
+      // Anti-causal pass.
+      double* last = row0 + std::size_t(len - 1) * width;
+      for (int i = 0; i < width; ++i) last[i] = z / (z * z - 1.0) * (last[i] + z * last[i - width]);
+      for (int t = len - 2; t >= 0; --t) {
+        double* row = row0 + std::size_t(t) * width;
+        const double* next = row + width;
+        for (int i = 0; i < width; ++i) row[i] = z * (next[i] - row[i]);
+      }
+      for (int t = 0; t < len; ++t)
+        for (int i = 0; i < width; ++i)
+          values[std::size_t(t) * step + i] = float(lines[std::size_t(t) * width + i]);
+    }
   }
   return c;
 }

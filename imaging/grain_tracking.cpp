@@ -84,6 +84,15 @@ struct MismatchFunctor {
   }
 };
 
+// Which of n points to keep so that at most maxCount remain (0: no cap): every k-th, k
+// fractional, in their order (lattice order spreads them over the whole surface).
+std::vector<std::size_t> everyKth(std::size_t n, std::size_t maxCount) {
+  const double stride = (maxCount > 0 && n > maxCount) ? double(n) / double(maxCount) : 1.0;
+  std::vector<std::size_t> kept;
+  for (double q = 0.0; std::size_t(q) < n; q += stride) kept.push_back(std::size_t(q));
+  return kept;
+}
+
 // Points of the old grain's shell: lattice points of its frame with phi in [lo, hi] (old voxels).
 // blurShift_vox2 > 0: phi_old is moved by blurShift kappa, where a blurred image's edge lies
 // (sigma^2 / 2 kappa inside a convex surface), so that it compares with the image's distance.
@@ -126,13 +135,10 @@ std::vector<ShellPoint> shellPoints(const PlacedGrain& before, double lo, double
               band.emplace_back(m, double(s.phi));
             }
       }
-  // Every k-th point (lattice order spreads them over the whole surface) before the costlier
-  // per-point work below.
-  const double stride =
-      (maxPoints > 0 && band.size() > maxPoints) ? double(band.size()) / double(maxPoints) : 1.0;
+  // At most maxPoints before the costlier per-point work below.
   std::vector<ShellPoint> points;
-  for (double q = 0.0; std::size_t(q) < band.size(); q += stride) {
-    const auto& [m, phi] = band[std::size_t(q)];
+  for (const std::size_t q : everyKth(band.size(), maxPoints)) {
+    const auto& [m, phi] = band[q];
     const Eigen::Vector3d offset = rOld * m;
     if (usable && !usable(centre + offset)) continue;
     double shift = 0.0;
@@ -219,10 +225,9 @@ GrainMotion trackGrainImageToImage(const PlacedGrain& before, const ImageLevelSe
   // beyond the band the clamped values bound no distance, so they cannot cull), then each voxel
   // by one lookup of its nearest value before its full stencil is sampled. A grain accessor:
   // image voxels visit the frame obliquely, which its 32^3 cache suits better than the 8^3 one.
-  const auto accessor = std::make_unique<SparseSdf::GrainAccessor>(old.field());
   constexpr int kBlock = 2;
   const double blockReach = 0.5 * std::sqrt(3.0) * (kBlock - 1) * scale + 1.0;
-  std::vector<ShellPoint> points;
+  std::vector<Eigen::Vector3i> candidates;  // voxels that pass both cheap screens
   for (int K = lo.z(); K <= hi.z(); K += kBlock)
     for (int J = lo.y(); J <= hi.y(); J += kBlock)
       for (int I = lo.x(); I <= hi.x(); I += kBlock) {
@@ -237,9 +242,8 @@ GrainMotion trackGrainImageToImage(const PlacedGrain& before, const ImageLevelSe
         for (int k = K; k < std::min(K + kBlock, hi.z() + 1); ++k)
           for (int j = J; j < std::min(J + kBlock, hi.y() + 1); ++j)
             for (int i = I; i < std::min(I + kBlock, hi.x() + 1); ++i) {
-              const Eigen::Vector3d y_img(i, j, k);
-              const Eigen::Vector3d offset = y_img * scale - centreOld;
-              const Eigen::Vector3d frame = toFrame * offset;
+              const Eigen::Vector3d frame =
+                  toFrame * (Eigen::Vector3d(i, j, k) * scale - centreOld);
               // One lookup first: the nearest voxel's value, within 0.96 of phi here (half a
               // diagonal, 1.1 for the interpolant's slope); not real means the sample is not.
               const Eigen::Vector3d index = frame + old.originIndex().cast<double>();
@@ -248,19 +252,32 @@ GrainMotion trackGrainImageToImage(const PlacedGrain& before, const ImageLevelSe
                                      int(std::lround(index.z())), nearest) ||
                   nearest < -reachIn - 0.96 || nearest > reachOut + 0.96)
                 continue;
-              const PhiGrad s = old.sampleFrame(*accessor, frame);
-              if (s.outsideBand || s.phi < -reachIn || s.phi > reachOut) continue;
-              if (usableBefore && !usableBefore(y_img)) continue;
-              if (usableAfter && !usableAfter(y_img + guess_img)) continue;
-              points.push_back({offset, (double(oldImage.at(i, j, k)) - vOld) / cOld, 1.0});
+              candidates.emplace_back(i, j, k);
             }
       }
+  // The full stencil samples are most of the search's cost. Where the screens pass many more
+  // voxels than the cap keeps, only every k-th candidate is sampled, kCandidatesPerPoint times
+  // the cap of them (of which every k-th is kept below). Measured at 5 % noise: D = 20 about
+  // 6,800 candidates, all sampled, 3,600 points (all kept); D = 30 15,300 and D = 40 27,600, of
+  // which 12,000 sampled give 6,500 points.
+  constexpr std::size_t kCandidatesPerPoint = 3;
+  const auto accessor = std::make_unique<SparseSdf::GrainAccessor>(old.field());
+  std::vector<ShellPoint> points;
+  for (const std::size_t q :
+       everyKth(candidates.size(), kCandidatesPerPoint * options.imagesFitMaxPoints)) {
+    const Eigen::Vector3i& v = candidates[q];
+    const Eigen::Vector3d y_img = v.cast<double>();
+    const Eigen::Vector3d offset = y_img * scale - centreOld;
+    const PhiGrad s = old.sampleFrame(*accessor, toFrame * offset);
+    if (s.outsideBand || s.phi < -reachIn || s.phi > reachOut) continue;
+    if (usableBefore && !usableBefore(y_img)) continue;
+    if (usableAfter && !usableAfter(y_img + guess_img)) continue;
+    points.push_back({offset, (double(oldImage.at(v.x(), v.y(), v.z())) - vOld) / cOld, 1.0});
+  }
   if (options.imagesFitMaxPoints > 0 && points.size() > options.imagesFitMaxPoints) {
-    // Every k-th voxel (lattice order spreads them over the whole surface).
-    const double stride = double(points.size()) / double(options.imagesFitMaxPoints);
     std::vector<ShellPoint> kept;
-    for (double q = 0.0; std::size_t(q) < points.size(); q += stride)
-      kept.push_back(points[std::size_t(q)]);
+    for (const std::size_t q : everyKth(points.size(), options.imagesFitMaxPoints))
+      kept.push_back(points[q]);
     points = std::move(kept);
   }
   // The new image about where the grain went, as cubic B-spline coefficients. The box reaches

@@ -43,6 +43,18 @@ TEST_CASE("grain kinematics from two scans: translation and rotation errors belo
   }
   CHECK(translation < 0.05);
   CHECK(rotation < 0.2);
+  // A D = 40 grain, whose band search samples only every k-th of its ~27,000 candidate voxels
+  // (0.021-0.026 degree at 2.5 % noise in the bench's 10-50 trials).
+  double rotation40 = 0.0;
+  for (int s = 0; s < 2; ++s) {
+    const TrackingTrialResult r = trackingTrial(trialScan(40.0, 0.02, uint32_t(100 + s)));
+    INFO("D = 40 trial " << s << ": translation " << r.translationError_vox << " vox, rotation "
+                         << r.rotationError_deg << " deg");
+    CHECK(r.converged);
+    CHECK(r.translationError_vox < 0.02);
+    rotation40 += r.rotationError_deg / 2;
+  }
+  CHECK(rotation40 < 0.1);
 }
 
 TEST_CASE("tracking between two images: the avatar only chooses the voxels", "[imaging]") {
