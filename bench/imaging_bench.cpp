@@ -157,15 +157,14 @@ void runImagingAccuracy(int trials, std::string only, double onlyDiameter_vox, d
       if (only != "contacts") {
         writeHistogram(std::string(name) + part + "_translation_vox", translation, 0.01);
         writeHistogram(std::string(name) + part + "_rotation_deg", rotation, 0.05);
-      }
-      if (only != "contacts")
         std::printf(
             "BENCH tracking diameter_vox=%.0f noise=%.3f trials=%d translation_mean_vox=%.4f "
             "rotation_mean_deg=%.4f "
             "ms_per_grain=%.2f converged=%d fit=%s first_trial=%d\n",
             d, noise, trials, mean(translation), mean(rotation), mean(ms), converged, fitName,
             firstTrial);
-      std::fflush(stdout);
+        std::fflush(stdout);
+      }
       for (ContactType type :
            {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
         if (only == "tracking") break;
