@@ -19,7 +19,8 @@
 // weighted by the edge's slope, the weight that least squares on the inverted profile
 // approximates. The segmented avatar then only chooses the voxels: its surface errors (the old
 // scan's noise, segmented) leave the residual, which is what kept the Distance fit at 1.3 times
-// the Cramer-Rao bound at D = 20 with 5 % noise (1.14 times now).
+// the Cramer-Rao bound at D = 20 with 5 % noise (1.03 times now: 0.193 degree over 1,000 trials
+// against a two-scan bound of 0.187 over 10).
 #pragma once
 
 #include "avatar/dem/scene.h"
@@ -52,7 +53,7 @@ struct TrackingOptions {
   /// trackGrainBetweenImages: what it fits (measured on the trials of `avatar-bench
   /// imaging-accuracy`, 5 % noise, 50 trials: rotation error 0.213 degree with Images against
   /// 0.240 with Distance at D = 20 voxels, 0.093 against 0.120 at D = 30, 0.056 against 0.080 at
-  /// D = 40).
+  /// D = 40; Images over 1,000 trials: 0.193, 0.090 and 0.054).
   ///   Images: the old image's voxels in the old grain's edge band against the new image at the
   ///   moved points (both intensities normalised by their grain's contrast; the new image by
   ///   cubic B-splines), one way: the segmented surface only chooses the voxels, its errors are
@@ -66,7 +67,8 @@ struct TrackingOptions {
   double imagesFitBand = 2.2;
   /// Images fit: at most this many voxels, every k-th (a D = 20 grain has about 3,600, D = 40
   /// about 15,000; there 4,000 gave 0.035 degree against 0.037 with all, 10 trials at 5 % noise,
-  /// for a quarter of the fit's cost).
+  /// for a quarter of the fit's cost). Where more than 3 times this many candidates pass the
+  /// band's cheap screens, only every k-th of them is sampled in full (grain_tracking.cpp).
   std::size_t imagesFitMaxPoints = 4000;
 };
 
