@@ -70,10 +70,9 @@ std::vector<int32_t> labelsOf(const std::vector<ImagedGrain>& grains) {
 
 // Everything one station's segmentation yields: the specimen, the grain table, the contacts.
 void writeStation(const std::string& dir, const std::string& suffix, const ImagingResult& r,
-                  const std::vector<PlacedGrain>& grains, double voxel_m) {
+                  double voxel_m) {
   writeGrainTable(dir + "/grains" + suffix + ".csv", r.grains, voxel_m);
-  writeImageContacts(dir + "/contacts" + suffix + ".csv", imageContacts(grains),
-                     labelsOf(r.grains));
+  writeImageContacts(dir + "/contacts" + suffix + ".csv", imagedContacts(r), labelsOf(r.grains));
 }
 
 }  // namespace
@@ -93,7 +92,7 @@ int runImage(int argc, char** argv) {
   // Only now that everything is in memory does the output folder appear.
   const std::vector<PlacedGrain> grains = placed(r.grains);
   writeSpecimen(out, grains, grainIds(r.grains));
-  writeStation(out, "", r, grains, voxel_m);
+  writeStation(out, "", r, voxel_m);
   writeSceneVdb(out + "/scene.vdb", grains, voxel_m);
   std::printf("IMAGE voxels=%dx%dx%d grains=%zu otsu=%.6g edge_blur_vox=%.3f wall_s=%.2f\n",
               dims.x(), dims.y(), dims.z(), r.grains.size(), r.otsu.threshold,
@@ -213,8 +212,8 @@ int runTrack(int argc, char** argv) {
         << "," << m.residual_vox << "," << m.points << "," << (m.converged ? 1 : 0) << "\n";
     }
   });
-  writeStation(out, "_a", ra, grainsA, voxel_m);
-  writeStation(out, "_b", rb, grainsB, voxel_m);
+  writeStation(out, "_a", ra, voxel_m);
+  writeStation(out, "_b", rb, voxel_m);
   std::printf("TRACK grains_a=%zu grains_b=%zu tracked=%zu ms_per_grain=%.2f\n", ra.grains.size(),
               rb.grains.size(), tracked, tracked ? ms / double(tracked) : 0.0);
   return 0;

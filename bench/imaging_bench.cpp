@@ -30,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -190,6 +191,62 @@ void runImagingAccuracy(int trials, std::string only, double onlyDiameter_vox, d
     }
 }
 
+// The contact normals of a segmented packed specimen of irregular grains against the truth's:
+// the true avatars' own level-set contacts (imageContacts: their proximity is not flat, they
+// overlap or gap as placed), for the pairs whose both grains were matched (each the other's
+// nearest centroid). The scan's contacts both ways: the pipeline's (imagedContacts, the neck
+// fit where it succeeded) and the segmented avatars' level sets alone.
+void scoreIrregularContacts(const std::vector<PlacedGrain>& truth, const ImagingResult& r) {
+  std::vector<PlacedGrain> found;
+  for (const ImagedGrain& g : r.grains) found.push_back(g.grain);
+  auto nearest = [](const std::vector<PlacedGrain>& in, const Eigen::Vector3d& x) {
+    std::size_t best = 0;
+    for (std::size_t g = 1; g < in.size(); ++g)
+      if ((in[g].position_m - x).norm() < (in[best].position_m - x).norm()) best = g;
+    return best;
+  };
+  std::vector<long> foundOf(truth.size(), -1);
+  for (std::size_t t = 0; t < truth.size(); ++t) {
+    const std::size_t f = nearest(found, truth[t].position_m);
+    if (nearest(truth, found[f].position_m) == t) foundOf[t] = long(f);
+  }
+  using PairKey = std::pair<std::size_t, std::size_t>;
+  auto byPair = [](const std::vector<ImageContact>& list) {
+    std::map<PairKey, Eigen::Vector3d> out;
+    for (const ImageContact& c : list) out[{c.first, c.second}] = c.normal;
+    return out;
+  };
+  const auto pipeline = byPair(imagedContacts(r)), levelSets = byPair(imageContacts(found));
+  std::vector<double> neckErrors, levelSetErrors;
+  std::size_t pairs = 0;
+  for (const ImageContact& t : imageContacts(truth)) {
+    if (foundOf[t.first] < 0 || foundOf[t.second] < 0) continue;
+    ++pairs;
+    const std::size_t a = std::size_t(foundOf[t.first]), b = std::size_t(foundOf[t.second]);
+    const PairKey key{std::min(a, b), std::max(a, b)};
+    auto angle = [&](const Eigen::Vector3d& n) {
+      return std::acos(std::min(1.0, std::abs(n.dot(t.normal)))) * 180.0 / M_PI;
+    };
+    const auto p = pipeline.find(key), l = levelSets.find(key);
+    if (p == pipeline.end() || l == levelSets.end()) continue;
+    neckErrors.push_back(angle(p->second));
+    levelSetErrors.push_back(angle(l->second));
+  }
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const std::size_t fitted = std::size_t(std::count_if(
+      r.splits.begin(), r.splits.end(), [](const ContactSplit& c) { return c.neckFitted; }));
+  std::printf(
+      "BENCH irregular_contacts truth_pairs=%zu found_pairs=%zu splits=%zu neck_fitted=%zu "
+      "pipeline_mean_deg=%.4f pipeline_median_deg=%.4f level_sets_mean_deg=%.4f "
+      "level_sets_median_deg=%.4f\n",
+      pairs, neckErrors.size(), r.splits.size(), fitted, mean(neckErrors), median(neckErrors),
+      mean(levelSetErrors), median(levelSetErrors));
+}
+
 void runImagingSegmentation(std::size_t grains, double brightnessSpread,
                             const std::vector<std::string>& flags) {
   const double diameter_m = 1.2e-3, voxel_m = diameter_m / 20.0;
@@ -224,6 +281,7 @@ void runImagingSegmentation(std::size_t grains, double brightnessSpread,
       s.truthGrains, s.foundGrains, s.matchedFraction, s.volumeErrorMedian, s.surfaceRms_vox,
       brightnessSpread, int(io.ownGrainIntensity),
       io.surface.evolution == GrainEvolution::GeodesicActiveContour ? "gac" : "region", r.phases.edgeBlur_vox);
+  scoreIrregularContacts(inScanFrame(truth, geometry), r);
 }
 
 void runImagingContacts(int across) {
@@ -296,12 +354,15 @@ void runImagingPipeline(std::size_t grains, int size) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double hostun = 750.0 * 750.0 * 1500.0 / (double(size) * size * size);
+  // How many touching pairs' surfaces the neck fit refined (neck_fit.h) on these irregular grains.
+  const std::size_t fitted = std::size_t(std::count_if(
+      r.splits.begin(), r.splits.end(), [](const ContactSplit& c) { return c.neckFitted; }));
   std::printf(
       "BENCH pipeline size=%d grains=%zu found=%zu wall_s=%.1f peak_rss_mb=%.0f "
       "hostun_projected_s=%.0f "
-      "hostun_projected_rss_mb=%.0f render_s=%.1f\n",
+      "hostun_projected_rss_mb=%.0f render_s=%.1f splits=%zu neck_fitted=%zu\n",
       size, specimen.size(), r.grains.size(), wall, peakRssMb(), wall * hostun,
-      peakRssMb() * hostun, render);
+      peakRssMb() * hostun, render, r.splits.size(), fitted);
 }
 
 }  // namespace avatar::bench

@@ -11,6 +11,7 @@ add_library(avatar_imaging
   watershed.cpp
   grain_intensity.cpp
   contact_splits.cpp
+  neck_fit.cpp
   grain_level_set.cpp
   edge_profile.cpp
   cubic_interpolation.cpp

@@ -288,8 +288,14 @@ double contactNormalTrial(const TrialScan& t, ContactType type) {
   if (&gs == &go) throw std::runtime_error("trial: the two grains were segmented as one");
   ImageContactOptions co;
   co.touching_vox = 2.0;
-  const auto contact = imageContact(gs.grain, go.grain, co);
-  if (!contact) throw std::runtime_error("trial: no contact found between the touching grains");
+  const std::size_t s = std::size_t(&gs - result.grains.data()),
+                    o = std::size_t(&go - result.grains.data());
+  const std::vector<ImageContact> contacts = imagedContacts(result, co);
+  const auto contact = std::find_if(contacts.begin(), contacts.end(), [&](const ImageContact& c) {
+    return c.first == std::min(s, o) && c.second == std::max(s, o);
+  });
+  if (contact == contacts.end())
+    throw std::runtime_error("trial: no contact found between the touching grains");
   const Eigen::Vector3d truth = rot * normalLocal;
   return std::acos(std::min(1.0, std::abs(contact->normal.dot(truth)))) * 180.0 / M_PI;
 }

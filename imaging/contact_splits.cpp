@@ -1,5 +1,7 @@
 #include "avatar/imaging/contact_splits.h"
 
+#include "avatar/imaging/neck_fit.h"
+
 #include <tbb/parallel_for.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -157,12 +159,13 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
     ContactSplit& c = pairs[p];
     // Each side's edge at its own mid grey (a bright grain beside a dim one: one mid grey for
     // both puts the bright one's edge points outside its surface and the split into the dim one).
-    float mid[2], contrast[2];
+    float mid[2], contrast[2], mean[2];
     for (int side = 0; side < 2; ++side) {
       const std::size_t label = std::size_t(side == 0 ? c.first : c.second);
       const PhaseModel own =
           grainMeans && label <= grainMeans->size() ? phases.withGrainMean((*grainMeans)[label - 1]) : phases;
       mid[side] = own.threshold();
+      mean[side] = own.grainMean;
       contrast[side] = std::abs(own.grainMean - own.voidMean);
     }
     // The ring where the gap is open, and (for a grain with too few edge points facing the other
@@ -271,6 +274,12 @@ std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& l
         else
           surface[side]->normal = -surface[side]->normal;
       }
+    }
+    if (const auto neck =
+            fitNeck(image, labels, c, mean[0], mean[1], phases.voidMean, phases.edgeBlur_vox)) {
+      c.neckFitted = true;
+      c.neckFirst = neck->first;
+      c.neckSecond = neck->second;
     }
     ok[p] = 1;
   });

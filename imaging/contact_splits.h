@@ -33,6 +33,11 @@ struct ContactSplit {
   Eigen::Vector3d neckCentre_vox = Eigen::Vector3d::Zero();
   double neckRadius_vox = 0.0;  ///< of the watershed interface (equal-area disc)
   LocalSurface firstSurface, secondSurface;
+  /// The two surfaces refined on the image's intensity in the neck (neck_fit.h), where that fit
+  /// succeeded; the contact's point and normal come from them (imagedContacts). The split below
+  /// stays the ring fits' (the avatars' necks were measured with it).
+  bool neckFitted = false;
+  LocalSurface neckFirst, neckSecond;
   /// Signed distance to the split, positive on `other`'s side, for a grain of the pair.
   double splitDistance(int32_t own, const Eigen::Vector3d& x) const {
     const LocalSurface& mine = own == first ? firstSurface : secondSurface;
@@ -49,6 +54,8 @@ struct ContactSplit {
 /// sphere is the better of a trimmed least-squares fit and a consensus (RANSAC) fit.
 /// grainMeans (optional, index label - 1): each grain's own intensity (grain_intensity.h), whose
 /// mid grey places its edge points; the image's phases.grainMean where absent.
+/// With phases.edgeBlur_vox > 0 each pair's surfaces are also refined on the neck's intensity
+/// (neck_fit.h).
 std::vector<ContactSplit> contactSplits(const Volume& image, const LabelField& labels,
                                         const PhaseModel& phases,
                                         const std::vector<float>* grainMeans = nullptr);

@@ -2,6 +2,7 @@
 
 #include "avatar/imaging/cubic_interpolation.h"
 #include "avatar/imaging/edge_profile.h"
+#include "avatar/imaging/least_squares_functor.h"
 
 #include <unsupported/Eigen/NonLinearOptimization>
 
@@ -33,13 +34,7 @@ Eigen::Vector3d rotate(const Eigen::Vector3d& r, const Eigen::Vector3d& p) {
 using NewLevelSet =
     std::function<bool(const Eigen::Vector3d& x_vox, double& phi, Eigen::Vector3d* gradient)>;
 
-struct MismatchFunctor {
-  using Scalar = double;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-
+struct MismatchFunctor : DynamicLeastSquaresFunctor {
   const std::vector<ShellPoint>* points;
   NewLevelSet phiNew;
   Eigen::Vector3d centre_vox;  ///< the old centroid, old avatar voxels, world axes

@@ -1,11 +1,14 @@
 #include "avatar/imaging/image_contacts.h"
 
+#include "avatar/imaging/neck_fit.h"
+#include "avatar/imaging/scan_to_avatars.h"
 #include "avatar/vdb/atomic_file.h"
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <mutex>
 
@@ -124,6 +127,38 @@ std::vector<ImageContact> imageContacts(const std::vector<PlacedGrain>& grains,
   std::sort(all.begin(), all.end(), [](const ImageContact& p, const ImageContact& q) {
     return p.first < q.first || (p.first == q.first && p.second < q.second);
   });
+  return all;
+}
+
+std::vector<ImageContact> imagedContacts(const ImagingResult& result,
+                                         const ImageContactOptions& options) {
+  std::vector<PlacedGrain> grains;
+  std::map<int32_t, std::size_t> indexOf;
+  for (std::size_t g = 0; g < result.grains.size(); ++g) {
+    grains.push_back(result.grains[g].grain);
+    indexOf[result.grains[g].label] = g;
+  }
+  std::map<std::pair<std::size_t, std::size_t>, ImageContact> byPair;
+  for (const ImageContact& c : imageContacts(grains, options)) byPair[{c.first, c.second}] = c;
+  const double voxel_m = result.voxelSize_m;
+  for (const ContactSplit& split : result.splits) {
+    if (!split.neckFitted) continue;
+    const auto a = indexOf.find(split.first), b = indexOf.find(split.second);
+    if (a == indexOf.end() || b == indexOf.end()) continue;
+    const auto approach = closestApproach(split.neckFirst, split.neckSecond, split.neckCentre_vox);
+    // Touching as for the level sets: f at the closest approach is half the gap.
+    if (!approach || 0.5 * approach->gap_vox > options.touching_vox) continue;
+    // Labels and grains run in the same order, so split.first is the contact's first grain.
+    ImageContact c;
+    c.first = std::min(a->second, b->second);
+    c.second = std::max(a->second, b->second);
+    c.centroid_m = approach->point_vox * voxel_m;
+    c.normal = a->second < b->second ? approach->normal : Eigen::Vector3d(-approach->normal);
+    c.minProximity_vox = 0.5 * approach->gap_vox;
+    byPair[{c.first, c.second}] = c;
+  }
+  std::vector<ImageContact> all;
+  for (const auto& [pair, c] : byPair) all.push_back(c);
   return all;
 }
 

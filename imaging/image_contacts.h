@@ -45,6 +45,20 @@ std::optional<ImageContact> imageContact(const PlacedGrain& first, const PlacedG
 std::vector<ImageContact> imageContacts(const std::vector<PlacedGrain>& grains,
                                         const ImageContactOptions& options = {});
 
+struct ImagingResult;
+
+/// The contacts of a segmented scan (scanToAvatars), indexed into result.grains: every pair
+/// whose neck fit succeeded (ContactSplit::neckFitted) takes its point and normal from the
+/// closest approach of the two fitted surfaces (neck_fit.h), every other touching pair from its
+/// level sets (imageContact). Why: in a neck the blur leaves unresolved, both avatars end on
+/// the same split surface, f is flat over the whole neck and the weighted centroid strays with
+/// every hundredth of a voxel of difference between the two avatars' copies of it; the normal
+/// then tilts by the split's curvature (a ball in a cup of twice its radius at D = 20: 4-6
+/// degrees per voxel of stray, 0.43 degree mean noise-free over 20 trials, against 0.034 from
+/// the neck fit).
+std::vector<ImageContact> imagedContacts(const ImagingResult& result,
+                                         const ImageContactOptions& options = {});
+
 /// CSV: first,second (the given ids), centroid x y z (m), normal x y z, min_proximity_vox. Atomic.
 void writeImageContacts(const std::string& path, const std::vector<ImageContact>& contacts,
                         const std::vector<int32_t>& ids);

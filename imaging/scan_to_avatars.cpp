@@ -28,6 +28,7 @@ ImagingResult scanToAvatars(Volume&& scan, const ImagingOptions& options) {
   if (!(scan.voxelSize_m > 0.0))
     throw std::invalid_argument("scan: voxel size unknown (give --voxel-size in metres)");
   ImagingResult result;
+  result.voxelSize_m = scan.voxelSize_m;
   Volume filtered = std::move(scan);  // denoised in place: one full copy fewer
   const Volume& volume = filtered;    // dimensions and voxel size
   gaussianSmooth(filtered, options.denoiseSigma_vox);
@@ -69,7 +70,8 @@ ImagingResult scanToAvatars(Volume&& scan, const ImagingOptions& options) {
   if (options.ownGrainIntensity && !(options.edgeBlur_vox > 0.0))
     result.phases.edgeBlur_vox =
         estimateEdgeBlurOfGrains_vox(filtered, result.labels, boxes, intensity, result.phases);
-  const std::vector<ContactSplit> splits = contactSplits(filtered, result.labels, result.phases, &intensity);
+  result.splits = contactSplits(filtered, result.labels, result.phases, &intensity);
+  const std::vector<ContactSplit>& splits = result.splits;
   std::vector<std::vector<const ContactSplit*>> splitsOf(boxes.size());
   for (const ContactSplit& c : splits) {
     splitsOf[std::size_t(c.first) - 1].push_back(&c);

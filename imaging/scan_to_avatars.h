@@ -9,6 +9,7 @@
 #pragma once
 
 #include "avatar/dem/scene.h"
+#include "avatar/imaging/contact_splits.h"
 #include "avatar/imaging/grain_level_set.h"
 #include "avatar/imaging/otsu_threshold.h"
 #include "avatar/imaging/watershed.h"
@@ -52,10 +53,14 @@ struct ImagedGrain {
 };
 
 struct ImagingResult {
+  double voxelSize_m = 0.0;         ///< the scan's
   std::vector<ImagedGrain> grains;  ///< by label
   TwoPhaseThreshold otsu;
   PhaseModel phases;
   LabelField labels;  ///< the watershed labels, image voxels
+  /// How each pair of touching labels divides its neck, with the surfaces fitted there (image
+  /// voxels): where imagedContacts (image_contacts.h) takes the contacts' normals from.
+  std::vector<ContactSplit> splits;
   Volume filtered;    ///< the denoised image, when ImagingOptions::keepFilteredImage
 };
 

@@ -30,6 +30,7 @@ add_executable(avatar_tests
   imaging/test_segmentation.cpp
   imaging/test_scan_to_avatars.cpp
   imaging/test_tracking_contacts.cpp
+  imaging/test_neck_fit.cpp
   imaging/test_cubic_interpolation.cpp
   analysis/test_kinematics.cpp
   analysis/test_shear_band.cpp

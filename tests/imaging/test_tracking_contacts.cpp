@@ -111,11 +111,11 @@ TEST_CASE("tracking between two images: the avatar only chooses the voxels", "[i
   CHECK((trueShape.translation_m / 1e-5 - shift_vox).norm() < 0.01);
 }
 
-TEST_CASE("contact normals from two level sets: error below target for convex contacts",
-          "[imaging]") {
-  // Convex-convex and convex-flat meet the 0.4 degree target. Convex-concave (a ball in a dimple
-  // of twice its radius) is near it at this D = 20 (0.35-0.62 over 10 trials; 2.9 before the
-  // cup's consensus sphere fit) and meets it at D = 30, checked below (README, known gaps).
+TEST_CASE("contact normals from images: error below target for every contact type", "[imaging]") {
+  // Each pair's two surfaces fitted on the neck's intensity (neck_fit.h). Measured on these
+  // trials (D = 20, 2 % noise): all below 0.1 degree; over 40 trials at 5 % noise 0.11
+  // (convex-convex), 0.08 (convex-flat), 0.25 (convex-concave). Before, from the two level sets
+  // alone: 0.22-0.31, 0.26-0.31 and 0.48-0.54 over 1,000 trials.
   for (ContactType type :
        {ContactType::ConvexConvex, ContactType::ConvexFlat, ContactType::ConvexConcave}) {
     double mean = 0.0;
@@ -123,11 +123,11 @@ TEST_CASE("contact normals from two level sets: error below target for convex co
     for (int s = 0; s < trials; ++s) {
       const double e = contactNormalTrial(trialScan(20.0, 0.02, uint32_t(200 + s)), type);
       INFO(contactTypeName(type) << " trial " << s << ": " << e << " deg");
-      CHECK(e < (type == ContactType::ConvexConcave ? 1.5 : 1.0));
+      CHECK(e < 1.0);
       mean += e / trials;
     }
     INFO(contactTypeName(type));
-    CHECK(mean < (type == ContactType::ConvexConcave ? 0.6 : 0.4));
+    CHECK(mean < 0.4);
   }
   double concave30 = 0.0;
   for (int s = 0; s < 3; ++s) {
@@ -143,11 +143,12 @@ TEST_CASE("a ball nested in a cup is split by its whole free surface", "[imaging
   // Noise-free D = 20 trials where the ball had only 12-80 edge points facing the cup on the
   // contact's ring: fitted on those, its sphere came out a plane or of radius 10.7-11.8 for 10,
   // the split cut 11 % off the ball and the normal erred by 1.14 and 5.63 degrees. Fitted on its
-  // free surface (contact_splits.cpp): 0.32 and 0.27.
+  // free surface (contact_splits.cpp): 0.32 and 0.27 from the level sets; 0.002 and 0.011 from
+  // the neck fit, which starts from these surfaces.
   for (uint32_t seed : {2003u, 2153u}) {
     const double e = contactNormalTrial(trialScan(20.0, 0.0, seed), ContactType::ConvexConcave);
     INFO("seed " << seed << ": " << e << " deg");
-    CHECK(e < 0.6);
+    CHECK(e < 0.1);
   }
 }
 
