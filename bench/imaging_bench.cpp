@@ -196,9 +196,14 @@ void runImagingAccuracy(int trials, std::string only, double onlyDiameter_vox, d
 // overlap or gap as placed), for the pairs whose both grains were matched (each the other's
 // nearest centroid). The scan's contacts both ways: the pipeline's (imagedContacts, the neck
 // fit where it succeeded) and the segmented avatars' level sets alone.
-void scoreIrregularContacts(const std::vector<PlacedGrain>& truth, const ImagingResult& r) {
-  std::vector<PlacedGrain> found;
-  for (const ImagedGrain& g : r.grains) found.push_back(g.grain);
+// How many touching pairs' surfaces the neck fit refined (neck_fit.h).
+std::size_t neckFittedPairs(const ImagingResult& r) {
+  return std::size_t(std::count_if(r.splits.begin(), r.splits.end(),
+                                   [](const ContactSplit& c) { return c.neckFitted; }));
+}
+
+void scoreIrregularContacts(const std::vector<PlacedGrain>& truth,
+                            const std::vector<PlacedGrain>& found, const ImagingResult& r) {
   auto nearest = [](const std::vector<PlacedGrain>& in, const Eigen::Vector3d& x) {
     std::size_t best = 0;
     for (std::size_t g = 1; g < in.size(); ++g)
@@ -237,14 +242,12 @@ void scoreIrregularContacts(const std::vector<PlacedGrain>& truth, const Imaging
     std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
     return v[v.size() / 2];
   };
-  const std::size_t fitted = std::size_t(std::count_if(
-      r.splits.begin(), r.splits.end(), [](const ContactSplit& c) { return c.neckFitted; }));
   std::printf(
       "BENCH irregular_contacts truth_pairs=%zu found_pairs=%zu splits=%zu neck_fitted=%zu "
       "pipeline_mean_deg=%.4f pipeline_median_deg=%.4f level_sets_mean_deg=%.4f "
       "level_sets_median_deg=%.4f\n",
-      pairs, neckErrors.size(), r.splits.size(), fitted, mean(neckErrors), median(neckErrors),
-      mean(levelSetErrors), median(levelSetErrors));
+      pairs, neckErrors.size(), r.splits.size(), neckFittedPairs(r), mean(neckErrors),
+      median(neckErrors), mean(levelSetErrors), median(levelSetErrors));
 }
 
 void runImagingSegmentation(std::size_t grains, double brightnessSpread,
@@ -281,7 +284,7 @@ void runImagingSegmentation(std::size_t grains, double brightnessSpread,
       s.truthGrains, s.foundGrains, s.matchedFraction, s.volumeErrorMedian, s.surfaceRms_vox,
       brightnessSpread, int(io.ownGrainIntensity),
       io.surface.evolution == GrainEvolution::GeodesicActiveContour ? "gac" : "region", r.phases.edgeBlur_vox);
-  scoreIrregularContacts(inScanFrame(truth, geometry), r);
+  scoreIrregularContacts(inScanFrame(truth, geometry), found, r);
 }
 
 void runImagingContacts(int across) {
@@ -354,15 +357,12 @@ void runImagingPipeline(std::size_t grains, int size) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double hostun = 750.0 * 750.0 * 1500.0 / (double(size) * size * size);
-  // How many touching pairs' surfaces the neck fit refined (neck_fit.h) on these irregular grains.
-  const std::size_t fitted = std::size_t(std::count_if(
-      r.splits.begin(), r.splits.end(), [](const ContactSplit& c) { return c.neckFitted; }));
   std::printf(
       "BENCH pipeline size=%d grains=%zu found=%zu wall_s=%.1f peak_rss_mb=%.0f "
       "hostun_projected_s=%.0f "
       "hostun_projected_rss_mb=%.0f render_s=%.1f splits=%zu neck_fitted=%zu\n",
       size, specimen.size(), r.grains.size(), wall, peakRssMb(), wall * hostun,
-      peakRssMb() * hostun, render, r.splits.size(), fitted);
+      peakRssMb() * hostun, render, r.splits.size(), neckFittedPairs(r));
 }
 
 }  // namespace avatar::bench

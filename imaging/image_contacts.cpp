@@ -148,7 +148,7 @@ std::vector<ImageContact> imagedContacts(const ImagingResult& result,
     const auto approach = closestApproach(split.neckFirst, split.neckSecond, split.neckCentre_vox);
     // Touching as for the level sets: f at the closest approach is half the gap.
     if (!approach || 0.5 * approach->gap_vox > options.touching_vox) continue;
-    // Labels and grains run in the same order, so split.first is the contact's first grain.
+    // The split's normal points from split.first; the contact's from its lower grain index.
     ImageContact c;
     c.first = std::min(a->second, b->second);
     c.second = std::max(a->second, b->second);
