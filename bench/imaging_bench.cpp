@@ -191,17 +191,17 @@ void runImagingAccuracy(int trials, std::string only, double onlyDiameter_vox, d
     }
 }
 
-// The contact normals of a segmented packed specimen of irregular grains against the truth's:
-// the true avatars' own level-set contacts (imageContacts: their proximity is not flat, they
-// overlap or gap as placed), for the pairs whose both grains were matched (each the other's
-// nearest centroid). The scan's contacts both ways: the pipeline's (imagedContacts, the neck
-// fit where it succeeded) and the segmented avatars' level sets alone.
 // How many touching pairs' surfaces the neck fit refined (neck_fit.h).
 std::size_t neckFittedPairs(const ImagingResult& r) {
   return std::size_t(std::count_if(r.splits.begin(), r.splits.end(),
                                    [](const ContactSplit& c) { return c.neckFitted; }));
 }
 
+// The contact normals of a segmented packed specimen of irregular grains against the truth's:
+// the true avatars' own level-set contacts (imageContacts: their proximity is not flat, they
+// overlap or gap as placed), for the pairs whose both grains were matched (each the other's
+// nearest centroid). The scan's contacts both ways: the pipeline's (imagedContacts, the neck
+// fit where it succeeded) and the segmented avatars' level sets alone.
 void scoreIrregularContacts(const std::vector<PlacedGrain>& truth,
                             const std::vector<PlacedGrain>& found, const ImagingResult& r) {
   auto nearest = [](const std::vector<PlacedGrain>& in, const Eigen::Vector3d& x) {
