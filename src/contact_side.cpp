@@ -59,10 +59,7 @@ SideSample sampleSide(const ContactSide& side, SparseSdf::Accessor* acc, const E
 
 double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc,
                          const Eigen::Vector3d& p) {
-  if (side.wall) {
-    if (side.wall->shape == Wall::Shape::Plane) return std::numeric_limits<double>::infinity();
-    return side.wall->grainsInside ? std::numeric_limits<double>::infinity() : side.wall->radius_m;
-  }
+  if (side.wall) return wallCurvatureRadius_m(*side.wall);
   const double voxel = side.avatar->voxelSize_m();
   const Eigen::Vector3f c = indexPoint(side, p);
   // For a signed distance, div grad phi = k1 + k2 comes from the two tangential directions alone
@@ -85,6 +82,12 @@ double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& acc,
   }
   if (!(divergence > 1e-6)) return std::numeric_limits<double>::infinity();
   return 2.0 / divergence * voxel;
+}
+
+double wallCurvatureRadius_m(const Wall& wall) {
+  if (wall.shape == Wall::Shape::Plane || wall.grainsInside)
+    return std::numeric_limits<double>::infinity();
+  return wall.radius_m;
 }
 
 double effectiveMass_kg(const ContactSide& a, const ContactSide& b) {

@@ -47,6 +47,10 @@ SideSample sampleSide(const ContactSide& side, SparseSdf::Accessor* accessor,
 double curvatureRadius_m(const ContactSide& side, SparseSdf::Accessor& accessor,
                          const Eigen::Vector3d& p_m);
 
+/// A wall's radius of curvature as a contact side (m): infinity for planes and for the inside of
+/// a cylinder (concave), the radius outside one.
+double wallCurvatureRadius_m(const Wall& wall);
+
 /// Effective mass of the two sides (infinite masses drop out).
 double effectiveMass_kg(const ContactSide& a, const ContactSide& b);
 

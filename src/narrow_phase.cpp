@@ -176,6 +176,29 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
   return hit;
 }
 
+double sphereRadius_m(const Avatar& a) { return double(a.sphereRadius_vox()) * a.voxelSize_m(); }
+
+/// A sphere A against a sphere or a wall B in closed form: overlap, normal (pushes A away from B)
+/// and the point midway through the overlap, appended to `hits` when they touch. Returns the gap
+/// between the surfaces (m; negative when they overlap).
+double sphereContact(const ContactSide& a, const ContactSide& b, std::vector<NodeHit>& hits) {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double centreToSurface_m = 0.0;  // from A's centre to B's surface, along `normal`
+  if (b.wall) {
+    centreToSurface_m = b.wall->phi_m(a.position_m, normal);
+  } else {
+    const Eigen::Vector3d d = a.position_m - b.position_m;
+    const double distance = d.norm();
+    if (distance > 0.0) normal = d / distance;
+    centreToSurface_m = distance - sphereRadius_m(*b.avatar);
+  }
+  const double radiusA = sphereRadius_m(*a.avatar);
+  const double overlap = radiusA - centreToSurface_m;
+  if (overlap > 0.0)
+    hits.push_back({0u, overlap, a.position_m - (radiusA - 0.5 * overlap) * normal, normal, false});
+  return -overlap;
+}
+
 }  // namespace
 
 void collide(const ContactSide& a, const ContactSide& b, const ContactModel& model,
@@ -185,6 +208,8 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   thread_local std::vector<ContactRecord> next;
   hits.clear();
   const bool perPair = options.mode == ContactMode::PerPair;
+  const bool closedForm = perPair && options.analyticSpheres && a.avatar->isSphere() &&
+                          (b.wall || b.avatar->isSphere());
   // Per pair: the nearest node on each side, touching or within a voxel of touching.
   NodeHit nearA{0, -std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(),
                 Eigen::Vector3d::UnitZ(), false};
@@ -193,10 +218,12 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   // as the grains move) instead of re-checking every node: contact tracking. The nodes are
   // checked again once the pair separates. A second, deeper contact region of two concave grains
   // is not looked for while one is tracked.
-  const bool tracked = perPair && options.refineDeepestPoint && records.size() == 1;
+  const bool tracked = !closedForm && perPair && options.refineDeepestPoint && records.size() == 1;
   std::size_t fromA = 0;
   double clearance = std::numeric_limits<double>::infinity();
-  if (!tracked) {
+  if (closedForm) {
+    clearance = sphereContact(a, b, hits);
+  } else if (!tracked) {
     findNodeHits(a, b, 0u, hits, result, perPair ? &nearA : nullptr, clearance);
     fromA = hits.size();
     if (!b.wall)
@@ -204,10 +231,10 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
                    clearance);
   }
   // Per pair the surfaces may be closer between nodes than at any node by the node gap.
-  if (perPair)
+  if (perPair && !closedForm)
     clearance -= std::max(a.avatar->nodeGap_vox() * a.avatar->voxelSize_m(),
                           b.avatar ? b.avatar->nodeGap_vox() * b.avatar->voxelSize_m() : 0.0);
-  if (perPair) {
+  if (perPair && !closedForm) {
     hits.clear();
     // Start from the nearest node, or from last step's contact point (on the same master side)
     // when tracking: the search then needs a step or two.
@@ -233,7 +260,7 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
         clearance = std::min(clearance, -best.overlap_m);  // the searched gap
       }
     }
-  } else {
+  } else if (!perPair) {
     for (std::size_t h = fromA; h < hits.size(); ++h) hits[h].normal = -hits[h].normal;
   }
 
@@ -241,7 +268,7 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   const double mEff = effectiveMass_kg(a, b);
   const Eigen::Vector3d relativeSpin = a.angularVelocity_rad_s - b.angularVelocity_rad_s;
   std::optional<SparseSdf::Accessor> accA, accB;
-  if (model.needsCurvature() && !hits.empty()) {
+  if (model.needsCurvature() && !hits.empty() && !closedForm) {
     accA.emplace(a.avatar->field());
     if (b.avatar) accB.emplace(b.avatar->field());
   }
@@ -262,7 +289,10 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
     g.relativeVelocity_m_s = a.pointVelocity_m_s(h.point_m) - b.pointVelocity_m_s(h.point_m);
     g.relativeAngularVelocity_rad_s = relativeSpin;
     g.effectiveMass_kg = mEff;
-    if (accA) {
+    if (closedForm && model.needsCurvature()) {
+      g.radiusA_m = sphereRadius_m(*a.avatar);
+      g.radiusB_m = b.wall ? wallCurvatureRadius_m(*b.wall) : sphereRadius_m(*b.avatar);
+    } else if (accA) {
       g.radiusA_m = curvatureRadius_m(a, *accA, h.point_m);
       g.radiusB_m = b.avatar ? curvatureRadius_m(b, *accB, h.point_m)
                              : curvatureRadius_m(b, *accA, h.point_m);

@@ -9,6 +9,9 @@
 //   PerPair: one contact per pair at the deepest point, refined on the surface between nodes so
 //            that the overlap is the true geometric one (classic pair laws such as Hertz and
 //            k_n * overlap hold for the pair; this is also how Yade's LevelSet contacts work).
+//            A sphere avatar against a sphere or a wall is then taken in closed form (the overlap
+//            along the line of centres, or to the wall from the centre): what the search would
+//            converge to, without sampling either level set.
 #pragma once
 
 #include "avatar/dem/contact_model.h"
@@ -53,6 +56,9 @@ struct PairResult {
 struct NarrowPhaseOptions {
   ContactMode mode = ContactMode::PerNode;
   bool refineDeepestPoint = true;  ///< per-pair mode: search the surface between nodes
+  /// Per-pair mode: sphere-sphere and sphere-wall pairs in closed form (Avatar::isSphere). Off,
+  /// they go through the level sets like any grain (the tests of that path turn it off).
+  bool analyticSpheres = true;
 };
 
 /// Computes the contacts of A and B (B may be a wall) over one step of dt_s. `records` holds the

@@ -17,9 +17,15 @@ void validate(const AvatarMaterial& m) {
 }
 
 Avatar::Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
-               const std::vector<Eigen::Vector3f>& nodesFrame_vox, const AvatarMaterial& material)
-    : field_(std::move(field)), originIndex_(originIndex), material_(material) {
+               const std::vector<Eigen::Vector3f>& nodesFrame_vox, const AvatarMaterial& material,
+               float sphereRadius_vox)
+    : field_(std::move(field)),
+      originIndex_(originIndex),
+      material_(material),
+      sphereRadius_vox_(sphereRadius_vox) {
   validate(material_);
+  if (!(sphereRadius_vox >= 0.f) || !std::isfinite(sphereRadius_vox))
+    throw std::invalid_argument("Avatar: sphere radius must be 0 (not a sphere) or positive");
   nodes_.reserve(nodesFrame_vox.size() * 3);
   for (const Eigen::Vector3f& n : nodesFrame_vox)
     for (int a = 0; a < 3; ++a) {

@@ -32,9 +32,12 @@ void validate(const AvatarMaterial& material);
 class Avatar {
  public:
   /// field: the level set in index coordinates; originIndex: index coordinates of the avatar
-  /// frame's origin (the centroid); nodesFrame_vox: surface nodes in the avatar frame.
+  /// frame's origin (the centroid); nodesFrame_vox: surface nodes in the avatar frame;
+  /// sphereRadius_vox: the radius of the exact sphere the field samples (centred on the origin),
+  /// 0 for any other shape.
   Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
-         const std::vector<Eigen::Vector3f>& nodesFrame_vox, const AvatarMaterial& material);
+         const std::vector<Eigen::Vector3f>& nodesFrame_vox, const AvatarMaterial& material,
+         float sphereRadius_vox = 0.f);
 
   // --- sampling (avatar frame, voxel units) ---
   /// phi and grad phi at a point of the avatar frame, in voxels.
@@ -75,6 +78,10 @@ class Avatar {
   const MassProperties& massProperties() const { return mass_; }
   double volume_vox3() const { return mass_.volume_vox3; }
   double equivalentDiameter_vox() const;
+  /// Radius (voxels) of the exact sphere this avatar is a level set of, centred on the frame's
+  /// origin; 0 when it is not one. The per-pair narrow phase uses closed forms for spheres.
+  float sphereRadius_vox() const { return sphereRadius_vox_; }
+  bool isSphere() const { return sphereRadius_vox_ > 0.f; }
 
   // --- physical quantities (SI) ---
   const AvatarMaterial& material() const { return material_; }
@@ -102,6 +109,7 @@ class Avatar {
   float boundingRadius_vox_ = 0.f;
   float nodeExtent_vox_ = 0.f;
   float nodeGap_vox_ = 0.f;
+  float sphereRadius_vox_ = 0.f;
 };
 
 }  // namespace avatar

@@ -24,7 +24,7 @@ DenseSdf denseFromMesh(const TriangleMesh& mesh, const BandWidth& band) {
 }
 
 AvatarPtr finish(const DenseSdf& dense, const AvatarOptions& options,
-                 std::vector<Eigen::Vector3f> nodes) {
+                 std::vector<Eigen::Vector3f> nodes, float sphereRadius_vox = 0.f) {
   validate(options.material);
   SparseSdf field = SparseSdf::fromDense(dense, options.band);
   const MassProperties mp = computeMassProperties(field.toDense());
@@ -36,7 +36,8 @@ AvatarPtr finish(const DenseSdf& dense, const AvatarOptions& options,
                               : float(std::cbrt(6.0 * mp.volume_vox3 / M_PI) / 10.0);
     nodes = seedSurfaceNodes(field, origin, spacing, options.seed);
   }
-  return std::make_shared<const Avatar>(std::move(field), origin, nodes, options.material);
+  return std::make_shared<const Avatar>(std::move(field), origin, nodes, options.material,
+                                        sphereRadius_vox);
 }
 
 // A valid material and a closed, non-empty mesh (an open one has no inside).
@@ -80,7 +81,8 @@ AvatarPtr makeSphereAvatar(double diameter_vox, const AvatarOptions& options) {
     for (int j = -half; j <= half; ++j)
       for (int i = -half; i <= half; ++i)
         dense.at(i, j, k) = float(std::sqrt(double(i * i + j * j + k * k)) - r);
-  return finish(dense, options, {});
+  // Centred on a lattice point, the grid is symmetric: its centroid is the sphere's centre.
+  return finish(dense, options, {}, float(r));
 }
 
 AvatarPtr makeStarShapedAvatar(const std::function<double(const Eigen::Vector3d&)>& radius_vox,

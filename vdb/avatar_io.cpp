@@ -84,6 +84,9 @@ openvdb::FloatGrid::Ptr avatarToGrid(const Avatar& avatar, const std::string& na
   grid->insertMeta("bounding_radius_vox", openvdb::FloatMetadata(avatar.boundingRadius_vox()));
   grid->insertMeta("origin_index_vox", openvdb::Vec3SMetadata(openvdb::Vec3s(
       avatar.originIndex().x(), avatar.originIndex().y(), avatar.originIndex().z())));
+  // Optional (absent: not a sphere), so files from before it read as they did.
+  if (avatar.isSphere())
+    grid->insertMeta("sphere_radius_vox", openvdb::FloatMetadata(avatar.sphereRadius_vox()));
   putBytes(*grid, "avatar_nodes", nodesToBytes(avatar));
   putBytes(*grid, "avatar_sparse_sdf", avatar.field().toBytes());
   return grid;
@@ -108,8 +111,10 @@ AvatarPtr avatarFromGrid(const openvdb::FloatGrid& grid, const AvatarMaterial* m
     if (!getBytes(grid, "avatar_nodes", nodeBytes))
       throw std::runtime_error("metadata field 'avatar_nodes' is missing");
     const openvdb::Vec3s o = requireMeta<openvdb::Vec3s>(grid, "origin_index_vox");
-    return std::make_shared<const Avatar>(SparseSdf::fromBytes(fieldBytes), Eigen::Vector3f(o.x(), o.y(), o.z()),
-                                          nodesFromBytes(nodeBytes, std::size_t(count)), m);
+    const auto sphere = grid.getMetadata<openvdb::FloatMetadata>("sphere_radius_vox");
+    return std::make_shared<const Avatar>(
+        SparseSdf::fromBytes(fieldBytes), Eigen::Vector3f(o.x(), o.y(), o.z()),
+        nodesFromBytes(nodeBytes, std::size_t(count)), m, sphere ? sphere->value() : 0.f);
   }
   // A level set from another tool: values are in its world units.
   if (!material)

@@ -20,15 +20,24 @@ inline AvatarPtr sphereAvatar(double diameter_vox, double voxel_m = 1e-5,
 
 /// The contact of two bodies as one collide() call sees it.
 inline PairResult contactOf(const Body& a, const Body& b, const ContactParameters& p,
-                            ContactMode mode, std::vector<ContactRecord>* recordsOut = nullptr) {
+                            const NarrowPhaseOptions& o,
+                            std::vector<ContactRecord>* recordsOut = nullptr) {
   ContactModel model(p);
-  NarrowPhaseOptions o;
-  o.mode = mode;
   std::vector<ContactRecord> records;
   PairResult r;
   collide(grainSide(a), grainSide(b), model, o, 1e-9, records, r);
   if (recordsOut) *recordsOut = records;
   return r;
+}
+
+/// The same with `mode`; `analyticSpheres` false sends sphere pairs through the level sets.
+inline PairResult contactOf(const Body& a, const Body& b, const ContactParameters& p,
+                            ContactMode mode, std::vector<ContactRecord>* recordsOut = nullptr,
+                            bool analyticSpheres = true) {
+  NarrowPhaseOptions o;
+  o.mode = mode;
+  o.analyticSpheres = analyticSpheres;
+  return contactOf(a, b, p, o, recordsOut);
 }
 
 /// The triaxial tests' servo specimen: `grains` grains, k_n = k_s = 1e4 N/m (overlaps about

@@ -9,6 +9,7 @@ using namespace avatar;
 
 TEST_CASE("two LS spheres pressed together: per-pair linear force = k_n overlap within 1 %",
           "[dem][contact]") {
+  // Through the level sets (the path of any grain shape), with closed-form spheres off.
   const AvatarPtr s = test::sphereAvatar(46);
   const double d = s->equivalentDiameter_vox() * s->voxelSize_m();
   ContactParameters p;
@@ -21,7 +22,7 @@ TEST_CASE("two LS spheres pressed together: per-pair linear force = k_n overlap 
     const double overlap = overlapVox * s->voxelSize_m();
     const Body a = makeBody(s, Eigen::Vector3d::Zero(), qa);
     const Body b = makeBody(s, dir * (d - overlap), qb);
-    const PairResult r = test::contactOf(a, b, p, ContactMode::PerPair);
+    const PairResult r = test::contactOf(a, b, p, ContactMode::PerPair, nullptr, false);
     // Exact: along -dir (A pushed away from B), size k_n * overlap. 1 %: the level set's phi
     // error is about 0.005 voxel on a D = 46 sphere, under 1 % of the smallest overlap.
     CHECK(r.forceA_N.norm() == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
@@ -31,6 +32,55 @@ TEST_CASE("two LS spheres pressed together: per-pair linear force = k_n overlap 
     CHECK(r.torqueA_Nm.norm() < 5e-3 * r.forceA_N.norm() * d);
     CHECK(r.torqueB_Nm.norm() < 5e-3 * r.forceA_N.norm() * d);
   }
+}
+
+TEST_CASE("sphere pairs in closed form: k_n overlap exactly, and the level sets' answer within 1 %",
+          "[dem][contact]") {
+  const AvatarPtr s = test::sphereAvatar(46);
+  REQUIRE(s->isSphere());
+  const double r = s->sphereRadius_vox() * s->voxelSize_m();
+  ContactParameters p;
+  p.normalStiffness_N_m = 1e3;
+  p.friction = 0.5;
+  std::mt19937 rng(4);
+  for (double overlapVox : {0.2, 0.4, 0.6}) {
+    const Eigen::Vector3d dir = test::randomDirection(rng);
+    const Eigen::Quaterniond qa(Eigen::AngleAxisd(0.7, test::randomDirection(rng)));
+    const double overlap = overlapVox * s->voxelSize_m();
+    Body a = makeBody(s, Eigen::Vector3d::Zero(), qa);
+    const Body b = makeBody(s, dir * (2 * r - overlap));
+    std::vector<ContactRecord> records;
+    const PairResult exact = test::contactOf(a, b, p, ContactMode::PerPair, &records);
+    CHECK(exact.forceA_N.norm() == Approx(p.normalStiffness_N_m * overlap).epsilon(1e-9));
+    CHECK(test::angleDeg(exact.forceA_N, -dir) < 1e-6);
+    CHECK(exact.torqueA_Nm.norm() < 1e-12 * exact.forceA_N.norm() * r);
+    REQUIRE(records.size() == 1);
+    // The point is midway through the overlap, on the line of centres.
+    CHECK((records[0].point_m - dir * (r - 0.5 * overlap)).norm() < 1e-12);
+    // An independent computation: the deepest-point search on the two level sets.
+    const PairResult sampled = test::contactOf(a, b, p, ContactMode::PerPair, nullptr, false);
+    CHECK(sampled.forceA_N.norm() == Approx(exact.forceA_N.norm()).epsilon(0.01));
+    CHECK(test::angleDeg(sampled.forceA_N, exact.forceA_N) < 0.5);
+    // Sliding: the shear force opposes the slip and its moment is about A's centroid with the
+    // lever to the contact point (k_s slip, below the Coulomb limit).
+    a.velocity_m_s = dir.unitOrthogonal() * 1e-3;
+    ContactModel model(p);
+    NarrowPhaseOptions o;
+    o.mode = ContactMode::PerPair;
+    PairResult sliding;
+    collide(grainSide(a), grainSide(b), model, o, 1e-6, records, sliding);
+    const Eigen::Vector3d shear = sliding.forceA_N - sliding.forceA_N.dot(dir) * dir;
+    CHECK(shear.norm() == Approx(p.shearStiffness_N_m * 1e-9).epsilon(1e-6));
+    CHECK(test::angleDeg(shear, -a.velocity_m_s) < 1e-6);
+    CHECK((sliding.torqueA_Nm - (dir * (r - 0.5 * overlap)).cross(sliding.forceA_N)).norm() <
+          1e-12 * sliding.forceA_N.norm() * r);
+  }
+  // Apart: no force, and the clearance is the gap between the two surfaces.
+  const Body a = makeBody(s, Eigen::Vector3d::Zero());
+  const Body b = makeBody(s, Eigen::Vector3d(0, 0, 2 * r + 3e-6));
+  const PairResult apart = test::contactOf(a, b, p, ContactMode::PerPair);
+  CHECK(apart.forceA_N.norm() == 0.0);
+  CHECK(apart.clearance_m == Approx(3e-6).epsilon(1e-9));
 }
 
 TEST_CASE("two LS spheres pressed together: Hertz force from the level-set curvature within 1 %",
@@ -46,10 +96,19 @@ TEST_CASE("two LS spheres pressed together: Hertz force from the level-set curva
     const double overlap = overlapVox * s->voxelSize_m();
     const Body a = makeBody(s, Eigen::Vector3d::Zero());
     const Body b = makeBody(s, Eigen::Vector3d(1, 2, 2).normalized() * (2 * radius - overlap));
-    const PairResult r = test::contactOf(a, b, p, ContactMode::PerPair);
+    const PairResult r = test::contactOf(a, b, p, ContactMode::PerPair, nullptr, false);
     const double hertz = 4.0 / 3.0 * eStar * std::sqrt(radius / 2.0) * std::pow(overlap, 1.5);
     CHECK(r.forceA_N.norm() == Approx(hertz).epsilon(0.01));
   }
+  // In closed form the radii are the spheres' own: Hertz to rounding.
+  const double exactRadius = s->sphereRadius_vox() * s->voxelSize_m();
+  const double overlap = 0.4 * s->voxelSize_m();
+  const Body a = makeBody(s, Eigen::Vector3d::Zero());
+  const Body b = makeBody(s, Eigen::Vector3d(2, 1, 2).normalized() * (2 * exactRadius - overlap));
+  const PairResult r = test::contactOf(a, b, p, ContactMode::PerPair);
+  CHECK(r.forceA_N.norm() ==
+        Approx(4.0 / 3.0 * eStar * std::sqrt(exactRadius / 2.0) * std::pow(overlap, 1.5))
+            .epsilon(1e-9));
 }
 
 TEST_CASE("per-node contact: force = k_n x the sum of the exact node depths within 1 %",
@@ -101,16 +160,22 @@ TEST_CASE("LS sphere pressed on an analytic plane wall: force = k_n overlap with
   ContactModel model(p);
   NarrowPhaseOptions o;
   o.mode = ContactMode::PerPair;
-  for (double overlapVox : {0.25, 0.5}) {
-    const double overlap = overlapVox * s->voxelSize_m();
-    const Body ball =
-        makeBody(s, Eigen::Vector3d(0, 0, radius - overlap),
-                 Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized())));
-    std::vector<ContactRecord> rec;
-    PairResult r;
-    collide(grainSide(ball), wallSide(floor), model, o, 1e-9, rec, r);
-    CHECK(r.forceA_N.z() == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
-    CHECK(std::hypot(r.forceA_N.x(), r.forceA_N.y()) < 1e-3 * r.forceA_N.z());
+  const double exactRadius = s->sphereRadius_vox() * s->voxelSize_m();
+  for (bool closedForm : {false, true}) {
+    o.analyticSpheres = closedForm;
+    for (double overlapVox : {0.25, 0.5}) {
+      const double overlap = overlapVox * s->voxelSize_m();
+      const Body ball = makeBody(
+          s, Eigen::Vector3d(0, 0, (closedForm ? exactRadius : radius) - overlap),
+          Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 1, 0).normalized())));
+      std::vector<ContactRecord> rec;
+      PairResult r;
+      collide(grainSide(ball), wallSide(floor), model, o, 1e-9, rec, r);
+      // Closed form: to rounding; through the level set: within its phi error.
+      CHECK(r.forceA_N.z() ==
+            Approx(p.normalStiffness_N_m * overlap).epsilon(closedForm ? 1e-9 : 0.01));
+      CHECK(std::hypot(r.forceA_N.x(), r.forceA_N.y()) < 1e-3 * r.forceA_N.z());
+    }
   }
 }
 
@@ -160,6 +225,7 @@ TEST_CASE("LS sphere against the inside of a cylinder wall: k_n overlap along th
   const Eigen::Vector3d out = axis.unitOrthogonal();
   const double overlap = 0.5 * s->voxelSize_m();
   const Body ball = makeBody(s, wall.point_m + 2e-3 * axis + (cell - radius + overlap) * out);
+  o.analyticSpheres = false;  // through the level set
   std::vector<ContactRecord> rec;
   PairResult r;
   collide(grainSide(ball), wallSide(wall), model, o, 1e-9, rec, r);
@@ -167,6 +233,16 @@ TEST_CASE("LS sphere against the inside of a cylinder wall: k_n overlap along th
   CHECK(r.forceA_N.norm() == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
   CHECK(test::angleDeg(r.forceA_N, -out) < 0.5);
   CHECK(r.normalForce_N == Approx(r.forceA_N.norm()).epsilon(1e-9));  // frictionless here
+  // In closed form: the depth from the centre along the radius, to rounding.
+  const double exactRadius = s->sphereRadius_vox() * s->voxelSize_m();
+  const Body exactBall =
+      makeBody(s, wall.point_m + 2e-3 * axis + (cell - exactRadius + overlap) * out);
+  o.analyticSpheres = true;
+  std::vector<ContactRecord> exactRec;
+  PairResult exact;
+  collide(grainSide(exactBall), wallSide(wall), model, o, 1e-9, exactRec, exact);
+  CHECK(exact.forceA_N.norm() == Approx(p.normalStiffness_N_m * overlap).epsilon(1e-9));
+  CHECK(test::angleDeg(exact.forceA_N, -out) < 1e-6);
 
   // In a simulation, the cylinder's recorded normal force is that magnitude, while its force
   // vector is the opposite of the ball's.

@@ -24,6 +24,7 @@ void requireSameAvatar(const Avatar& a, const Avatar& b) {
   REQUIRE(a.voxelSize_m() == b.voxelSize_m());
   REQUIRE(a.material().density_kg_m3 == b.material().density_kg_m3);
   REQUIRE(a.boundingRadius_vox() == b.boundingRadius_vox());
+  REQUIRE(a.sphereRadius_vox() == b.sphereRadius_vox());
 }
 }  // namespace
 
@@ -43,6 +44,18 @@ TEST_CASE(".vdb round trip is bit-exact", "[vdb]") {
   CHECK(grid->getGridClass() == openvdb::GRID_LEVEL_SET);
   float v;
   REQUIRE(a->field().value(0, 0, 6, v) == grid->tree().isValueOn(openvdb::Coord(0, 0, 6)));
+}
+
+TEST_CASE("a sphere avatar reads back as a sphere (the narrow phase's closed form)", "[vdb]") {
+  const std::string dir = test::tempFolder("io-sphere");
+  const AvatarPtr s = makeSphereAvatar(12.0);
+  CHECK(s->sphereRadius_vox() == 6.f);
+  writeAvatarVdb(dir + "/s.vdb", *s);
+  const AvatarPtr back = readAvatarVdb(dir + "/s.vdb");
+  requireSameAvatar(*s, *back);
+  CHECK(back->isSphere());
+  // Any other shape is not one (the superquadric's round trip above keeps its 0).
+  CHECK_FALSE(makeEllipsoidAvatar(Eigen::Vector3d(6, 6, 6))->isSphere());
 }
 
 TEST_CASE("vdb_print opens an avatar file", "[vdb][tools]") {
