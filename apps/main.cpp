@@ -39,6 +39,7 @@ void usage(std::ostream& out) {
       << "        a dense periodic packing at rest (morphology files + state file)\n"
       << "  step-bench --avatars DIR --state FILE --voxel-size M [--steps N] [--threads T]\n"
       << "        [--kn N_M] [--ks N_M] [--mu MU] [--dt S] [--per-node] [--distinct-avatars]\n"
+      << "        [--membrane-specimen GRAINS [--membrane-spheres N]] [--level-set-spheres]\n"
       << "        seconds per step on that assembly: one BENCH line\n"
       << "  analyze STATION0 STATION1 [...] [--tracking] [--d50 M] [--volume M3] [--axis z]\n"
       << "        [--sigmas 2] [--band-thickness D50S] [--labels L0,L1,...] [--no-figures]\n"

@@ -79,7 +79,8 @@ int generate(const Args& args) {
 }  // namespace
 
 int runStepBench(int argc, char** argv) {
-  const Args args(argc, argv, 2, {"per-node", "distinct-avatars", "force-time-step"});
+  const Args args(argc, argv, 2,
+                  {"per-node", "distinct-avatars", "force-time-step", "level-set-spheres"});
   if (args.has("generate")) return generate(args);
   const int threads = int(args.number("threads", "count", true, 1.0));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
@@ -96,6 +97,9 @@ int runStepBench(int argc, char** argv) {
   so.timeStep_s = args.number("dt", "s", true, 4.14e-5);
   so.narrowPhase.mode = args.has("per-node") ? ContactMode::PerNode : ContactMode::PerPair;
   so.allowUnstableTimeStep = args.has("force-time-step");
+  // Sphere avatars (the membrane's) through their level sets, as before the closed form: the
+  // same run's cost both ways.
+  so.narrowPhase.analyticSpheres = !args.has("level-set-spheres");
   if (args.has("membrane-specimen")) {
     // The 2018 study's size: grains cut from the packing, inside a membrane, between platens.
     const std::size_t grains = std::size_t(args.number("membrane-specimen", "grains", true));
@@ -106,10 +110,11 @@ int runStepBench(int argc, char** argv) {
         timeSteps(*specimen.simulation, std::size_t(args.number("steps", "steps", true, 20.0)));
     std::printf(
         "BENCH triaxial_step grains=%zu membrane_spheres=%zu threads=%d s_per_step=%.4f "
-        "rss_mb=%.0f contacts=%zu coordination=%.2f nodes_per_grain=%.0f\n",
+        "rss_mb=%.0f contacts=%zu coordination=%.2f nodes_per_grain=%.0f spheres=%s\n",
         grains, specimen.membrane->spheres(), threads, r.secondsPerStep,
         double(residentBytes()) / 1048576.0, r.touchingPairs,
-        2.0 * double(r.touchingPairs) / double(grains), r.nodesPerGrain);
+        2.0 * double(r.touchingPairs) / double(grains), r.nodesPerGrain,
+        so.narrowPhase.analyticSpheres ? "closed_form" : "level_set");
     return 0;
   }
   Simulation sim(bodiesFromState(state, avatars, args.has("distinct-avatars")), so);

@@ -29,22 +29,45 @@ void keepNearest(NodeHit* nearest, const NodeHit& h) {
   if (nearest && h.overlap_m > nearest->overlap_m) *nearest = h;
 }
 
+double sphereRadius_m(const Avatar& a) { return double(a.sphereRadius_vox()) * a.voxelSize_m(); }
+
+/// phi (m, positive outside) and its unit gradient of a side known in closed form: a wall, or a
+/// sphere avatar (its centre is the side's position).
+double analyticPhi_m(const ContactSide& side, const Eigen::Vector3d& p_m,
+                     Eigen::Vector3d& gradient) {
+  if (side.wall) return side.wall->phi_m(p_m, gradient);
+  const Eigen::Vector3d d = p_m - side.position_m;
+  const double distance = d.norm();
+  gradient = distance > 0.0 ? Eigen::Vector3d(d / distance) : Eigen::Vector3d::UnitZ();
+  return distance - sphereRadius_m(*side.avatar);
+}
+
+/// sampleSide, or the closed form where `analytic` (a sphere side).
+SideSample sampleSurface(const ContactSide& side, SparseSdf::Accessor* accessor,
+                         const Eigen::Vector3d& p_m, bool analytic) {
+  if (!analytic) return sampleSide(side, accessor, p_m);
+  SideSample out;
+  out.phi_m = analyticPhi_m(side, p_m, out.normal);
+  return out;
+}
+
 /// Nodes of the grain `master` inside `surface` (a grain or a wall), appended in node order.
 /// `nearest` (per pair only) receives the node with the smallest phi within kSearchGap_vox of
 /// touching (the deepest-point search starts there: between nodes the surfaces may touch where
 /// no node does).
 /// `clearance_m` receives a lower bound of phi over all of master's nodes (capped by the margins
 /// of the culling sphere).
+/// `analyticSurface`: the surface is a sphere taken in closed form (walls always are).
 void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_t sideBit,
                   std::vector<NodeHit>& hits, PairResult& result, NodeHit* nearest,
-                  double& clearance_m) {
+                  double& clearance_m, bool analyticSurface = false) {
   const Avatar& m = *master.avatar;
   const double voxM = m.voxelSize_m();
   const std::size_t count = m.nodeCount();
-  if (surface.wall) {
-    // Analytic surface: only grains within reach of the wall are worth a node loop.
+  if (surface.wall || analyticSurface) {
+    // Analytic surface: only grains within reach of it are worth a node loop.
     Eigen::Vector3d g;
-    const double centre = surface.wall->phi_m(master.position_m, g);
+    const double centre = analyticPhi_m(surface, master.position_m, g);
     if (centre > m.boundingRadius_m()) {
       clearance_m = std::min(clearance_m, centre - m.boundingRadius_m());
       return;
@@ -53,7 +76,7 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
       const Eigen::Vector3d p =
           master.position_m + master.rotation * (m.node(n).cast<double>() * voxM);
       ++result.nodeChecks;
-      const double phi = surface.wall->phi_m(p, g);
+      const double phi = analyticPhi_m(surface, p, g);
       clearance_m = std::min(clearance_m, phi);
       const NodeHit h{uint32_t(n) | sideBit, -phi, p, g, false};
       if (phi < 0.0) hits.push_back(h);
@@ -132,12 +155,13 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
 /// near master's surface) by projected gradient steps along master's surface (backtracking), each
 /// re-projected onto phi_master = 0. Why: between nodes the true deepest point can be deeper by
 /// O(spacing^2 / R); the pair laws need the true overlap. `step_m`: the first step.
+/// `analyticSurface`: the surface is a sphere taken in closed form.
 NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
-                      const Eigen::Vector3d& start, double step_m) {
+                      const Eigen::Vector3d& start, double step_m, bool analyticSurface) {
   SparseSdf::Accessor accM(master.avatar->field());
   // On the stack: this runs for every tracked contact every step.
   std::optional<SparseSdf::Accessor> accS;
-  if (surface.avatar) accS.emplace(surface.avatar->field());
+  if (surface.avatar && !analyticSurface) accS.emplace(surface.avatar->field());
   SparseSdf::Accessor* const surfaceAcc = accS ? &*accS : nullptr;
   // One Newton step onto phi_master = 0 from a point within a fraction of a voxel of it (a node,
   // last step's point, or a tangent step away), keeping the normal there for the next tangent.
@@ -148,7 +172,7 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
     return Eigen::Vector3d(p - onM.phi_m * onM.normal);
   };
   NodeHit hit{0, 0.0, onMaster(start), Eigen::Vector3d::UnitZ(), false};
-  SideSample sS = sampleSide(surface, surfaceAcc, hit.point_m);
+  SideSample sS = sampleSurface(surface, surfaceAcc, hit.point_m, analyticSurface);
   hit.overlap_m = -sS.phi_m;
   Eigen::Vector3d normalAtHit = normalM;
   // Lateral accuracy of 1/20 voxel is plenty: the depth error is offset^2 / (2 R*), under 1e-3
@@ -160,7 +184,7 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
     const double size = tangent.norm();
     if (size < 1e-4) break;
     const Eigen::Vector3d trial = onMaster(hit.point_m - step * tangent / size);
-    const SideSample sTrial = sampleSide(surface, surfaceAcc, trial);
+    const SideSample sTrial = sampleSurface(surface, surfaceAcc, trial, analyticSurface);
     if (-sTrial.phi_m > hit.overlap_m && !sTrial.outsideBand) {
       hit.point_m = trial;
       normalAtHit = normalM;
@@ -175,8 +199,6 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
   hit.deep = sS.outsideBand;
   return hit;
 }
-
-double sphereRadius_m(const Avatar& a) { return double(a.sphereRadius_vox()) * a.voxelSize_m(); }
 
 /// A sphere A against a sphere or a wall B in closed form: overlap, normal (pushes A away from B)
 /// and the point midway through the overlap, appended to `hits` when they touch. Returns the gap
@@ -208,8 +230,13 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   thread_local std::vector<ContactRecord> next;
   hits.clear();
   const bool perPair = options.mode == ContactMode::PerPair;
-  const bool closedForm = perPair && options.analyticSpheres && a.avatar->isSphere() &&
-                          (b.wall || b.avatar->isSphere());
+  // Spheres in closed form (per pair): a sphere against a sphere or a wall entirely; a sphere
+  // against another grain as the surface the grain's nodes and deepest point are searched
+  // against, the sphere's own nodes unchecked (the grain's deepest point in the sphere is the
+  // pair's overlap).
+  const bool sphereA = perPair && options.analyticSpheres && a.avatar->isSphere();
+  const bool sphereB = perPair && options.analyticSpheres && b.avatar && b.avatar->isSphere();
+  const bool closedForm = sphereA && (b.wall || sphereB);
   // Per pair: the nearest node on each side, touching or within a voxel of touching.
   NodeHit nearA{0, -std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(),
                 Eigen::Vector3d::UnitZ(), false};
@@ -224,11 +251,12 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   if (closedForm) {
     clearance = sphereContact(a, b, hits);
   } else if (!tracked) {
-    findNodeHits(a, b, 0u, hits, result, perPair ? &nearA : nullptr, clearance);
+    if (!sphereA)
+      findNodeHits(a, b, 0u, hits, result, perPair ? &nearA : nullptr, clearance, sphereB);
     fromA = hits.size();
-    if (!b.wall)
+    if (!b.wall && !sphereB)
       findNodeHits(b, a, ContactRecord::kSideBit, hits, result, perPair ? &nearB : nullptr,
-                   clearance);
+                   clearance, sphereA);
   }
   // Per pair the surfaces may be closer between nodes than at any node by the node gap.
   if (perPair && !closedForm)
@@ -251,7 +279,8 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
     if (std::isfinite(overlap) || tracked) {
       NodeHit best = node;
       if (options.refineDeepestPoint)
-        best = onA ? refineDeepest(a, b, start, step) : refineDeepest(b, a, start, step);
+        best = onA ? refineDeepest(a, b, start, step, sphereB)
+                   : refineDeepest(b, a, start, step, sphereA);
       if (best.overlap_m > 0.0) {
         best.key = onA ? 0u : ContactRecord::kSideBit;  // which side's surface holds the point
         best.normal = onA ? best.normal : Eigen::Vector3d(-best.normal);  // push A away from B
@@ -268,9 +297,9 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
   const double mEff = effectiveMass_kg(a, b);
   const Eigen::Vector3d relativeSpin = a.angularVelocity_rad_s - b.angularVelocity_rad_s;
   std::optional<SparseSdf::Accessor> accA, accB;
-  if (model.needsCurvature() && !hits.empty() && !closedForm) {
-    accA.emplace(a.avatar->field());
-    if (b.avatar) accB.emplace(b.avatar->field());
+  if (model.needsCurvature() && !hits.empty()) {
+    if (!sphereA) accA.emplace(a.avatar->field());
+    if (b.avatar && !sphereB) accB.emplace(b.avatar->field());
   }
   auto previous = records.begin();
   for (const NodeHit& h : hits) {
@@ -289,13 +318,12 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
     g.relativeVelocity_m_s = a.pointVelocity_m_s(h.point_m) - b.pointVelocity_m_s(h.point_m);
     g.relativeAngularVelocity_rad_s = relativeSpin;
     g.effectiveMass_kg = mEff;
-    if (closedForm && model.needsCurvature()) {
-      g.radiusA_m = sphereRadius_m(*a.avatar);
-      g.radiusB_m = b.wall ? wallCurvatureRadius_m(*b.wall) : sphereRadius_m(*b.avatar);
-    } else if (accA) {
-      g.radiusA_m = curvatureRadius_m(a, *accA, h.point_m);
-      g.radiusB_m = b.avatar ? curvatureRadius_m(b, *accB, h.point_m)
-                             : curvatureRadius_m(b, *accA, h.point_m);
+    if (model.needsCurvature()) {
+      // A sphere's own radius where it is taken in closed form, else the level set's curvature.
+      g.radiusA_m = sphereA ? sphereRadius_m(*a.avatar) : curvatureRadius_m(a, *accA, h.point_m);
+      g.radiusB_m = b.wall    ? wallCurvatureRadius_m(*b.wall)
+                    : sphereB ? sphereRadius_m(*b.avatar)
+                              : curvatureRadius_m(b, *accB, h.point_m);
     }
     const ContactForce f = model.evaluate(g, dt_s, rec.history);
     rec.point_m = h.point_m;

@@ -255,3 +255,49 @@ TEST_CASE("LS sphere against the inside of a cylinder wall: k_n overlap along th
   CHECK(sim.wallNormalForce_N(w) == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
   CHECK((sim.wallForce_N(w) + sim.force_N(0)).norm() < 1e-12);
 }
+
+TEST_CASE("a grain against a sphere: the sphere in closed form agrees with both level sets",
+          "[dem][contact]") {
+  // An ellipsoid's tip (semi-axis 20 voxels along x) pressed into a sphere on the axis: the tip
+  // is the ellipsoid's point nearest the sphere's centre, so the overlap is exact.
+  AvatarOptions ao;
+  ao.material.voxelSize_m = 1e-5;
+  const AvatarPtr grain = makeEllipsoidAvatar(Eigen::Vector3d(20, 14, 10), ao);
+  const AvatarPtr sphere = test::sphereAvatar(30);
+  const double voxel = 1e-5, r = sphere->sphereRadius_vox() * voxel;
+  // The mesh avatar's tip lies where its level set crosses zero on the axis (the mesh is not
+  // the exact ellipsoid): found by bisection along x.
+  double lo = 15, hi = 25;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (grain->sampleFrame(float(mid), 0.f, 0.f).phi < 0.f ? lo : hi) = mid;
+  }
+  const double tip = 0.5 * (lo + hi) * voxel;
+  for (const std::string law : {"linear", "hertz"}) {
+    ContactParameters p;
+    p.normalLaw = law;
+    p.normalStiffness_N_m = 1e3;
+    p.youngModulus_Pa = 1e8;
+    for (double overlapVox : {0.3, 0.6}) {
+      const double overlap = overlapVox * voxel;
+      const Body g = makeBody(grain, Eigen::Vector3d::Zero());
+      const Body s = makeBody(sphere, Eigen::Vector3d(tip + r - overlap, 0, 0));
+      for (bool sphereFirst : {false, true}) {
+        const Body& a = sphereFirst ? s : g;
+        const Body& b = sphereFirst ? g : s;
+        const PairResult mixed = test::contactOf(a, b, p, ContactMode::PerPair);
+        const PairResult sampled = test::contactOf(a, b, p, ContactMode::PerPair, nullptr, false);
+        // The two paths agree within the sphere's level-set error (phi ~0.005 voxel: 1 %, and
+        // the curvature's 2 % for Hertz); the direction is along the axis.
+        CHECK(mixed.forceA_N.norm() ==
+              Approx(sampled.forceA_N.norm()).epsilon(law == "linear" ? 0.01 : 0.02));
+        const Eigen::Vector3d push(sphereFirst ? 1.0 : -1.0, 0.0, 0.0);
+        CHECK(test::angleDeg(mixed.forceA_N, push) < 0.5);
+        if (law == "linear") {
+          // And the exact overlap: the grain's deepest point is its tip.
+          CHECK(mixed.forceA_N.norm() == Approx(p.normalStiffness_N_m * overlap).epsilon(0.01));
+        }
+      }
+    }
+  }
+}
