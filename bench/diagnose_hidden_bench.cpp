@@ -11,10 +11,12 @@
 // rolling_resistance candidates on half the tests and predicts the others. Prints
 //   BENCH diagnose tests=N candidates=N simulations=N wall_s=X cause=ID gain=X hidden=ID ...
 // (simulations: the triaxial runs, the measured ones included; wall_s: this invocation's), then
-// per model its errors, each test's curve error (c: calibration, p: predicted) and parameters.
+// per model its errors, each test's curve error (c: calibration, p: predicted) and parameters,
+// and the hidden model's own errors at the diagnosis's seeds (the floor of any calibration).
 // Every run is kept in OUT/checkpoint.txt (default ./diagnose-hidden-MECHANISM): the same
 // command again resumes (a whole run replayed takes a second).
 #include "avatar/dem/diagnose/dem_simulator.h"
+#include "avatar/dem/diagnose/discrepancy.h"
 #include "avatar/dem/diagnose/simulation_checkpoint.h"
 
 #include <algorithm>
@@ -129,6 +131,29 @@ void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
   };
   line(d.baseline);
   for (const ModelFit& f : d.candidates) line(f);
+  // The hidden model itself at the diagnosis's seeds: the floor no calibration can beat with
+  // these realisations. Near the calibrated candidate's error, the scatter limits the diagnosis;
+  // far below it, the optimiser's budget does.
+  std::vector<double> hiddenErrors;
+  double calibration = 0.0, prediction = 0.0;
+  std::size_t calibrated = 0;
+  for (const MeasuredTest& t : tests) {
+    const TestCondition c = conditionOf(t, o.maxAxialStrain);  // as the diagnosis runs it
+    std::vector<TriaxialCurves> runs;
+    for (std::size_t r = 0; r < realisations; ++r)
+      runs.push_back(simulate(hidden, c, o.seed + uint32_t(r)));
+    hiddenErrors.push_back(curveError(t.curves, meanCurves(runs), o.maxAxialStrain).combined);
+    const bool isCalibration = std::find(d.calibrationTests.begin(), d.calibrationTests.end(),
+                                         t.id) != d.calibrationTests.end();
+    (isCalibration ? calibration : prediction) += hiddenErrors.back();
+    calibrated += isCalibration ? 1 : 0;
+  }
+  std::printf("  hidden_model calibration_error=%.4f prediction_error=%.4f",
+              calibration / double(std::max<std::size_t>(calibrated, 1)),
+              prediction / double(std::max<std::size_t>(tests.size() - calibrated, 1)));
+  for (std::size_t t = 0; t < tests.size(); ++t)
+    std::printf(" %s=%.3f", tests[t].id.c_str(), hiddenErrors[t]);
+  std::printf("\n");
 }
 
 }  // namespace avatar::bench
