@@ -117,9 +117,9 @@ void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
   auto line = [&](const ModelFit& f) {
     std::printf(
         "  %s calibration_error=%.4f prediction_error=%.4f standard_error=%.4f gain=%.3f "
-        "significant=%d",
+        "drop_standard_error=%.4f significant=%d",
         f.id.c_str(), f.calibrationError, f.predictionError, f.predictionStandardError, f.gain,
-        int(f.significant));
+        f.dropStandardError, int(f.significant));
     for (std::size_t t = 0; t < tests.size() && t < f.testErrors.size(); ++t) {
       const bool calibrated = std::find(d.calibrationTests.begin(), d.calibrationTests.end(),
                                         tests[t].id) != d.calibrationTests.end();

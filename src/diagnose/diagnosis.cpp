@@ -23,6 +23,7 @@ constexpr double kFailedRunError = 5.0;
 // features' scatter (when asked for) and the realisations' mean curves.
 struct Evaluation {
   std::vector<double> errors, variances;
+  std::vector<std::vector<double>> leaveOneOut;  ///< per test: see meanCurveError
   std::vector<FeatureScatter> features;
   std::vector<TriaxialCurves> meanCurves;
 
@@ -52,9 +53,10 @@ struct Evaluation {
 // The curve error of `mean`, the mean curves of the realisations `runs`, failed runs scoring
 // kFailedRunError in proportion, and its jackknife variance (leave one realisation out; 0 for
 // one realisation).
+// `leaveOneOut` receives the error with each realisation left out in turn (empty below two).
 void meanCurveError(const TriaxialCurves& measured, const std::vector<TriaxialCurves>& runs,
                     const TriaxialCurves& mean, std::size_t failures, double maxAxialStrain,
-                    double& error, double& variance) {
+                    double& error, double& variance, std::vector<double>& leaveOneOut) {
   auto score = [&](std::size_t count, const TriaxialCurves& curves) {
     return (double(count) * curveError(measured, curves, maxAxialStrain).combined +
             double(failures) * kFailedRunError) /
@@ -62,9 +64,9 @@ void meanCurveError(const TriaxialCurves& measured, const std::vector<TriaxialCu
   };
   error = runs.empty() ? kFailedRunError : score(runs.size(), mean);
   variance = 0.0;
+  leaveOneOut.clear();
   const std::size_t m = runs.size();
   if (m < 2) return;
-  std::vector<double> leaveOneOut;
   for (std::size_t i = 0; i < m; ++i) {
     std::vector<TriaxialCurves> others;
     for (std::size_t j = 0; j < m; ++j)
@@ -147,8 +149,9 @@ class Runner {
       // What the error is of: the realisations' mean curves (every realisation failed: none).
       e.meanCurves.push_back(runs.empty() ? TriaxialCurves() : meanCurves(runs));
       double error, variance;
+      e.leaveOneOut.emplace_back();
       meanCurveError(tests_[t].curves, runs, e.meanCurves.back(), failures, o_.maxAxialStrain,
-                     error, variance);
+                     error, variance, e.leaveOneOut.back());
       e.errors.push_back(error);
       e.variances.push_back(variance);
       if (withFeatures) {
@@ -197,6 +200,7 @@ class Runner {
     e.summarise(prediction, f.predictionError, f.predictionStandardError);
     f.predicted = e.meanCurves;
     f.testErrors = e.errors;
+    f.testLeaveOneOutErrors = e.leaveOneOut;
     if (features) *features = e.features;
     if (o_.progress)
       *o_.progress << "diagnose: " << model.id << " calibration error " << f.calibrationError
@@ -274,6 +278,40 @@ std::string percent(double x) {
 }
 
 }  // namespace
+
+// The baseline and a candidate run each test at the same seeds, on the same packings (common
+// random numbers), so their errors share each realisation's scatter: the jackknife is of the
+// per-realisation difference, test by test. Unpaired (the two standard errors in quadrature),
+// a 400-grain candidate that removed 68 % of the error, near the hidden model's own floor, was
+// 2.2 standard errors out (diagnose-hidden bench). A test whose leave-one-out lists differ in
+// length (a failed run) falls back to the unpaired variance.
+double dropStandardError(const ModelFit& baseline, const ModelFit& candidate,
+                         const std::vector<std::size_t>& prediction) {
+  double variance = 0.0;
+  for (std::size_t t : prediction) {
+    const auto& b = baseline.testLeaveOneOutErrors;
+    const auto& c = candidate.testLeaveOneOutErrors;
+    const std::size_t m = t < b.size() && t < c.size() ? b[t].size() : 0;
+    if (m < 2 || c[t].size() != m) {
+      // Unpaired: each one's jackknife variance, recovered from its list.
+      for (const auto* list : {t < b.size() ? &b[t] : nullptr, t < c.size() ? &c[t] : nullptr}) {
+        if (!list || list->size() < 2) continue;
+        double mean = 0.0;
+        for (double e : *list) mean += e / double(list->size());
+        for (double e : *list)
+          variance += (e - mean) * (e - mean) * double(list->size() - 1) / double(list->size());
+      }
+      continue;
+    }
+    double mean = 0.0;
+    for (std::size_t i = 0; i < m; ++i) mean += (b[t][i] - c[t][i]) / double(m);
+    for (std::size_t i = 0; i < m; ++i) {
+      const double d = b[t][i] - c[t][i] - mean;
+      variance += d * d * double(m - 1) / double(m);
+    }
+  }
+  return prediction.empty() ? 0.0 : std::sqrt(variance) / double(prediction.size());
+}
 
 TestCondition conditionOf(const MeasuredTest& test, double maxAxialStrain) {
   TestCondition c;
@@ -361,7 +399,8 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
     }
     const double drop = d.baseline.predictionError - f.predictionError;
     f.gain = d.baseline.predictionError > 0 ? drop / d.baseline.predictionError : 0.0;
-    const double se = std::hypot(d.baseline.predictionStandardError, f.predictionStandardError);
+    f.dropStandardError = dropStandardError(d.baseline, f, prediction);
+    const double se = f.dropStandardError;
     const double z = se > 0 ? drop / se : (drop > 0 ? 1e9 : 0.0);
     f.significant = f.gain >= o.minimumGain && z >= o.significance + double(extraParameters(m));
     d.candidates.push_back(f);
@@ -436,6 +475,7 @@ void writeDiagnosisJson(const std::string& path, const Diagnosis& d) {
           << ", \"prediction_error\": " << number(f.predictionError)
           << ", \"prediction_standard_error\": " << number(f.predictionStandardError)
           << ", \"gain\": " << number(f.gain)
+          << ", \"drop_standard_error\": " << number(f.dropStandardError)
           << ", \"significant\": " << (f.significant ? "true" : "false") << "}";
     }
     out << "\n  ],\n  \"discrepancies\": [";

@@ -65,7 +65,19 @@ struct ModelFit {
   bool significant = false;
   std::vector<TriaxialCurves> predicted;  ///< per test, the realisations' mean, for the plots
   std::vector<double> testErrors;         ///< per test, the mean curves' curve error
+  /// Per test, that error with each realisation left out in turn (jackknife; empty for one).
+  std::vector<std::vector<double>> testLeaveOneOutErrors;
+  /// Candidates: standard error of the baseline's prediction error minus this one's (the
+  /// significance test's), paired over the realisations (see dropStandardError).
+  double dropStandardError = 0.0;
 };
+
+/// Standard error of the drop in mean prediction error from `baseline` to `candidate` over the
+/// tests at positions `prediction`, paired over the realisations: the jackknife of the
+/// per-realisation difference of their leave-one-out errors (testLeaveOneOutErrors), test by
+/// test; a test whose lists differ in length adds the two variances unpaired.
+double dropStandardError(const ModelFit& baseline, const ModelFit& candidate,
+                         const std::vector<std::size_t>& prediction);
 
 struct Diagnosis {
   std::string cause;  ///< a mechanism id, "none" or "unexplained"

@@ -167,6 +167,7 @@ TEST_CASE("diagnosis of baseline data: none, and report.json", "[diagnose]") {
   CHECK(text.str().find("\"cause\": \"none\"") != std::string::npos);
   CHECK(text.str().find("\"friction\":") != std::string::npos);
   CHECK(text.str().find("\"significant\": false") != std::string::npos);
+  CHECK(text.str().find("\"drop_standard_error\":") != std::string::npos);
   CHECK_THROWS_WITH(diagnose(measuredWith(hidden), analyticSimulation,
                              [] {
                                DiagnosisOptions o;
@@ -174,6 +175,25 @@ TEST_CASE("diagnosis of baseline data: none, and report.json", "[diagnose]") {
                                return o;
                              }()),
                     Catch::Contains("T9"));
+}
+
+TEST_CASE("the gain's standard error is paired over the realisations (common seeds)",
+          "[diagnose]") {
+  // Two predicted tests (positions 1 and 2; 0 is a calibration test), two realisations each:
+  // the leave-one-out errors are each single realisation's.
+  ModelFit baseline, candidate;
+  baseline.testLeaveOneOutErrors = {{9.0, 9.0}, {0.30, 0.20}, {0.50, 0.40}};
+  candidate.testLeaveOneOutErrors = {{1.0, 1.0}, {0.12, 0.04}, {0.20, 0.10}};
+  // Differences 0.18 / 0.16 and 0.30 / 0.30: jackknife variances (m - 1) / m sum (d - mean)^2 =
+  // 0.5 (0.01^2 + 0.01^2) = 1e-4 and 0; SE = sqrt(1e-4 + 0) / 2 tests.
+  CHECK(dropStandardError(baseline, candidate, {1, 2}) == Approx(0.005).epsilon(1e-12));
+  // Unpaired, the same lists would give 0.5 (0.05^2 + 0.05^2) = 2.5e-3 from the baseline and
+  // 1.6e-3 + 2.5e-3 from the candidate: the scatter they share is what the pairing removes.
+  // A test whose lists differ in length (a failed run on one side) is added unpaired.
+  candidate.testLeaveOneOutErrors[2] = {0.15};
+  CHECK(dropStandardError(baseline, candidate, {1, 2}) ==
+        Approx(std::sqrt(1e-4 + 2.5e-3) / 2.0).epsilon(1e-9));
+  CHECK(dropStandardError(baseline, candidate, {}) == 0.0);
 }
 
 TEST_CASE("the features compared are the realisations' mean curve's, not each noisy cell's",
