@@ -107,6 +107,13 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
                            : std::numeric_limits<double>::infinity();
     d.confidence = variance > 0 ? studentConfidence(difference / std::sqrt(variance), dof)
                                 : (difference != 0 ? 1.0 : 0.0);
+    // A measured curve without a peak (a plateau: a loose specimen) has no strain at its peak
+    // to miss: reported, never held against the model. In the 400-grain hidden-mechanism
+    // control a plateau 1.4 % above its critical state was "163 % high, confidence 0.996"
+    // against the true model itself, and made the control `unexplained`.
+    if (std::string(CurveFeatures::names()[std::size_t(k)]) == "axial_strain_at_peak" &&
+        !(measured.peakStressRatio > (1.0 + kPeakProminence) * measured.criticalStressRatio))
+      d.confidence = 0.0;
     out.push_back(d);
   }
   return out;

@@ -48,6 +48,10 @@ struct Discrepancy {
   /// a normal confidence trusts it as if it were exact and flags scatter as discrepancy.
   double confidence = 0.0;
 };
+/// How far a measured peak stress ratio must rise above the critical-state ratio (relative) for
+/// the strain at the peak to be compared: below it the curve is a plateau and that
+/// discrepancy's confidence is 0.
+constexpr double kPeakProminence = 0.03;
 std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatures& measured,
                                        const CurveFeatures& measurementSd,
                                        const FeatureScatter& simulated);

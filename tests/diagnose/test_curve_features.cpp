@@ -163,6 +163,16 @@ TEST_CASE("discrepancy confidence and trends in closed form", "[diagnose]") {
   CHECK(d[1].confidence < std::erf(3 / std::sqrt(2.0)));
   CHECK(d[1].confidence ==
         Approx(studentConfidence(3.0, 0.0025 * 0.0025 / (0.0016 * 0.0016 / 3))).epsilon(1e-9));
+  // The strain at the peak counts only where the measured curve has a peak: here the peak
+  // stress ratio equals the critical state's (a plateau), so its confidence is 0; with a peak
+  // 10 % above the critical state it is the same t = 3 as the others.
+  CHECK(d[2].feature == std::string("axial_strain_at_peak"));
+  CHECK(d[2].confidence == 0.0);
+  CurveFeatures peaked = measured;
+  peaked.peakStressRatio = 2.2;
+  CHECK(discrepancies("T", peaked, noise, sim)[2].confidence == Approx(d[1].confidence));
+  peaked.peakStressRatio = 2.0 * (1.0 + 0.5 * kPeakProminence);  // within the prominence
+  CHECK(discrepancies("T", peaked, noise, sim)[2].confidence == 0.0);
 
   // Without measurement noise the degrees of freedom are the realisations' n - 1, and Student's
   // t has closed forms: n = 3, two-sided t / sqrt(2 + t^2); n = 2 (Cauchy), (2 / pi) atan t;
