@@ -204,16 +204,9 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
 /// and the point midway through the overlap, appended to `hits` when they touch. Returns the gap
 /// between the surfaces (m; negative when they overlap).
 double sphereContact(const ContactSide& a, const ContactSide& b, std::vector<NodeHit>& hits) {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  double centreToSurface_m = 0.0;  // from A's centre to B's surface, along `normal`
-  if (b.wall) {
-    centreToSurface_m = b.wall->phi_m(a.position_m, normal);
-  } else {
-    const Eigen::Vector3d d = a.position_m - b.position_m;
-    const double distance = d.norm();
-    if (distance > 0.0) normal = d / distance;
-    centreToSurface_m = distance - sphereRadius_m(*b.avatar);
-  }
+  // From A's centre to B's surface, along `normal` (B's phi and gradient at A's centre).
+  Eigen::Vector3d normal;
+  const double centreToSurface_m = analyticPhi_m(b, a.position_m, normal);
   const double radiusA = sphereRadius_m(*a.avatar);
   const double overlap = radiusA - centreToSurface_m;
   if (overlap > 0.0)
