@@ -64,6 +64,7 @@ Simulation specimenInside(std::vector<Body> bodies, const RigidTriaxialOptions& 
   SimulationOptions so;
   so.contact = o.contact;
   so.narrowPhase.mode = o.mode;
+  so.narrowPhase.analyticSpheres = o.analyticSpheres;
   so.damping = {Damping::Kind::NonViscous, o.damping};
   so.timeStep_s = 1.0;  // replaced by the critical estimate below (checked at the first step)
   Simulation sim(bodies, so);

@@ -25,6 +25,9 @@ struct RigidTriaxialOptions {
   /// packs dense, high packs loose. Negative: the loading friction throughout.
   double compactionFriction = -1.0;
   ContactMode mode = ContactMode::PerPair;
+  /// Sphere avatars in closed form (NarrowPhaseOptions::analyticSpheres); false: through their
+  /// level sets, as before 2026-12-20.
+  bool analyticSpheres = true;
   double damping = 0.3;  ///< local damping during both phases
   uint32_t seed = 1;
 };

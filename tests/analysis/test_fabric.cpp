@@ -42,7 +42,7 @@ TEST_CASE("equal-area hemisphere bins: areas equal within 1 %, every direction b
   }
 }
 
-TEST_CASE("rose diagram counts sum to the contacts; per unit volume", "[analysis]") {
+TEST_CASE("rose diagram counts sum to the contacts, per unit volume", "[analysis]") {
   std::vector<StationContact> c;
   const std::vector<Eigen::Vector3d> d = fibonacciSphere(999);
   for (std::size_t i = 0; i < d.size(); ++i)

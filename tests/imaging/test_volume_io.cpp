@@ -45,7 +45,7 @@ TEST_CASE("volumes round-trip through TIFF and raw files in every sample type", 
   }
 }
 
-TEST_CASE("a folder of TIFF slices reads as one volume; bad input names the file and the fix",
+TEST_CASE("a folder of TIFF slices reads as one volume, bad input names the file and the fix",
           "[imaging]") {
   const fs::path dir = scratch("slices");
   Volume v = rampVolume(SampleType::UInt16);
