@@ -62,6 +62,16 @@ int runDiagnose(int argc, char** argv) {
   so.porosityTolerance = args.number("porosity-tolerance", "", false, so.porosityTolerance);
   if (so.porosityTolerance < 0)
     throw UsageError("--porosity-tolerance must be 0 (off) or a positive porosity, e.g. 0.003");
+  if (args.has("void-ratio-range")) {
+    const std::vector<std::string> range = commaList(args.text("void-ratio-range"));
+    double lo = 0.0, hi = 0.0;
+    if (range.size() != 2 || !parseExact(range[0], lo) || !parseExact(range[1], hi) ||
+        !(lo > 0.0) || !(hi > lo))
+      throw UsageError("--void-ratio-range takes the sand's e_min,e_max, e.g. 0.677,1.054 (got " +
+                       args.text("void-ratio-range") + ")");
+    so.minVoidRatio = lo;
+    so.maxVoidRatio = hi;
+  }
   if (so.shape != "sphere" && so.shape != "irregular")
     throw UsageError("--shape must be sphere or irregular");
   auto simulator = std::make_shared<DemSimulator>(so, &std::cerr);
@@ -87,6 +97,9 @@ int runDiagnose(int argc, char** argv) {
   writeDiagnosisJson(dir + "/report.json", d);
   writeTextAtomically(dir + "/summary.txt", 4, [&](std::ostream& out) {
     out << d.summary;
+    for (const auto& [id, porosity] : simulator->matched())
+      out << "note: " << id << " matched by relative density (e_min " << so.minVoidRatio
+          << ", e_max " << so.maxVoidRatio << "): simulated at porosity " << porosity << "\n";
     for (const auto& [id, porosity] : simulator->clamped())
       out << "note: " << id << "'s porosity is beyond what the avatars pack; simulated at "
           << porosity << "\n";

@@ -117,6 +117,19 @@ std::pair<double, double> DemSimulator::porosityReach(double pressure_Pa) {
   return {*lo, *hi};
 }
 
+double porosityAtRelativeDensity(double porosity, double minVoidRatio, double maxVoidRatio,
+                                 double densest, double loosest) {
+  const double voidRatio = porosity / (1.0 - porosity);
+  const double relativeDensity = (maxVoidRatio - voidRatio) / (maxVoidRatio - minVoidRatio);
+  return loosest - relativeDensity * (loosest - densest);
+}
+
+double DemSimulator::simulatedPorosity(double porosity, double pressure_Pa) {
+  if (!(o_.maxVoidRatio > o_.minVoidRatio)) return porosity;
+  const auto [densest, loosest] = porosityReach(pressure_Pa);
+  return porosityAtRelativeDensity(porosity, o_.minVoidRatio, o_.maxVoidRatio, densest, loosest);
+}
+
 double DemSimulator::realisationPorosity(double porosity, double pressure_Pa, uint32_t seed) {
   return porosityOf(realisationPacking(porosity, pressure_Pa, seed));
 }
@@ -151,6 +164,8 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   TestCondition test = given;
   const double decade = std::pow(10.0, std::floor(std::log10(test.cellPressure_Pa)) - 1);
   test.cellPressure_Pa = std::round(test.cellPressure_Pa / decade) * decade;
+  if (o_.maxVoidRatio > o_.minVoidRatio)
+    test.porosity0 = matched_[test.id] = simulatedPorosity(test.porosity0, test.cellPressure_Pa);
   const auto [lo, hi] = porosityReach(test.cellPressure_Pa);
   if (test.porosity0 < lo || test.porosity0 > hi)
     clamped_[test.id] = std::clamp(test.porosity0, lo, hi);
@@ -305,6 +320,9 @@ std::string describe(const DemSimulatorOptions& o) {
   // Cylinders re-settled from a packing kept per (pressure, friction, seed), not compressed
   // from the lattice under each model's law.
   s += " cylinder_packings 1";
+  // Densities matched by relative density: other porosities than a checkpoint without it.
+  if (o.maxVoidRatio > o.minVoidRatio)
+    s += " void_ratio_range " + exactText(o.minVoidRatio) + " " + exactText(o.maxVoidRatio);
   return s;
 }
 
@@ -313,6 +331,7 @@ std::map<std::string, std::vector<double>> DemSimulator::state() const {
   for (const auto& [pressure, curve] : porosityCurves_)
     out["porosity_curve@" + exactText(pressure)] = curve;
   for (const auto& [id, porosity] : clamped_) out["clamped@" + id] = {porosity};
+  for (const auto& [id, porosity] : matched_) out["matched@" + id] = {porosity};
   for (const auto& [key, packing] : packings_) {
     // A ramped packing's key adds its target porosity (unramped keys are as before it).
     const double target = std::get<3>(key);
@@ -333,6 +352,8 @@ void DemSimulator::restoreState(const std::map<std::string, std::vector<double>>
         porosityCurves_[number(f[1], key)] = v;
       } else if (f[0] == "clamped" && f.size() == 2 && v.size() == 1) {
         clamped_[f[1]] = v[0];
+      } else if (f[0] == "matched" && f.size() == 2 && v.size() == 1) {
+        matched_[f[1]] = v[0];
       } else if (f[0] == "packing" && (f.size() == 4 || f.size() == 5)) {
         GrainState g = placementsOf(v, library_.size(), key);
         g.periodicCell_m = Eigen::Vector3d(v[0], v[1], v[2]);

@@ -47,7 +47,20 @@ struct DemSimulatorOptions {
   /// porosity; a miss beyond this (a seed that packs denser than the target even compacted
   /// loose) is noted. 0: the curve's compaction friction for every seed.
   double porosityTolerance = 0.003;
+  /// The measured sand's void ratio range (minimum, maximum; both 0: off). When set, a test's
+  /// density is matched by its relative density I_D = (e_max - e0) / (e_max - e_min) instead of
+  /// its porosity: I_D 1 is the avatars' densest packing at the test's pressure (the porosity
+  /// curve's lowest, frictionless compaction), I_D 0 their loosest (its highest). Spheres pack no
+  /// looser than porosity 0.42 at a hundred grains, a sand like the Karlsruhe fine sand's as
+  /// loose as 0.50 (e 1.0): its porosities would all clamp to the loosest packing.
+  double minVoidRatio = 0.0, maxVoidRatio = 0.0;
 };
+
+/// The porosity of relative density I_D = (eMax - e0) / (eMax - eMin), e0 = porosity / (1 -
+/// porosity), between `loosest` (I_D 0) and `densest` (I_D 1) porosities, linear in I_D; beyond
+/// the void ratio range it extrapolates (the caller clamps).
+double porosityAtRelativeDensity(double porosity, double minVoidRatio, double maxVoidRatio,
+                                 double densest, double loosest);
 
 /// Every option on one line: what a checkpoint of this simulator's runs is valid for.
 std::string describe(const DemSimulatorOptions& options);
@@ -70,8 +83,13 @@ class DemSimulator {
   /// How far a seed's porosity at one compaction friction strays from the curve's (seed 1's):
   /// +-0.015 at 100 spheres. The friction ramp starts this much looser than its target.
   static constexpr double kSeedPorosityScatter = 0.02;
+  /// The porosity a test of measured `porosity` is simulated at (at the simulated pressure):
+  /// itself, or with a void ratio range its relative density's (before clamping to the reach).
+  double simulatedPorosity(double porosity, double pressure_Pa);
   /// Porosity targets that were out of the avatars' reach (test id -> reachable bound).
   const std::map<std::string, double>& clamped() const { return clamped_; }
+  /// With a void ratio range: each test's relative-density porosity (test id -> porosity).
+  const std::map<std::string, double>& matched() const { return matched_; }
   std::size_t runs() const { return runs_; }
 
   /// Everything later runs depend on, as named number lists for a diagnosis checkpoint: the
@@ -88,6 +106,7 @@ class DemSimulator {
   std::vector<AvatarPtr> cylinderLibrary_;  ///< the cylinder's avatars (specimenLibrary)
   std::map<double, std::vector<double>> porosityCurves_;  ///< pressure -> porosity per step
   std::map<std::string, double> clamped_;
+  std::map<std::string, double> matched_;
   /// Isotropic packings by (pressure, compaction friction in 1/1000, seed, target porosity of
   /// the friction ramp or 0): packed once with the reference law, then re-settled with each
   /// model's contact law (packing is most of a run's steps).

@@ -142,3 +142,38 @@ TEST_CASE("each realisation is densified to the test's porosity by the friction 
     CHECK(std::abs(packed - target) <= 0.002);
   }
 }
+
+TEST_CASE("relative density maps the sand's void ratio range onto the avatars' porosity reach",
+          "[diagnose]") {
+  const auto porosityOfVoidRatio = [](double e) { return e / (1.0 + e); };
+  // Karlsruhe fine sand's e_min, e_max; the avatars pack 0.36 (densest) to 0.42 (loosest).
+  const double eMin = 0.677, eMax = 1.054;
+  CHECK(porosityAtRelativeDensity(porosityOfVoidRatio(eMax), eMin, eMax, 0.36, 0.42) ==
+        Approx(0.42).margin(1e-12));
+  CHECK(porosityAtRelativeDensity(porosityOfVoidRatio(eMin), eMin, eMax, 0.36, 0.42) ==
+        Approx(0.36).margin(1e-12));
+  // Linear in I_D: TMD8's e0 0.8589 is I_D (1.054 - 0.8589) / 0.377 = 0.5175.
+  CHECK(porosityAtRelativeDensity(porosityOfVoidRatio(0.8589), eMin, eMax, 0.36, 0.42) ==
+        Approx(0.42 - 0.5175 * 0.06).margin(1e-4));
+
+  DemSimulatorOptions so;
+  so.grains = 60;
+  so.frictionSteps = {0.0, 0.5};
+  CHECK(describe(so).find("void_ratio_range") == std::string::npos);  // old checkpoints hold
+  DemSimulator plain(so);
+  plain.restoreState({{"porosity_curve@100000", {0.36, 0.42}}});
+  CHECK(plain.simulatedPorosity(0.45, 1e5) == 0.45);  // off: the measured porosity
+
+  so.minVoidRatio = eMin;
+  so.maxVoidRatio = eMax;
+  CHECK(describe(so).find("void_ratio_range") != std::string::npos);
+  DemSimulator matched(so);
+  // The curve as a checkpoint holds it (packing it would be two 60-grain packings): its
+  // extremes, whichever friction packed them, are the reach.
+  matched.restoreState({{"porosity_curve@100000", {0.42, 0.36}}});
+  CHECK(matched.simulatedPorosity(porosityOfVoidRatio(eMax), 1e5) == Approx(0.42));
+  CHECK(matched.simulatedPorosity(porosityOfVoidRatio(eMin), 1e5) == Approx(0.36));
+  CHECK(matched.simulatedPorosity(porosityOfVoidRatio(0.8589), 1e5) ==
+        Approx(0.42 - 0.5175 * 0.06).margin(1e-4));
+  CHECK(matched.runs() == 0);  // nothing packed
+}
