@@ -175,9 +175,17 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
   SideSample sS = sampleSurface(surface, surfaceAcc, hit.point_m, analyticSurface);
   hit.overlap_m = -sS.phi_m;
   Eigen::Vector3d normalAtHit = normalM;
-  // Lateral accuracy of 1/20 voxel is plenty: the depth error is offset^2 / (2 R*), under 1e-3
-  // voxel for radii above a voxel.
-  const double finest = 0.05 * master.avatar->voxelSize_m();
+  // Lateral accuracy of 1/200 voxel. The depth would need only 1/20 (its error is
+  // offset^2 / (2 R*)), but the contact point sets the normal force's moment: a tracked search
+  // that stops 1/20 voxel short holds the point behind a rolling grain (measured: 0.03-0.04
+  // voxel on average), and that moment drives the roll. A 12-voxel level-set sphere rolling on
+  // a plane gained 24 % of its kinetic energy in 17 radii (without friction, its spin alone 29 %;
+  // under ten times the load, 420 %); at 1/200 voxel, and tracked steps starting at a quarter
+  // voxel (below), 6 %, 4 % and 23 % (the test "a level-set sphere rolling on a plane"). Only
+  // checking every node at every step (4.3 x the step time) takes out the rest (1 %): the
+  // search keeps to the local depth maximum it started in. Cost: 1.5 x the step time of a
+  // static 1,000-grain packing.
+  const double finest = 0.005 * master.avatar->voxelSize_m();
   double step = step_m;
   for (int it = 0; it < 24 && step > finest; ++it) {
     const Eigen::Vector3d tangent = sS.normal - sS.normal.dot(normalAtHit) * normalAtHit;
@@ -267,7 +275,9 @@ void collide(const ContactSide& a, const ContactSide& b, const ContactModel& mod
     if (tracked) {
       onA = (records[0].key & ContactRecord::kSideBit) == 0;
       start = records[0].point_m;
-      step = 0.1 * (onA ? a : b).avatar->voxelSize_m();
+      // A quarter voxel: a first trial step that clears the kinks of the trilinear surface
+      // near last step's point, so the search does not stay on the one it held.
+      step = 0.25 * (onA ? a : b).avatar->voxelSize_m();
     }
     if (std::isfinite(overlap) || tracked) {
       NodeHit best = node;

@@ -1,6 +1,6 @@
 // Motion against closed forms: head-on impact (energy, restitution), a block sliding to rest, a
 // sphere going from sliding to rolling at 5/7 of its speed, a grain resting on a wall, torque-free
-// rotation, and the time-step guard.
+// rotation, the time-step guard, and a level-set sphere rolling on without gaining energy.
 #include "../test_helpers.h"
 #include "dem_fixtures.h"
 
@@ -231,4 +231,39 @@ TEST_CASE("rolling resistance decelerates a rolling sphere at 5/7 mu_r g", "[dem
   }
   // 3 %: the stop is read to one step, and the contact's shear spring takes a little slack.
   CHECK(stopped == Approx(v0 * v0 / (2.0 * 5.0 / 7.0 * muR * g)).epsilon(0.03));
+}
+
+TEST_CASE("a level-set sphere rolling on a plane gains under 10 % kinetic energy in 17 radii",
+          "[dem][dynamics]") {
+  // No rolling resistance, no damping: the exact sphere rolls on at its speed. The level set's
+  // facets ripple the contact point; a search for the deepest point that stops short of it holds
+  // the point behind the roll, and the normal force's moment then drives the roll (before the
+  // finer search: +24 % here).
+  AvatarOptions ao;
+  ao.material.voxelSize_m = 1e-4;
+  const AvatarPtr s = makeSphereAvatar(12.0, ao);
+  const double radius = 0.5 * s->equivalentDiameter_vox() * 1e-4, v0 = 0.05;
+  ContactParameters wallContact;
+  wallContact.normalStiffness_N_m = 20.0 * 12.0 / 46.0;
+  wallContact.shearStiffness_N_m = wallContact.normalStiffness_N_m;
+  wallContact.friction = 0.5;
+  SimulationOptions o;
+  o.gravity_m_s2 = Eigen::Vector3d(0, 0, -9.81);
+  o.timeStep_s = 5e-5 * 12.0 / 46.0;
+  o.narrowPhase.mode = ContactMode::PerPair;
+  o.narrowPhase.analyticSpheres = false;  // through the level set
+  o.damping = {Damping::Kind::NonViscous, 0.5};
+  Simulation settle({makeBody(s, Eigen::Vector3d(0, 0, radius))}, o);
+  settle.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wallContact));
+  settle.run(3000);
+  std::vector<Body> bodies = settle.bodies();
+  bodies[0].velocity_m_s = Eigen::Vector3d(v0, 0, 0);
+  bodies[0].setAngularVelocity(Eigen::Vector3d(0, v0 / radius, 0));
+  o.damping = Damping();
+  Simulation roll(bodies, o);
+  roll.addWall(settle.walls()[0]);
+  const double before = roll.kineticEnergy_J(), x0 = roll.bodies()[0].position_m.x();
+  roll.run(16000);
+  CHECK((roll.bodies()[0].position_m.x() - x0) / radius == Approx(17.4).epsilon(0.05));
+  CHECK(roll.kineticEnergy_J() / before == Approx(1.0).margin(0.10));
 }
