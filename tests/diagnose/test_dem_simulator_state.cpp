@@ -170,7 +170,9 @@ TEST_CASE("relative density maps the sand's void ratio range onto the avatars' p
   DemSimulator matched(so);
   // The curve as a checkpoint holds it (packing it would be two 60-grain packings): its
   // extremes, whichever friction packed them, are the reach.
-  matched.restoreState({{"porosity_curve@100000", {0.42, 0.36}}});
+  matched.restoreState({{"porosity_curve@100000", {0.42, 0.36}}, {"matched@T1", {0.39}}});
+  CHECK(matched.matched().at("T1") == 0.39);  // a resumed diagnosis's summary notes it
+  CHECK(matched.state().at("matched@T1") == std::vector<double>{0.39});
   CHECK(matched.simulatedPorosity(porosityOfVoidRatio(eMax), 1e5) == Approx(0.42));
   CHECK(matched.simulatedPorosity(porosityOfVoidRatio(eMin), 1e5) == Approx(0.36));
   CHECK(matched.simulatedPorosity(porosityOfVoidRatio(0.8589), 1e5) ==
