@@ -6,7 +6,8 @@
 // curve packed once per cell pressure; in the periodic cell each realisation is then densified
 // to it by a friction ramp (a hundred grains pack +-0.015 about the curve from seed to seed,
 // more than the difference between a dense and a loose test); porosities beyond what the
-// avatars can pack are clamped and reported.
+// avatars can pack are clamped and reported. With the sand's void ratio range, a test is matched
+// by its relative density onto what the avatars pack instead (DemSimulatorOptions::maxVoidRatio).
 #pragma once
 
 #include "avatar/dem/diagnose/diagnosis.h"
