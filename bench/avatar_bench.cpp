@@ -3,7 +3,8 @@
 // (one station pair of a 53,939-grain specimen, from files to figures); imaging-accuracy,
 // imaging-segmentation, imaging-pipeline, imaging-contacts (LS-imaging: see imaging_bench.cpp);
 // diagnose-hidden (the hidden-mechanism diagnosis on LS-DEM runs: diagnose_hidden_bench.cpp);
-// diagnose-signatures (the boundary forms' features against the periodic cell's).
+// diagnose-signatures (the boundary forms' features against the periodic cell's); diagnose-probe
+// (one parameter set on measured tests with a diagnosis's packings).
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -25,6 +26,8 @@ void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
                        std::size_t evaluationsPerParameter, std::size_t realisations,
                        double maxAxialStrain, std::size_t measuredRealisations, std::string out);
 void runDiagnoseSignatures(double porosity, double cellPressure_Pa, int seeds);
+void runDiagnoseProbe(const std::string& dir, const std::string& voidRatios, double maxAxialStrain,
+                      const std::string& parameters, const std::vector<std::string>& files);
 }  // namespace avatar::bench
 
 int main(int argc, char** argv) {
@@ -77,6 +80,16 @@ int main(int argc, char** argv) {
                                          argc >= 5 ? std::atoi(argv[4]) : 2);
     return 0;
   }
+  if (argc >= 7 && std::strcmp(argv[1], "diagnose-probe") == 0) {
+    try {
+      avatar::bench::runDiagnoseProbe(argv[2], argv[3], std::atof(argv[4]), argv[5],
+                                      std::vector<std::string>(argv + 6, argv + argc));
+    } catch (const std::exception& e) {  // a bad number, a checkpoint of other options, a file
+      std::cerr << "avatar-bench diagnose-probe: " << e.what() << "\n";
+      return 1;
+    }
+    return 0;
+  }
   std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
                "[all|tracking|tracking-distance|contacts|bound]\n"
                "         [DIAMETER_VOX] [NOISE] [FIRST_TRIAL]\n"
@@ -86,6 +99,8 @@ int main(int argc, char** argv) {
                "       | diagnose-hidden baseline|hertz|rolling_resistance [GRAINS] "
                "[EVALUATIONS_PER_PARAMETER] [REALISATIONS] [MAX_AXIAL_STRAIN]\n"
                "         [MEASURED_REALISATIONS] [OUT]\n"
-               "       | diagnose-signatures [POROSITY] [CELL_PRESSURE_Pa] [SEEDS]\n";
+               "       | diagnose-signatures [POROSITY] [CELL_PRESSURE_Pa] [SEEDS]\n"
+               "       | diagnose-probe DIAGNOSIS_DIR EMIN,EMAX|- MAX_AXIAL_STRAIN KN,MU,MU_R "
+               "FILE...\n";
   return 2;
 }
