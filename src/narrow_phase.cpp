@@ -183,8 +183,8 @@ NodeHit refineDeepest(const ContactSide& master, const ContactSide& surface,
   // under ten times the load, 420 %); at 1/200 voxel, and tracked steps starting at a quarter
   // voxel (below), 6 %, 4 % and 23 % (the test "a level-set sphere rolling on a plane"). Only
   // checking every node at every step (4.3 x the step time) takes out the rest (1 %): the
-  // search keeps to the local depth maximum it started in. Cost: 1.5 x the step time of a
-  // static 1,000-grain packing.
+  // search keeps to the local depth maximum it started in. Cost: 1.41 x the step time of a
+  // static 1,000-grain irregular packing, 1.46 x the README's main job.
   const double finest = 0.005 * master.avatar->voxelSize_m();
   double step = step_m;
   for (int it = 0; it < 24 && step > finest; ++it) {
