@@ -439,6 +439,25 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
       << "to calibrate " << std::setprecision(3) << d.baseline.predictionError << " -> "
       << best->predictionError;
   s << "\n";
+  // Calibrated on a narrow band of densities, the model's other predictions extrapolate, and a
+  // candidate can win there for reasons of its own (measured on the Karlsruhe tests: calibrated
+  // on three dense ones, the baseline took friction 0.95 and dilated the loose ones, and a
+  // boundary candidate whose cylinder was packed looser was named; calibrated on three that span
+  // the densities, no candidate gained).
+  double lo = 1.0, hi = 0.0, calibrationLo = 1.0, calibrationHi = 0.0;
+  for (std::size_t t = 0; t < tests.size(); ++t) {
+    lo = std::min(lo, tests[t].porosity0);
+    hi = std::max(hi, tests[t].porosity0);
+    if (chosen[t]) {
+      calibrationLo = std::min(calibrationLo, tests[t].porosity0);
+      calibrationHi = std::max(calibrationHi, tests[t].porosity0);
+    }
+  }
+  if (hi > lo && calibrationHi - calibrationLo < 0.5 * (hi - lo))
+    s << "note: the calibration tests span porosity " << std::setprecision(3) << calibrationLo
+      << "-" << calibrationHi << " of the tests' " << lo << "-" << hi
+      << ": the other predictions extrapolate in density, and a cause named may be the "
+         "calibration set's (calibrate on tests that span the densities)\n";
   if (runner.failedSimulations > 0)
     s << runner.failedSimulations << " of " << runner.simulations
       << " simulations failed and were scored as a curve error of " << kFailedRunError

@@ -158,6 +158,13 @@ TEST_CASE("diagnosis of baseline data: none, and report.json", "[diagnose]") {
   INFO(d.summary << "baseline prediction " << d.baseline.predictionError);
   CHECK(d.cause == "none");
   CHECK(d.baseline.parameters[1] == Approx(0.5).margin(0.05));  // friction found again
+  // The spread calibration set spans the densities; two tests of one porosity do not.
+  CHECK(d.summary.find("extrapolate in density") == std::string::npos);
+  DiagnosisOptions narrow = options();
+  narrow.candidates = {};
+  narrow.calibrationTests = {"T1", "T2"};  // both at porosity 0.37 of 0.37-0.43
+  const Diagnosis n = diagnose(measuredWith(hidden), analyticSimulation, narrow);
+  CHECK(n.summary.find("span porosity 0.37-0.37 of the tests' 0.37-0.43") != std::string::npos);
 
   const std::string dir = test::tempFolder("diagnosis");
   writeDiagnosisJson(dir + "/report.json", d);
