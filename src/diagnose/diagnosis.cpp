@@ -50,6 +50,16 @@ struct Evaluation {
   }
 };
 
+// The jackknife variance of an estimate from its leave-one-out values (m of them, m >= 2).
+double jackknifeVariance(const std::vector<double>& leaveOneOut) {
+  const std::size_t m = leaveOneOut.size();
+  double average = 0.0, variance = 0.0;
+  for (double e : leaveOneOut) average += e / double(m);
+  for (double e : leaveOneOut)
+    variance += (e - average) * (e - average) * double(m - 1) / double(m);
+  return variance;
+}
+
 // The curve error of `mean`, the mean curves of the realisations `runs`, failed runs scoring
 // kFailedRunError in proportion, and its jackknife variance (leave one realisation out; 0 for
 // one realisation).
@@ -73,10 +83,7 @@ void meanCurveError(const TriaxialCurves& measured, const std::vector<TriaxialCu
       if (j != i) others.push_back(runs[j]);
     leaveOneOut.push_back(score(others.size(), meanCurves(others)));
   }
-  double average = 0.0;
-  for (double e : leaveOneOut) average += e / double(m);
-  for (double e : leaveOneOut)
-    variance += (e - average) * (e - average) * double(m - 1) / double(m);
+  variance = jackknifeVariance(leaveOneOut);
 }
 
 // Where a candidate's calibration starts when it holds every baseline parameter (by name): at the
@@ -294,21 +301,13 @@ double dropStandardError(const ModelFit& baseline, const ModelFit& candidate,
     const std::size_t m = t < b.size() && t < c.size() ? b[t].size() : 0;
     if (m < 2 || c[t].size() != m) {
       // Unpaired: each one's jackknife variance, recovered from its list.
-      for (const auto* list : {t < b.size() ? &b[t] : nullptr, t < c.size() ? &c[t] : nullptr}) {
-        if (!list || list->size() < 2) continue;
-        double mean = 0.0;
-        for (double e : *list) mean += e / double(list->size());
-        for (double e : *list)
-          variance += (e - mean) * (e - mean) * double(list->size() - 1) / double(list->size());
-      }
+      for (const auto* list : {t < b.size() ? &b[t] : nullptr, t < c.size() ? &c[t] : nullptr})
+        if (list && list->size() >= 2) variance += jackknifeVariance(*list);
       continue;
     }
-    double mean = 0.0;
-    for (std::size_t i = 0; i < m; ++i) mean += (b[t][i] - c[t][i]) / double(m);
-    for (std::size_t i = 0; i < m; ++i) {
-      const double d = b[t][i] - c[t][i] - mean;
-      variance += d * d * double(m - 1) / double(m);
-    }
+    std::vector<double> differences(m);
+    for (std::size_t i = 0; i < m; ++i) differences[i] = b[t][i] - c[t][i];
+    variance += jackknifeVariance(differences);
   }
   return prediction.empty() ? 0.0 : std::sqrt(variance) / double(prediction.size());
 }

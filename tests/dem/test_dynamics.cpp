@@ -35,6 +35,23 @@ double headOnRestitution(ContactMode mode, double restitution, double* energyRat
   return (b[1].velocity_m_s.x() - b[0].velocity_m_s.x()) / vRel;
 }
 
+/// A sphere of `radius_m` settled on a plane wall under `o` (3,000 steps, local damping 0.5), then
+/// set rolling without slip at `v0` along x: the undamped simulation that rolls on.
+Simulation rollingOnPlane(const AvatarPtr& sphere, double radius_m, const ContactParameters& wall,
+                          SimulationOptions o, double v0) {
+  o.damping = {Damping::Kind::NonViscous, 0.5};
+  Simulation settle({makeBody(sphere, Eigen::Vector3d(0, 0, radius_m))}, o);
+  settle.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wall));
+  settle.run(3000);
+  std::vector<Body> bodies = settle.bodies();
+  bodies[0].velocity_m_s = Eigen::Vector3d(v0, 0, 0);
+  bodies[0].setAngularVelocity(Eigen::Vector3d(0, v0 / radius_m, 0));
+  o.damping = Damping();
+  Simulation roll(bodies, o);
+  roll.addWall(settle.walls()[0]);
+  return roll;
+}
+
 }  // namespace
 
 TEST_CASE("head-on impact without damping conserves kinetic energy within 0.5 %",
@@ -213,16 +230,7 @@ TEST_CASE("rolling resistance decelerates a rolling sphere at 5/7 mu_r g", "[dem
   o.gravity_m_s2 = Eigen::Vector3d(0, 0, -g);
   o.timeStep_s = 5e-5;
   o.narrowPhase.mode = ContactMode::PerPair;
-  o.damping = {Damping::Kind::NonViscous, 0.5};
-  Simulation settle({makeBody(s, Eigen::Vector3d(0, 0, radius))}, o);
-  settle.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wallContact));
-  settle.run(3000);
-  std::vector<Body> bodies = settle.bodies();
-  bodies[0].velocity_m_s = Eigen::Vector3d(v0, 0, 0);
-  bodies[0].setAngularVelocity(Eigen::Vector3d(0, v0 / radius, 0));
-  o.damping = Damping();
-  Simulation roll(bodies, o);
-  roll.addWall(settle.walls()[0]);
+  Simulation roll = rollingOnPlane(s, radius, wallContact, o, v0);
   const double x0 = roll.bodies()[0].position_m.x();
   double stopped = 0.0;
   for (int n = 0; n < 4000 && stopped == 0.0; ++n) {
@@ -252,16 +260,7 @@ TEST_CASE("a level-set sphere rolling on a plane gains under 10 % kinetic energy
   o.timeStep_s = 5e-5 * 12.0 / 46.0;
   o.narrowPhase.mode = ContactMode::PerPair;
   o.narrowPhase.analyticSpheres = false;  // through the level set
-  o.damping = {Damping::Kind::NonViscous, 0.5};
-  Simulation settle({makeBody(s, Eigen::Vector3d(0, 0, radius))}, o);
-  settle.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wallContact));
-  settle.run(3000);
-  std::vector<Body> bodies = settle.bodies();
-  bodies[0].velocity_m_s = Eigen::Vector3d(v0, 0, 0);
-  bodies[0].setAngularVelocity(Eigen::Vector3d(0, v0 / radius, 0));
-  o.damping = Damping();
-  Simulation roll(bodies, o);
-  roll.addWall(settle.walls()[0]);
+  Simulation roll = rollingOnPlane(s, radius, wallContact, o, v0);
   const double before = roll.kineticEnergy_J(), x0 = roll.bodies()[0].position_m.x();
   roll.run(16000);
   CHECK((roll.bodies()[0].position_m.x() - x0) / radius == Approx(17.4).epsilon(0.05));
