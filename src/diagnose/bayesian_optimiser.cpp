@@ -40,7 +40,13 @@ GaussianProcess::GaussianProcess(const std::vector<Eigen::VectorXd>& x,
   scale_ = var > 0 ? std::sqrt(var) : 1.0;
   Eigen::VectorXd ys(n);
   for (std::size_t i = 0; i < n; ++i) ys[Eigen::Index(i)] = (y[i] - mean_) / scale_;
-  // Length scale and noise by maximum marginal likelihood over a small grid.
+  // Length scales and noise by maximum marginal likelihood over a small grid: one scale for
+  // every axis first, then each axis's own in turn (two sweeps). A calibration's error is often
+  // a valley narrow across one parameter and long along another (the stiffness sets the strain
+  // to the peak sharply, the friction the stress ratio broadly): one scale for both modelled
+  // the valley as noise and stalled the search 0.2 of the box in friction from its floor.
+  // (Eigen, TBB and OpenVDB have no GP; the likelihood over a grid keeps it dependency-free.)
+  const std::size_t d = x.front().size();
   auto matrix = [&](double noise) {
     Eigen::MatrixXd k(n, n);
     for (std::size_t i = 0; i < n; ++i)
@@ -48,18 +54,31 @@ GaussianProcess::GaussianProcess(const std::vector<Eigen::VectorXd>& x,
         k(Eigen::Index(i), Eigen::Index(j)) = kernel(x[i], x[j]) + (i == j ? noise : 0.0);
     return k;
   };
-  double best = std::numeric_limits<double>::infinity(), bestLength = length_;
-  for (double length : {0.03, 0.05, 0.07, 0.1, 0.13, 0.17, 0.22, 0.3, 0.4, 0.55, 0.75, 1.0, 1.5})
-    for (double noise : {1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 0.05, 0.2}) {
-      length_ = length;
+  const std::vector<double> grid = {0.03, 0.05, 0.07, 0.1,  0.13, 0.17, 0.22,
+                                    0.3,  0.4,  0.55, 0.75, 1.0,  1.5};
+  const std::vector<double> noises = {1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 0.05, 0.2};
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd bestLengths = Eigen::VectorXd::Constant(Eigen::Index(d), 0.3);
+  auto tryLengths = [&](const Eigen::VectorXd& lengths) {
+    lengths_ = lengths;
+    for (double noise : noises) {
       const double nll = negativeLogLikelihood(matrix(noise), ys);
       if (nll < best) {
         best = nll;
-        bestLength = length;
+        bestLengths = lengths;
         noise_ = noise;
       }
     }
-  length_ = bestLength;
+  };
+  for (double length : grid) tryLengths(Eigen::VectorXd::Constant(Eigen::Index(d), length));
+  for (int sweep = 0; sweep < 2 && d > 1; ++sweep)
+    for (Eigen::Index a = 0; a < Eigen::Index(d); ++a)
+      for (double length : grid) {
+        Eigen::VectorXd lengths = bestLengths;
+        lengths[a] = length;
+        tryLengths(lengths);
+      }
+  lengths_ = bestLengths;
   const Eigen::MatrixXd k = matrix(noise_);
   const Eigen::LLT<Eigen::MatrixXd> llt(k);
   if (llt.info() != Eigen::Success) throw std::runtime_error("GP: kernel matrix not positive");
@@ -68,7 +87,7 @@ GaussianProcess::GaussianProcess(const std::vector<Eigen::VectorXd>& x,
 }
 
 double GaussianProcess::kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
-  return std::exp(-0.5 * (a - b).squaredNorm() / (length_ * length_));
+  return std::exp(-0.5 * (a - b).cwiseQuotient(lengths_).squaredNorm());
 }
 
 void GaussianProcess::predict(const Eigen::VectorXd& at, double& mean, double& sd) const {
@@ -206,10 +225,22 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
       u[axis] = std::clamp(u[axis] + (a % 2 ? -step : step), 0.0, 1.0);
       if (u == centre) continue;
       evaluate(u);
-      if (r.values.back() < centreValue) {
-        centre = u;
+      if (!(r.values.back() < centreValue)) continue;
+      centre = u;
+      centreValue = r.values.back();
+      improved = true;
+      // A step that improves is followed by doubled ones along the same line while they do: a
+      // valley narrow across one axis and long along another holds the surrogate's best point
+      // far from the floor (a stiffness-friction valley: 0.2 of the box in friction away after
+      // the surrogate, which steps of 0.03 did not cross in the budget).
+      for (double further = 2 * step; r.values.size() < o.evaluations; further *= 2) {
+        Eigen::VectorXd v = centre;
+        v[axis] = std::clamp(v[axis] + (a % 2 ? -further : further), 0.0, 1.0);
+        if (v == centre) break;
+        evaluate(v);
+        if (!(r.values.back() < centreValue)) break;
+        centre = v;
         centreValue = r.values.back();
-        improved = true;
       }
     }
     if (!improved) step *= 0.5;

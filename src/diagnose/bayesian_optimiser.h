@@ -50,18 +50,21 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
 /// The GP surrogate on points in [0, 1]^d, exposed for tests and plots.
 class GaussianProcess {
  public:
-  /// Fits to (x, y): y standardised, length scale and noise chosen by marginal likelihood.
+  /// Fits to (x, y): y standardised, a length scale per axis (automatic relevance
+  /// determination) and the noise chosen by marginal likelihood.
   GaussianProcess(const std::vector<Eigen::VectorXd>& x, const std::vector<double>& y);
   /// Posterior mean and standard deviation at a point, in y's units.
   void predict(const Eigen::VectorXd& at, double& mean, double& sd) const;
-  double lengthScale() const { return length_; }
+  /// The length scale of each axis, in the unit box.
+  const Eigen::VectorXd& lengthScales() const { return lengths_; }
 
  private:
   double kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
   std::vector<Eigen::VectorXd> x_;
   Eigen::VectorXd alpha_;
   Eigen::MatrixXd lower_;  ///< Cholesky factor of K + noise I
-  double mean_ = 0.0, scale_ = 1.0, length_ = 0.3, noise_ = 1e-6;
+  Eigen::VectorXd lengths_;
+  double mean_ = 0.0, scale_ = 1.0, noise_ = 1e-6;
 };
 
 }  // namespace avatar

@@ -22,13 +22,54 @@ DemSimulator::DemSimulator(const DemSimulatorOptions& o, std::ostream* progress)
   ao.material.voxelSize_m = o.d50_m / o.voxelsPerDiameter;
   ao.material.density_kg_m3 = o.density_kg_m3;
   cylinderLibrary_ = specimenLibrary(cylinderConfig({}, 1e5, 0.0, 0.0, 1));
+  if (o.shape != "sphere" && o.shape != "irregular")
+    throw std::invalid_argument("DEM simulator: shape " + o.shape + " (sphere or irregular)");
   for (std::size_t k = 0; k < o.shapes; ++k) {
-    // Spheres of D50 (1 +- 0.18): equal spheres crystallise in a small periodic cell.
-    const double scale = o.shapes > 1 ? 0.82 + 0.36 * double(k) / double(o.shapes - 1) : 1.0;
-    library_.push_back(o.shape == "sphere"
-                           ? makeSphereAvatar(o.voxelsPerDiameter * scale, ao)
-                           : makeIrregularGrain(o.voxelsPerDiameter, uint32_t(k + 1), ao));
+    // D50 (1 +- 0.18): equal spheres crystallise in a small periodic cell; irregular grains are
+    // graded alike, so that particle_shape changes the shape alone.
+    const double d =
+        o.voxelsPerDiameter * (o.shapes > 1 ? 0.82 + 0.36 * double(k) / double(o.shapes - 1) : 1.0);
+    library_.push_back(o.shape == "sphere" ? makeSphereAvatar(d, ao)
+                                           : makeIrregularGrain(d, uint32_t(k + 1), ao));
   }
+}
+
+DemSimulator& DemSimulator::ofShape(const std::string& shape) {
+  const auto known = otherShapes_.find(shape);
+  if (known != otherShapes_.end()) return *known->second;
+  DemSimulatorOptions o = o_;
+  o.shape = shape;
+  auto made = std::make_unique<DemSimulator>(o, progress_);  // throws for an unknown shape
+  return *(otherShapes_[shape] = std::move(made));
+}
+
+namespace {
+
+std::map<std::string, double> withOtherShapes(
+    const std::map<std::string, double>& own,
+    const std::map<std::string, std::unique_ptr<DemSimulator>>& others,
+    std::map<std::string, double> (DemSimulator::*of)() const) {
+  std::map<std::string, double> out = own;
+  for (const auto& [shape, simulator] : others)
+    for (const auto& [id, porosity] : ((*simulator).*of)())
+      out[id + " (" + shape + " avatars)"] = porosity;
+  return out;
+}
+
+}  // namespace
+
+std::map<std::string, double> DemSimulator::clamped() const {
+  return withOtherShapes(clamped_, otherShapes_, &DemSimulator::clamped);
+}
+
+std::map<std::string, double> DemSimulator::matched() const {
+  return withOtherShapes(matched_, otherShapes_, &DemSimulator::matched);
+}
+
+std::size_t DemSimulator::runs() const {
+  std::size_t n = runs_;
+  for (const auto& [shape, simulator] : otherShapes_) n += simulator->runs();
+  return n;
 }
 
 const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uint32_t seed,
@@ -89,7 +130,7 @@ const std::vector<double>& DemSimulator::porosityCurve(double pressure_Pa) {
       curve.push_back(porosityOf(packing(pressure_Pa, friction, 1)));
       if (progress_)
         *progress_ << "diagnose: compaction friction " << friction << " packs porosity "
-                   << curve.back() << " at " << pressure_Pa << " Pa\n";
+                   << curve.back() << " at " << pressure_Pa << " Pa (" << o_.shape << " avatars)\n";
     }
   }
   return curve;
@@ -158,6 +199,11 @@ const GrainState& DemSimulator::realisationPacking(double porosity, double press
 
 TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCondition& given,
                                         uint32_t seed) {
+  if (!model.shape.empty() && model.shape != o_.shape) {
+    ModelSettings own = model;
+    own.shape.clear();
+    return ofShape(model.shape)(own, given, seed);
+  }
   // Measured cell pressures scatter by a percent about their nominal value (TMD7 101.6 kPa,
   // TMD12 101.0 kPa): simulated at two significant digits, so tests share packings (a diagnosis
   // first gives tests within 10 % one pressure: shareCellPressures).
@@ -323,6 +369,8 @@ std::string describe(const DemSimulatorOptions& o) {
   // Densities matched by relative density: other porosities than a checkpoint without it.
   if (o.maxVoidRatio > o.minVoidRatio)
     s += " void_ratio_range " + exactText(o.minVoidRatio) + " " + exactText(o.maxVoidRatio);
+  // Irregular grains graded as the spheres are (before: all of D50).
+  if (o.shape != "sphere") s += " graded 1";
   return s;
 }
 
@@ -342,13 +390,18 @@ std::map<std::string, std::vector<double>> DemSimulator::state() const {
   for (const auto& [key, packing] : cylinderPackings_)
     out["cylinder_packing@" + exactText(std::get<0>(key)) + "@" + std::to_string(std::get<1>(key)) +
         "@" + std::to_string(std::get<2>(key))] = placementValues(packing);
+  for (const auto& [shape, simulator] : otherShapes_)
+    for (auto& [key, values] : simulator->state()) out["shape@" + shape + "@" + key] = values;
   return out;
 }
 
 void DemSimulator::restoreState(const std::map<std::string, std::vector<double>>& state) {
+  std::map<std::string, std::map<std::string, std::vector<double>>> ofShapes;
   for (const auto& [key, v] : state) try {
       const std::vector<std::string> f = fields(key);
-      if (f[0] == "porosity_curve" && f.size() == 2 && v.size() == o_.frictionSteps.size()) {
+      if (f[0] == "shape" && f.size() > 2 && f[1] != o_.shape) {
+        ofShapes[f[1]][key.substr(f[0].size() + f[1].size() + 2)] = v;
+      } else if (f[0] == "porosity_curve" && f.size() == 2 && v.size() == o_.frictionSteps.size()) {
         porosityCurves_[number(f[1], key)] = v;
       } else if (f[0] == "clamped" && f.size() == 2 && v.size() == 1) {
         clamped_[f[1]] = v[0];
@@ -369,6 +422,11 @@ void DemSimulator::restoreState(const std::map<std::string, std::vector<double>>
       }
     } catch (const std::logic_error&) {  // std::stol and friends
       throw std::runtime_error("DEM simulator state " + key + ": unreadable");
+    }
+  for (const auto& [shape, values] : ofShapes) try {
+      ofShape(shape).restoreState(values);
+    } catch (const std::invalid_argument& e) {  // an unknown shape
+      throw std::runtime_error("DEM simulator state shape@" + shape + ": " + e.what());
     }
 }
 

@@ -87,15 +87,19 @@ class DemSimulator {
   /// The porosity a test of measured `porosity` is simulated at (at the simulated pressure):
   /// itself, or with a void ratio range its relative density's (before clamping to the reach).
   double simulatedPorosity(double porosity, double pressure_Pa);
-  /// Porosity targets that were out of the avatars' reach (test id -> reachable bound).
-  const std::map<std::string, double>& clamped() const { return clamped_; }
-  /// With a void ratio range: each test's relative-density porosity (test id -> porosity).
-  const std::map<std::string, double>& matched() const { return matched_; }
-  std::size_t runs() const { return runs_; }
+  /// Porosity targets that were out of the avatars' reach (test id -> reachable bound); a
+  /// model of another shape's as "id (SHAPE avatars)".
+  std::map<std::string, double> clamped() const;
+  /// With a void ratio range: each test's relative-density porosity (test id -> porosity), a
+  /// model of another shape's as "id (SHAPE avatars)".
+  std::map<std::string, double> matched() const;
+  /// Simulations and packings run, those of other shapes included.
+  std::size_t runs() const;
 
   /// Everything later runs depend on, as named number lists for a diagnosis checkpoint: the
   /// porosity-friction curves, the isotropic packings (the most costly part of a run) and the
-  /// clamped porosities. restoreState takes them back, so that a resumed diagnosis simulates what
+  /// clamped porosities, those of another shape's models under "shape@SHAPE@". restoreState
+  /// takes them back, so that a resumed diagnosis simulates what
   /// the interrupted one would have; it throws std::runtime_error for a list it cannot read.
   std::map<std::string, std::vector<double>> state() const;
   void restoreState(const std::map<std::string, std::vector<double>>& state);
@@ -132,6 +136,11 @@ class DemSimulator {
   PeriodicTriaxialResult periodic(const ContactParameters& contact, double pressure_Pa,
                                   const GrainState& start, double axialStrain, uint32_t seed);
   std::size_t runs_ = 0;
+  /// Models of another shape (ModelSettings::shape) run in a simulator of these options but
+  /// that shape: its own avatars, porosity reach (irregular grains pack denser frictionless and
+  /// looser frictional than spheres) and packings.
+  std::map<std::string, std::unique_ptr<DemSimulator>> otherShapes_;
+  DemSimulator& ofShape(const std::string& shape);
 };
 
 /// The simulator as the TestSimulator the diagnosis calls (shares `simulator`).

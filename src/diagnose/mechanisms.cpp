@@ -77,6 +77,17 @@ const std::vector<Mechanism>& modelRegistry() {
                    return s;
                  },
                  true});
+    m.push_back({"particle_shape",
+                 "irregular avatars (semi-axes 0.7-1, bumps) instead of spheres: interlocking",
+                 "higher critical-state and peak stress ratios at the same friction, more "
+                 "dilation; at one relative density a denser packing",
+                 {kStiffness, kFriction},
+                 [](const std::vector<double>& p) {
+                   ModelSettings s;
+                   s.contact = linear(p[0], p[1]);
+                   s.shape = "irregular";
+                   return s;
+                 }});
     return m;
   }();
   return models;

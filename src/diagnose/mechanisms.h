@@ -18,6 +18,9 @@ struct ModelSettings {
   ContactParameters contact;
   std::string form = "periodic";  ///< periodic | rigid | membrane
   bool platenTilts = false;       ///< membrane form: the loading platen may tilt
+  /// The grains: empty, the simulator's own (DemSimulatorOptions::shape); otherwise sphere or
+  /// irregular, which a simulator of another shape runs with avatars of that shape.
+  std::string shape;
 };
 
 struct ModelParameter {
@@ -27,7 +30,8 @@ struct ModelParameter {
 };
 
 struct Mechanism {
-  std::string id;           ///< baseline | hertz | rolling_resistance | membrane | platen_rotation
+  /// baseline | hertz | rolling_resistance | membrane | platen_rotation | particle_shape
+  std::string id;
   std::string description;  ///< the mechanism in a line
   std::string signature;    ///< what it changes in the features, for the report
   std::vector<ModelParameter> parameters;  ///< everything calibrated, the baseline's included

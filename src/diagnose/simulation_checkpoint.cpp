@@ -64,6 +64,8 @@ std::string SimulationCheckpoint::key(const ModelSettings& m, const TestConditio
     << ";mur=" << exactText(c.rollingFriction) << ";test=" << token(t.id)
     << ";n0=" << exactText(t.porosity0) << ";p=" << exactText(t.cellPressure_Pa)
     << ";eps=" << exactText(t.maxAxialStrain) << ";seed=" << seed;
+  // Added with the particle_shape mechanism: keys of the simulator's own grains are as before.
+  if (!m.shape.empty()) k << ";shape=" << token(m.shape);
   return k.str();
 }
 

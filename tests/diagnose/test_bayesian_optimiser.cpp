@@ -101,3 +101,28 @@ TEST_CASE("a start point is evaluated first and the search ends no worse than it
   o.start = {{1.0}};
   CHECK_THROWS_WITH(minimiseBayesian(branin, box, o), Catch::Contains("needs 2 parameters"));
 }
+
+// Automatic relevance determination: data that vary along one axis only leave the other axis a
+// longer length scale. (With one scale for both, the analytic hidden-shape diagnosis's search
+// for stiffness and friction ended at friction 0.63 for 0.45: test_diagnosis.cpp.)
+TEST_CASE("Gaussian process fits a length scale per axis", "[diagnose]") {
+  std::vector<Eigen::VectorXd> x;
+  std::vector<double> y;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 20; ++i) {
+    Eigen::VectorXd p(2);
+    p << u(rng), u(rng);
+    x.push_back(p);
+    y.push_back(std::sin(8 * p[0]));
+  }
+  const GaussianProcess gp(x, y);
+  INFO("length scales " << gp.lengthScales().transpose());
+  CHECK(gp.lengthScales()[1] > 3 * gp.lengthScales()[0]);
+  // The fit still interpolates: a point between the data, off the data's axis 1 values.
+  Eigen::VectorXd at(2);
+  at << 0.4, 0.77;
+  double mean, sd;
+  gp.predict(at, mean, sd);
+  CHECK(mean == Approx(std::sin(8 * 0.4)).margin(0.05));
+}

@@ -6,6 +6,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
+#include <string>
+#include <vector>
 
 using namespace avatar;
 
@@ -94,6 +97,56 @@ TEST_CASE("cylinder packings are packed once, re-settled per model and restored"
   CHECK(again.volumetricStrain == stiff.volumetricStrain);
 }
 
+TEST_CASE("a model of another shape runs on its own avatars and packings, restored apart",
+          "[diagnose][slow]") {
+  DemSimulatorOptions so;  // spheres
+  so.grains = 80;          // irregular grains reach further than spheres: 60 leave too small a cell
+  so.frictionSteps = {0.5, 0.5};  // one frictional packing: a frictionless one takes longer
+  so.porosityTolerance = 0.0;     // the realisation is the curve's packing (no ramp: one packing)
+  so.resettleSteps = 200;
+  ModelSettings irregular;
+  irregular.shape = "irregular";  // particle_shape's grains
+  TestCondition test;
+  test.id = "T1";
+  test.porosity0 = 0.40;
+  test.cellPressure_Pa = 1e5;
+  test.maxAxialStrain = 0.002;
+
+  DemSimulator spheres(so);
+  const TriaxialCurves first = spheres(irregular, test, 1);
+  const auto state = spheres.state();
+  // Packed by the irregular simulator: its curve, its packing, nothing of the spheres'.
+  CHECK(state.count("shape@irregular@porosity_curve@0x1.86ap+16") == 1);
+  CHECK(state.count("porosity_curve@0x1.86ap+16") == 0);
+  std::size_t irregularPackings = 0;
+  for (const auto& [key, values] : state)
+    irregularPackings += key.rfind("shape@irregular@packing@", 0) == 0;
+  CHECK(irregularPackings == 1);
+  CHECK(spheres.runs() == 2);  // one packing, one triaxial run
+  // What it kept is an irregular-grain simulator's state: restored into one, it runs the same
+  // curve to the bit without packing.
+  DemSimulatorOptions io = so;
+  io.shape = "irregular";
+  DemSimulator own(io);
+  std::map<std::string, std::vector<double>> inner;
+  for (const auto& [key, values] : state)
+    inner[key.substr(std::string("shape@irregular@").size())] = values;
+  own.restoreState(inner);
+  const TriaxialCurves direct = own(ModelSettings{}, test, 1);
+  CHECK(direct.stressRatio == first.stressRatio);
+  CHECK(direct.volumetricStrain == first.volumetricStrain);
+  CHECK(own.runs() == 1);
+
+  DemSimulator resumed(so);
+  resumed.restoreState(state);
+  CHECK(resumed.state() == state);
+  const TriaxialCurves again = resumed(irregular, test, 1);
+  CHECK(again.stressRatio == first.stressRatio);
+  CHECK(resumed.runs() == 1);  // nothing packed again
+  CHECK_THROWS_WITH(resumed.restoreState({{"shape@cube@porosity_curve@0x1.86ap+16", {0.4, 0.4}}}),
+                    Catch::Contains("shape@cube") && Catch::Contains("sphere or irregular"));
+}
+
 TEST_CASE("DEM simulator options that change runs change what a checkpoint is valid for",
           "[diagnose]") {
   const DemSimulatorOptions defaults;
@@ -178,4 +231,9 @@ TEST_CASE("relative density maps the sand's void ratio range onto the avatars' p
   CHECK(matched.simulatedPorosity(porosityOfVoidRatio(0.8589), 1e5) ==
         Approx(0.42 - 0.5175 * 0.06).margin(1e-4));
   CHECK(matched.runs() == 0);  // nothing packed
+  // A model of another shape's match, noted apart (the particle_shape candidate's).
+  matched.restoreState({{"shape@irregular@matched@T1", {0.33}}});
+  CHECK(matched.matched().at("T1 (irregular avatars)") == 0.33);
+  CHECK(matched.matched().at("T1") == 0.39);
+  CHECK(matched.state().at("shape@irregular@matched@T1") == std::vector<double>{0.33});
 }

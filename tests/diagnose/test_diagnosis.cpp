@@ -27,8 +27,12 @@ namespace {
 // The boundary forms leave the signatures the registry gives them: a membrane cylinder (against
 // the periodic cell's homogeneous strain) peaks 8 % lower, softens over a longer strain and
 // dilates 20 % less (bulging); a platen free to tilt peaks earlier and softens sooner and
-// further as one shear band takes the strain, which dilates 35 % less overall.
-// Realisations differ by 1 % in the peak.
+// further as one shear band takes the strain, which dilates 35 % less overall. Irregular grains
+// (particle_shape) interlock: strength beyond what any friction gives spheres, as measured on
+// LS-DEM (100 grains, 100 kPa, friction 0.5, one relative density: spheres peak at 2.70 and end
+// at 2.32 and +3.5 %, irregular avatars 5.93, 4.85, +6.9 %); here +1.5 on the critical stress
+// ratio, +1.5 to +2.1 (densest) on the peak and more dilatancy. Realisations differ by 1 % in the
+// peak.
 TriaxialCurves analyticSimulation(const ModelSettings& s, const TestCondition& c, uint32_t seed) {
   if (s.form == "rigid") throw std::invalid_argument("the analytic simulator has no rigid walls");
   const double density = (0.46 - c.porosity0) / 0.1, mu = s.contact.friction;
@@ -48,6 +52,11 @@ TriaxialCurves analyticSimulation(const ModelSettings& s, const TestCondition& c
   a.peakStrain = 0.01 + 0.04 * (c.cellPressure_Pa / 1e5) * (3e4 / stiffness);
   a.dilatancyStrain = 1.2 * a.peakStrain;
   a.dilatancyPeak = 0.3 + 0.5 * density + 2 * rolling;
+  if (s.shape == "irregular") {
+    a.criticalRatio += 1.5;
+    a.peakRatio += 1.5 + 0.6 * density;
+    a.dilatancyPeak += 0.25;
+  }
   if (s.form == "membrane" && !s.platenTilts) {
     a.peakRatio = 1 + 0.92 * (a.peakRatio - 1);
     a.decay *= 1.6;
@@ -89,7 +98,7 @@ std::vector<MeasuredTest> measuredWith(const ModelSettings& hidden) {
 
 DiagnosisOptions options() {
   DiagnosisOptions o;
-  o.candidates = {"hertz", "rolling_resistance", "membrane", "platen_rotation"};
+  o.candidates = {"hertz", "rolling_resistance", "membrane", "platen_rotation", "particle_shape"};
   o.realisations = 2;
   return o;
 }
@@ -105,6 +114,8 @@ TEST_CASE("diagnosis finds a hidden rolling resistance", "[diagnose]") {
   REQUIRE(rolling.id == "rolling_resistance");
   CHECK(rolling.predictionError < 0.5 * d.baseline.predictionError);
   CHECK(rolling.significant);
+  // The friction found again (0.51 with one GP length scale for all three parameters).
+  CHECK(rolling.parameters[1] == Approx(0.45).margin(0.03));
   // Nested in the baseline, its search starts from the baseline's optimum: it fits the
   // calibration tests at least as well.
   CHECK(rolling.calibrationError <= d.baseline.calibrationError);
@@ -141,6 +152,20 @@ TEST_CASE("diagnosis finds a hidden flexible membrane and a hidden tilting plate
     CHECK(d.candidates[own].predictionError < d.candidates[other].predictionError);
     CHECK(d.candidates[own].parameters[1] == Approx(0.5).margin(0.05));  // friction found again
   }
+}
+
+TEST_CASE("diagnosis finds hidden irregular particle shape", "[diagnose]") {
+  ModelSettings hidden = findModel("particle_shape").settings({3e4, 0.45});
+  const Diagnosis d = diagnose(measuredWith(hidden), analyticSimulation, options());
+  const ModelFit& shape = d.candidates[4];
+  REQUIRE(shape.id == "particle_shape");
+  INFO(d.summary << "baseline prediction " << d.baseline.predictionError << " shape "
+                 << shape.predictionError << " rolling " << d.candidates[1].predictionError);
+  CHECK(d.cause == "particle_shape");
+  CHECK(shape.predictionError < 0.5 * d.baseline.predictionError);
+  CHECK(shape.parameters[1] == Approx(0.45).margin(0.05));  // friction found again
+  // Rolling resistance raises the peak too, but not the critical state: it gains less.
+  CHECK(d.candidates[1].predictionError > shape.predictionError);
 }
 
 TEST_CASE("diagnosis finds a hidden Hertzian stiffness", "[diagnose]") {

@@ -1,4 +1,5 @@
-// The registry of model extensions: the baseline first, the four required mechanisms, each
+// The registry of model extensions: the baseline first, the four required mechanisms and particle
+// shape, each
 // turning its parameters into the model it names, with a valid calibration box.
 #include "avatar/dem/contact_model.h"
 #include "avatar/dem/diagnose/mechanisms.h"
@@ -10,7 +11,7 @@
 
 using namespace avatar;
 
-TEST_CASE("model registry: baseline and the four mechanisms", "[diagnose]") {
+TEST_CASE("model registry: baseline, the four mechanisms and particle shape", "[diagnose]") {
   const std::vector<Mechanism>& models = modelRegistry();
   REQUIRE(models.front().id == "baseline");
   std::set<std::string> ids;
@@ -30,7 +31,8 @@ TEST_CASE("model registry: baseline and the four mechanisms", "[diagnose]") {
     CHECK_NOTHROW(makeTangentialLaw(s.contact));
     CHECK(m.needsCylinder == (s.form != "periodic"));
   }
-  for (const char* id : {"baseline", "hertz", "rolling_resistance", "membrane", "platen_rotation"})
+  for (const char* id :
+       {"baseline", "hertz", "rolling_resistance", "membrane", "platen_rotation", "particle_shape"})
     CHECK(ids.count(id) == 1);
   CHECK(findModel("hertz").settings({1e9, 0.5}).contact.normalLaw == "hertz");
   CHECK(findModel("rolling_resistance").settings({1e4, 0.5, 0.1}).contact.rollingFriction == 0.1);
@@ -38,6 +40,11 @@ TEST_CASE("model registry: baseline and the four mechanisms", "[diagnose]") {
   CHECK_FALSE(findModel("membrane").settings({1e4, 0.5}).platenTilts);
   CHECK(extraParameters(findModel("rolling_resistance")) == 1);
   CHECK(extraParameters(findModel("hertz")) == 0);
+  // Only particle_shape changes the grains; the others run the simulator's own.
+  for (const Mechanism& m : models)
+    CHECK(m.settings(std::vector<double>(m.parameters.size(), 0.5)).shape ==
+          (m.id == "particle_shape" ? "irregular" : ""));
+  CHECK(extraParameters(findModel("particle_shape")) == 0);
   CHECK_THROWS_WITH(findModel("breakage"),
                     Catch::Contains("breakage") && Catch::Contains("rolling_resistance"));
 }
