@@ -46,24 +46,39 @@ DemSimulator& DemSimulator::ofShape(const std::string& shape) {
 namespace {
 
 std::map<std::string, double> withOtherShapes(
-    const std::map<std::string, double>& own,
+    const std::map<std::string, double>& own, const std::map<std::string, double>& cylinders,
     const std::map<std::string, std::unique_ptr<DemSimulator>>& others,
     std::map<std::string, double> (DemSimulator::*of)() const) {
   std::map<std::string, double> out = own;
+  for (const auto& [id, porosity] : cylinders) out[id + " (cylinder)"] = porosity;
   for (const auto& [shape, simulator] : others)
     for (const auto& [id, porosity] : ((*simulator).*of)())
       out[id + " (" + shape + " avatars)"] = porosity;
   return out;
 }
 
+// The compaction friction that packs `porosity` on a porosity-friction curve: porosity grows
+// with the friction (monotone within the scatter), so interpolate to the first step that reaches
+// the target, or take the loosest step.
+double frictionOnCurve(const std::vector<double>& curve, const std::vector<double>& f,
+                       double porosity) {
+  if (porosity <= curve.front()) return f.front();
+  for (std::size_t k = 1; k < curve.size(); ++k)
+    if (porosity <= curve[k]) {
+      const double t = (porosity - curve[k - 1]) / std::max(curve[k] - curve[k - 1], 1e-9);
+      return f[k - 1] + t * (f[k] - f[k - 1]);
+    }
+  return f[std::size_t(std::max_element(curve.begin(), curve.end()) - curve.begin())];
+}
+
 }  // namespace
 
 std::map<std::string, double> DemSimulator::clamped() const {
-  return withOtherShapes(clamped_, otherShapes_, &DemSimulator::clamped);
+  return withOtherShapes(clamped_, cylinderClamped_, otherShapes_, &DemSimulator::clamped);
 }
 
 std::map<std::string, double> DemSimulator::matched() const {
-  return withOtherShapes(matched_, otherShapes_, &DemSimulator::matched);
+  return withOtherShapes(matched_, cylinderMatched_, otherShapes_, &DemSimulator::matched);
 }
 
 std::size_t DemSimulator::runs() const {
@@ -137,17 +152,74 @@ const std::vector<double>& DemSimulator::porosityCurve(double pressure_Pa) {
 }
 
 double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
-  const std::vector<double>& curve = porosityCurve(pressure_Pa);
-  // Porosity grows with the compaction friction (monotone within the scatter): interpolate to
-  // the first step that reaches the target, or the loosest step.
-  const std::vector<double>& f = o_.frictionSteps;
-  if (porosity <= curve.front()) return f.front();
-  for (std::size_t k = 1; k < curve.size(); ++k)
-    if (porosity <= curve[k]) {
-      const double t = (porosity - curve[k - 1]) / std::max(curve[k] - curve[k - 1], 1e-9);
-      return f[k - 1] + t * (f[k] - f[k - 1]);
+  return frictionOnCurve(porosityCurve(pressure_Pa), o_.frictionSteps, porosity);
+}
+
+std::vector<double> DemSimulator::cylinderPorosityCurve(double pressure_Pa, uint32_t seed) {
+  std::vector<double> curve;
+  for (double friction : o_.frictionSteps) {
+    const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
+    // A packing restored from a checkpoint of before its porosity was kept is packed again.
+    if (!cylinderPorosities_.count(key)) {
+      cylinderPackings_.erase(key);
+      cylinderPacking(pressure_Pa, friction, seed);
     }
-  return f[std::size_t(std::max_element(curve.begin(), curve.end()) - curve.begin())];
+    curve.push_back(cylinderPorosities_.at(key));
+  }
+  return curve;
+}
+
+double DemSimulator::cylinderFriction(double target, double pressure_Pa, uint32_t seed) {
+  // The seed's own curve, then secant steps between the packings that bracket the target: at
+  // one friction, 100-grain cylinders of two seeds packed 0.02 apart (0.469 and 0.505 at
+  // friction 0.55 read off seed 1's curve for 0.486), as the periodic cells do; a cylinder
+  // packing of spheres takes seconds.
+  const std::vector<double> curve = cylinderPorosityCurve(pressure_Pa, seed);
+  const std::vector<double>& f = o_.frictionSteps;
+  if (target <= curve.front()) return f.front();
+  std::size_t k = 1;
+  while (k < curve.size() && curve[k] < target) ++k;
+  if (k == curve.size())
+    return f[std::size_t(std::max_element(curve.begin(), curve.end()) - curve.begin())];
+  double fLo = f[k - 1], nLo = curve[k - 1], fHi = f[k], nHi = curve[k];
+  double best = std::abs(nLo - target) < std::abs(nHi - target) ? fLo : fHi;
+  double bestMiss = std::min(std::abs(nLo - target), std::abs(nHi - target));
+  for (int step = 0; step < 4 && bestMiss > o_.porosityTolerance && fHi - fLo > 2e-3; ++step) {
+    const double friction = fLo + (target - nLo) / std::max(nHi - nLo, 1e-9) * (fHi - fLo);
+    const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
+    cylinderPacking(pressure_Pa, friction, seed);
+    const double n = cylinderPorosities_.at(key);
+    if (std::abs(n - target) < bestMiss) {
+      best = friction;
+      bestMiss = std::abs(n - target);
+    }
+    // Porosity grows with the friction within the scatter: keep the bracket where it holds.
+    if (n < target && friction > fLo) {
+      fLo = friction;
+      nLo = n;
+    } else if (n >= target && friction < fHi) {
+      fHi = friction;
+      nHi = n;
+    } else {
+      break;
+    }
+  }
+  return best;
+}
+
+double DemSimulator::realisationCylinderPorosity(double porosity, double pressure_Pa,
+                                                 uint32_t seed) {
+  const double friction =
+      cylinderFriction(cylinderPorosity(porosity, pressure_Pa), pressure_Pa, seed);
+  cylinderPacking(pressure_Pa, friction, seed);
+  return cylinderPorosities_.at(std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed));
+}
+
+double DemSimulator::cylinderPorosity(double porosity, double pressure_Pa) {
+  if (!(o_.maxVoidRatio > o_.minVoidRatio)) return porosity;
+  const std::vector<double> curve = cylinderPorosityCurve(pressure_Pa);
+  const auto [densest, loosest] = std::minmax_element(curve.begin(), curve.end());
+  return porosityAtRelativeDensity(porosity, o_.minVoidRatio, o_.maxVoidRatio, *densest, *loosest);
 }
 
 std::pair<double, double> DemSimulator::porosityReach(double pressure_Pa) {
@@ -210,19 +282,31 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   TestCondition test = given;
   const double decade = std::pow(10.0, std::floor(std::log10(test.cellPressure_Pa)) - 1);
   test.cellPressure_Pa = std::round(test.cellPressure_Pa / decade) * decade;
-  if (o_.maxVoidRatio > o_.minVoidRatio)
-    test.porosity0 = matched_[test.id] = simulatedPorosity(test.porosity0, test.cellPressure_Pa);
-  const auto [lo, hi] = porosityReach(test.cellPressure_Pa);
-  if (test.porosity0 < lo || test.porosity0 > hi)
-    clamped_[test.id] = std::clamp(test.porosity0, lo, hi);
+  const bool byRelativeDensity = o_.maxVoidRatio > o_.minVoidRatio;
   if (model.form == "periodic") {
+    if (byRelativeDensity)
+      test.porosity0 = matched_[test.id] = simulatedPorosity(test.porosity0, test.cellPressure_Pa);
+    const auto [lo, hi] = porosityReach(test.cellPressure_Pa);
+    if (test.porosity0 < lo || test.porosity0 > hi)
+      clamped_[test.id] = std::clamp(test.porosity0, lo, hi);
     const GrainState& start = realisationPacking(test.porosity0, test.cellPressure_Pa, seed);
     return curvesOf(
         periodic(model.contact, test.cellPressure_Pa, start, test.maxAxialStrain, seed).points);
   }
   if (model.form != "rigid" && model.form != "membrane")
     throw std::invalid_argument("DEM simulator: unknown form " + model.form);
-  const double friction = compactionFriction(test.porosity0, test.cellPressure_Pa);
+  // The cylinder on its own porosity curve: at the periodic cell's compaction friction it packed
+  // 0.04-0.05 looser than its test (and a Karlsruhe diagnosis named platen_rotation for it:
+  // the looser cylinders contracted as the loose sand did where the denser periodic cells
+  // dilated). One friction per (pressure, porosity) for every seed: a 300-grain cylinder
+  // scatters less from seed to seed than the 100-grain cell the ramp is for.
+  test.porosity0 = cylinderPorosity(test.porosity0, test.cellPressure_Pa);
+  if (byRelativeDensity) cylinderMatched_[test.id] = test.porosity0;
+  const std::vector<double> curve = cylinderPorosityCurve(test.cellPressure_Pa);
+  const auto [lo, hi] = std::minmax_element(curve.begin(), curve.end());
+  if (test.porosity0 < *lo || test.porosity0 > *hi)
+    cylinderClamped_[test.id] = std::clamp(test.porosity0, *lo, *hi);
+  const double friction = cylinderFriction(test.porosity0, test.cellPressure_Pa, seed);
   const GrainState& packed = cylinderPacking(test.cellPressure_Pa, friction, seed);
   std::map<std::string, AvatarPtr> avatars;
   for (std::size_t k = 0; k < cylinderLibrary_.size(); ++k)
@@ -281,6 +365,11 @@ const GrainState& DemSimulator::cylinderPacking(double pressure_Pa, double frict
         {"a" + std::to_string(at - cylinderLibrary_.begin()), b.position_m, b.orientation});
   }
   ++runs_;
+  cylinderPorosities_[key] = specimen.porosity();
+  if (progress_)
+    *progress_ << "diagnose: the cylinder (seed " << seed << ") packs porosity "
+               << specimen.porosity() << " at compaction friction " << friction << ", "
+               << pressure_Pa << " Pa\n";
   return cylinderPackings_[key] = std::move(g);
 }
 
@@ -390,6 +479,11 @@ std::map<std::string, std::vector<double>> DemSimulator::state() const {
   for (const auto& [key, packing] : cylinderPackings_)
     out["cylinder_packing@" + exactText(std::get<0>(key)) + "@" + std::to_string(std::get<1>(key)) +
         "@" + std::to_string(std::get<2>(key))] = placementValues(packing);
+  for (const auto& [key, porosity] : cylinderPorosities_)
+    out["cylinder_porosity@" + exactText(std::get<0>(key)) + "@" +
+        std::to_string(std::get<1>(key)) + "@" + std::to_string(std::get<2>(key))] = {porosity};
+  for (const auto& [id, porosity] : cylinderMatched_) out["cylinder_matched@" + id] = {porosity};
+  for (const auto& [id, porosity] : cylinderClamped_) out["cylinder_clamped@" + id] = {porosity};
   for (const auto& [shape, simulator] : otherShapes_)
     for (auto& [key, values] : simulator->state()) out["shape@" + shape + "@" + key] = values;
   return out;
@@ -412,6 +506,13 @@ void DemSimulator::restoreState(const std::map<std::string, std::vector<double>>
         g.periodicCell_m = Eigen::Vector3d(v[0], v[1], v[2]);
         packings_[std::make_tuple(number(f[1], key), std::stol(f[2]), uint32_t(std::stoul(f[3])),
                                   f.size() == 5 ? number(f[4], key) : 0.0)] = g;
+      } else if (f[0] == "cylinder_porosity" && f.size() == 4 && v.size() == 1) {
+        cylinderPorosities_[std::make_tuple(number(f[1], key), std::stol(f[2]),
+                                            uint32_t(std::stoul(f[3])))] = v[0];
+      } else if (f[0] == "cylinder_matched" && f.size() == 2 && v.size() == 1) {
+        cylinderMatched_[f[1]] = v[0];
+      } else if (f[0] == "cylinder_clamped" && f.size() == 2 && v.size() == 1) {
+        cylinderClamped_[f[1]] = v[0];
       } else if (f[0] == "cylinder_packing" && f.size() == 4) {
         cylinderPackings_[std::make_tuple(number(f[1], key), std::stol(f[2]),
                                           uint32_t(std::stoul(f[3])))] =

@@ -84,14 +84,26 @@ class DemSimulator {
   /// How far a seed's porosity at one compaction friction strays from the curve's (seed 1's):
   /// +-0.015 at 100 spheres. The friction ramp starts this much looser than its target.
   static constexpr double kSeedPorosityScatter = 0.02;
+  /// The cylinder's porosity (rigid isotropic state, realisation `seed`) at each of the
+  /// options' frictionSteps at `pressure_Pa`, packed on first use. Its wall keeps it looser than
+  /// the periodic cell at the same friction (measured: 0.04-0.05), so a boundary candidate's
+  /// cylinder is matched to its test on this curve, not the periodic one.
+  std::vector<double> cylinderPorosityCurve(double pressure_Pa, uint32_t seed = 1);
+  /// The porosity a cylinder for a test of measured `porosity` is packed at: itself, or with a
+  /// void ratio range its relative density's on the cylinder's reach (before clamping to it).
+  double cylinderPorosity(double porosity, double pressure_Pa);
+  /// The porosity of realisation `seed`'s cylinder for a test of measured `porosity` (packed on
+  /// first use): cylinderPorosity's, clamped to the curve's reach, within what the secant
+  /// search on the seed's own curve finds.
+  double realisationCylinderPorosity(double porosity, double pressure_Pa, uint32_t seed);
   /// The porosity a test of measured `porosity` is simulated at (at the simulated pressure):
   /// itself, or with a void ratio range its relative density's (before clamping to the reach).
   double simulatedPorosity(double porosity, double pressure_Pa);
   /// Porosity targets that were out of the avatars' reach (test id -> reachable bound); a
-  /// model of another shape's as "id (SHAPE avatars)".
+  /// model of another shape's as "id (SHAPE avatars)", a cylinder's as "id (cylinder)".
   std::map<std::string, double> clamped() const;
   /// With a void ratio range: each test's relative-density porosity (test id -> porosity), a
-  /// model of another shape's as "id (SHAPE avatars)".
+  /// model of another shape's as "id (SHAPE avatars)", a cylinder's as "id (cylinder)".
   std::map<std::string, double> matched() const;
   /// Simulations and packings run, those of other shapes included.
   std::size_t runs() const;
@@ -126,7 +138,14 @@ class DemSimulator {
   /// model's law re-settles it (compressing each run from the lattice took 15,000-35,000 of a
   /// 300-grain run's steps; the re-settling 2,500-4,000).
   std::map<std::tuple<double, long, uint32_t>, GrainState> cylinderPackings_;
+  /// The porosity of each cylinder packing (same keys), packed from 2026-12-21 on.
+  std::map<std::tuple<double, long, uint32_t>, double> cylinderPorosities_;
+  /// Cylinder tests' relative-density porosities and clamped targets (test id -> porosity).
+  std::map<std::string, double> cylinderMatched_, cylinderClamped_;
   const GrainState& cylinderPacking(double pressure_Pa, double friction, uint32_t seed);
+  /// The compaction friction that packs realisation `seed`'s cylinder to `target` (clamped to
+  /// its curve's reach), within the porosityTolerance where four secant steps find it.
+  double cylinderFriction(double target, double pressure_Pa, uint32_t seed);
   TriaxialConfig cylinderConfig(const ModelSettings& model, double pressure_Pa, double friction,
                                 double axialStrain, uint32_t seed) const;
   /// The lowest and highest porosity of the curve at `pressure_Pa`: what the avatars can pack.

@@ -147,6 +147,42 @@ TEST_CASE("a model of another shape runs on its own avatars and packings, restor
                     Catch::Contains("shape@cube") && Catch::Contains("sphere or irregular"));
 }
 
+TEST_CASE("a boundary candidate's cylinder is packed to its test's porosity on its own curve",
+          "[diagnose][slow]") {
+  DemSimulatorOptions so;
+  so.grains = 60;
+  so.cylinderGrains = 100;
+  so.frictionSteps = {0.1, 1.0};
+  DemSimulator simulator(so);
+  const double pressure_Pa = 1e5;
+  const std::vector<double> curve = simulator.cylinderPorosityCurve(pressure_Pa);  // seed 1
+  REQUIRE(curve.back() > curve.front() + 0.01);
+  TestCondition test;
+  test.id = "T1";
+  test.porosity0 = 0.5 * (curve.front() + curve.back());
+  test.cellPressure_Pa = pressure_Pa;
+  test.maxAxialStrain = 0.002;
+  ModelSettings rigid;
+  rigid.form = "rigid";
+  // Seed 2 at seed 1's friction for the target packed 0.511 for 0.486: its own curve and
+  // secant steps between the packings that bracket the target find 0.492 (100 grains in a
+  // cylinder: porosity 0.467, 0.475, 0.492, 0.495, 0.511, 0.498 at friction 0.1, 0.22, 0.26,
+  // 0.33, 0.65, 1).
+  const double packed = simulator.realisationCylinderPorosity(test.porosity0, pressure_Pa, 2);
+  const std::size_t runs = simulator.runs();
+  simulator(rigid, test, 2);
+  CHECK(simulator.runs() == runs + 1);  // the run on that packing, nothing packed
+  // The periodic cell at the same frictions: denser (no wall), what the cylinder's friction was
+  // read from before.
+  const std::vector<double>& periodic = simulator.porosityCurve(pressure_Pa);
+  INFO("cylinder curve " << curve.front() << " to " << curve.back() << ", seed 2 packs " << packed
+                         << " for " << test.porosity0 << "; periodic curve " << periodic.front()
+                         << " to " << periodic.back());
+  CHECK(std::abs(packed - test.porosity0) < 0.01);
+  CHECK(periodic.front() < curve.front() - 0.02);
+  CHECK(simulator.clamped().empty());
+}
+
 TEST_CASE("DEM simulator options that change runs change what a checkpoint is valid for",
           "[diagnose]") {
   const DemSimulatorOptions defaults;
@@ -231,6 +267,19 @@ TEST_CASE("relative density maps the sand's void ratio range onto the avatars' p
   CHECK(matched.simulatedPorosity(porosityOfVoidRatio(0.8589), 1e5) ==
         Approx(0.42 - 0.5175 * 0.06).margin(1e-4));
   CHECK(matched.runs() == 0);  // nothing packed
+  // The cylinder on its own reach (its porosity per compaction friction, seed 1, as a checkpoint
+  // holds it): its wall keeps it looser than the periodic cell.
+  matched.restoreState({{"cylinder_porosity@0x1.86ap+16@0@1", {0.41}},
+                        {"cylinder_porosity@0x1.86ap+16@500@1", {0.47}},
+                        {"cylinder_matched@T1", {0.44}}});
+  CHECK(matched.cylinderPorosityCurve(1e5) == std::vector<double>{0.41, 0.47});
+  CHECK(matched.cylinderPorosity(porosityOfVoidRatio(eMax), 1e5) == Approx(0.47));
+  CHECK(matched.cylinderPorosity(porosityOfVoidRatio(eMin), 1e5) == Approx(0.41));
+  CHECK(matched.cylinderPorosity(porosityOfVoidRatio(0.8589), 1e5) ==
+        Approx(0.47 - 0.5175 * 0.06).margin(1e-4));
+  CHECK(plain.cylinderPorosity(0.45, 1e5) == 0.45);  // off: the measured porosity
+  CHECK(matched.matched().at("T1 (cylinder)") == 0.44);
+  CHECK(matched.runs() == 0);
   // A model of another shape's match, noted apart (the particle_shape candidate's).
   matched.restoreState({{"shape@irregular@matched@T1", {0.33}}});
   CHECK(matched.matched().at("T1 (irregular avatars)") == 0.33);

@@ -29,10 +29,10 @@ namespace {
 // dilates 20 % less (bulging); a platen free to tilt peaks earlier and softens sooner and
 // further as one shear band takes the strain, which dilates 35 % less overall. Irregular grains
 // (particle_shape) interlock: strength beyond what any friction gives spheres, as measured on
-// LS-DEM (100 grains, 100 kPa, friction 0.5, one relative density: spheres peak at 2.70 and end
-// at 2.32 and +3.5 %, irregular avatars 5.93, 4.85, +6.9 %); here +1.5 on the critical stress
-// ratio, +1.5 to +2.1 (densest) on the peak and more dilatancy. Realisations differ by 1 % in the
-// peak.
+// LS-DEM (100 grains, the irregular ones all of D50, 100 kPa, friction 0.5, one relative
+// density: spheres peak at 2.70 and end at 2.32 and +3.5 %, irregular avatars at 5.93, 4.85 and
+// +6.9 %); here +1.5 on the critical stress ratio, +1.5 to +2.1 (densest) on the peak and more
+// dilatancy. Realisations differ by 1 % in the peak.
 TriaxialCurves analyticSimulation(const ModelSettings& s, const TestCondition& c, uint32_t seed) {
   if (s.form == "rigid") throw std::invalid_argument("the analytic simulator has no rigid walls");
   const double density = (0.46 - c.porosity0) / 0.1, mu = s.contact.friction;
