@@ -158,13 +158,7 @@ double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
 std::vector<double> DemSimulator::cylinderPorosityCurve(double pressure_Pa, uint32_t seed) {
   std::vector<double> curve;
   for (double friction : o_.frictionSteps) {
-    const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
-    // A packing restored from a checkpoint of before its porosity was kept is packed again.
-    if (!cylinderPorosities_.count(key)) {
-      cylinderPackings_.erase(key);
-      cylinderPacking(pressure_Pa, friction, seed);
-    }
-    curve.push_back(cylinderPorosities_.at(key));
+    curve.push_back(cylinderPackingPorosity(pressure_Pa, friction, seed));
   }
   return curve;
 }
@@ -186,9 +180,7 @@ double DemSimulator::cylinderFriction(double target, double pressure_Pa, uint32_
   double bestMiss = std::min(std::abs(nLo - target), std::abs(nHi - target));
   for (int step = 0; step < 4 && bestMiss > o_.porosityTolerance && fHi - fLo > 2e-3; ++step) {
     const double friction = fLo + (target - nLo) / std::max(nHi - nLo, 1e-9) * (fHi - fLo);
-    const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
-    cylinderPacking(pressure_Pa, friction, seed);
-    const double n = cylinderPorosities_.at(key);
+    const double n = cylinderPackingPorosity(pressure_Pa, friction, seed);
     if (std::abs(n - target) < bestMiss) {
       best = friction;
       bestMiss = std::abs(n - target);
@@ -211,8 +203,17 @@ double DemSimulator::realisationCylinderPorosity(double porosity, double pressur
                                                  uint32_t seed) {
   const double friction =
       cylinderFriction(cylinderPorosity(porosity, pressure_Pa), pressure_Pa, seed);
+  return cylinderPackingPorosity(pressure_Pa, friction, seed);
+}
+
+double DemSimulator::cylinderPackingPorosity(double pressure_Pa, double friction, uint32_t seed) {
+  const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed);
+  const auto known = cylinderPorosities_.find(key);
+  if (known != cylinderPorosities_.end()) return known->second;
+  // A packing restored from a checkpoint of before its porosity was kept is packed again.
+  cylinderPackings_.erase(key);
   cylinderPacking(pressure_Pa, friction, seed);
-  return cylinderPorosities_.at(std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed));
+  return cylinderPorosities_.at(key);
 }
 
 double DemSimulator::cylinderPorosity(double porosity, double pressure_Pa) {
@@ -307,6 +308,7 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   if (test.porosity0 < *lo || test.porosity0 > *hi)
     cylinderClamped_[test.id] = std::clamp(test.porosity0, *lo, *hi);
   const double friction = cylinderFriction(test.porosity0, test.cellPressure_Pa, seed);
+  cylinderPackingPorosity(test.cellPressure_Pa, friction, seed);  // an old packing packed again
   const GrainState& packed = cylinderPacking(test.cellPressure_Pa, friction, seed);
   std::map<std::string, AvatarPtr> avatars;
   for (std::size_t k = 0; k < cylinderLibrary_.size(); ++k)

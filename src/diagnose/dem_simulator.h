@@ -146,6 +146,9 @@ class DemSimulator {
   /// The compaction friction that packs realisation `seed`'s cylinder to `target` (clamped to
   /// its curve's reach), within the porosityTolerance where four secant steps find it.
   double cylinderFriction(double target, double pressure_Pa, uint32_t seed);
+  /// The porosity of the cylinder packing of (pressure, friction, seed), packed where it is not
+  /// known (a packing of a checkpoint from before porosities were kept is packed again).
+  double cylinderPackingPorosity(double pressure_Pa, double friction, uint32_t seed);
   TriaxialConfig cylinderConfig(const ModelSettings& model, double pressure_Pa, double friction,
                                 double axialStrain, uint32_t seed) const;
   /// The lowest and highest porosity of the curve at `pressure_Pa`: what the avatars can pack.

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -94,6 +95,17 @@ TEST_CASE("cylinder packings are packed once, re-settled per model and restored"
   CHECK(resumed.runs() == 1);  // nothing packed again
   CHECK(again.axialStrain == stiff.axialStrain);
   CHECK(again.stressRatio == stiff.stressRatio);
+  // A checkpoint from before the cylinder's porosity was kept: its packing is packed again (to
+  // the bit: the same lattice, seed and law) rather than used at an unknown porosity.
+  auto old = state;
+  for (auto at = old.begin(); at != old.end();)
+    at = at->first.rfind("cylinder_porosity@", 0) == 0 ? old.erase(at) : std::next(at);
+  REQUIRE(old.size() < state.size());
+  DemSimulator fromOld(so);
+  fromOld.restoreState(old);
+  const TriaxialCurves repacked = fromOld(stiffer, test, 1);
+  CHECK(fromOld.runs() == 2);
+  CHECK(repacked.stressRatio == stiff.stressRatio);
   CHECK(again.volumetricStrain == stiff.volumetricStrain);
 }
 
