@@ -297,10 +297,9 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   if (model.form != "rigid" && model.form != "membrane")
     throw std::invalid_argument("DEM simulator: unknown form " + model.form);
   // The cylinder on its own porosity curve: at the periodic cell's compaction friction it packed
-  // 0.04-0.05 looser than its test (and a Karlsruhe diagnosis named platen_rotation for it:
+  // 0.04-0.06 looser than its test (and a Karlsruhe diagnosis named platen_rotation for it:
   // the looser cylinders contracted as the loose sand did where the denser periodic cells
-  // dilated). One friction per (pressure, porosity) for every seed: a 300-grain cylinder
-  // scatters less from seed to seed than the 100-grain cell the ramp is for.
+  // dilated). Each realisation finds its own friction (cylinderFriction).
   test.porosity0 = cylinderPorosity(test.porosity0, test.cellPressure_Pa);
   if (byRelativeDensity) cylinderMatched_[test.id] = test.porosity0;
   const std::vector<double> curve = cylinderPorosityCurve(test.cellPressure_Pa);
