@@ -57,18 +57,26 @@ std::map<std::string, double> withOtherShapes(
   return out;
 }
 
+// The first step of a porosity-friction curve whose porosity reaches `porosity`: 0 at or below
+// the first step's, curve.size() where none does.
+std::size_t firstStepReaching(const std::vector<double>& curve, double porosity) {
+  if (porosity <= curve.front()) return 0;
+  std::size_t k = 1;
+  while (k < curve.size() && curve[k] < porosity) ++k;
+  return k;
+}
+
 // The compaction friction that packs `porosity` on a porosity-friction curve: porosity grows
 // with the friction (monotone within the scatter), so interpolate to the first step that reaches
 // the target, or take the loosest step.
 double frictionOnCurve(const std::vector<double>& curve, const std::vector<double>& f,
                        double porosity) {
-  if (porosity <= curve.front()) return f.front();
-  for (std::size_t k = 1; k < curve.size(); ++k)
-    if (porosity <= curve[k]) {
-      const double t = (porosity - curve[k - 1]) / std::max(curve[k] - curve[k - 1], 1e-9);
-      return f[k - 1] + t * (f[k] - f[k - 1]);
-    }
-  return f[std::size_t(std::max_element(curve.begin(), curve.end()) - curve.begin())];
+  const std::size_t k = firstStepReaching(curve, porosity);
+  if (k == 0) return f.front();
+  if (k == curve.size())
+    return f[std::size_t(std::max_element(curve.begin(), curve.end()) - curve.begin())];
+  const double t = (porosity - curve[k - 1]) / std::max(curve[k] - curve[k - 1], 1e-9);
+  return f[k - 1] + t * (f[k] - f[k - 1]);
 }
 
 }  // namespace
@@ -157,9 +165,8 @@ double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
 
 std::vector<double> DemSimulator::cylinderPorosityCurve(double pressure_Pa, uint32_t seed) {
   std::vector<double> curve;
-  for (double friction : o_.frictionSteps) {
+  for (double friction : o_.frictionSteps)
     curve.push_back(cylinderPackingPorosity(pressure_Pa, friction, seed));
-  }
   return curve;
 }
 
@@ -170,11 +177,8 @@ double DemSimulator::cylinderFriction(double target, double pressure_Pa, uint32_
   // packing of spheres takes seconds.
   const std::vector<double> curve = cylinderPorosityCurve(pressure_Pa, seed);
   const std::vector<double>& f = o_.frictionSteps;
-  if (target <= curve.front()) return f.front();
-  std::size_t k = 1;
-  while (k < curve.size() && curve[k] < target) ++k;
-  if (k == curve.size())
-    return f[std::size_t(std::max_element(curve.begin(), curve.end()) - curve.begin())];
+  const std::size_t k = firstStepReaching(curve, target);
+  if (k == 0 || k == curve.size()) return frictionOnCurve(curve, f, target);  // an end step
   double fLo = f[k - 1], nLo = curve[k - 1], fHi = f[k], nHi = curve[k];
   double best = std::abs(nLo - target) < std::abs(nHi - target) ? fLo : fHi;
   double bestMiss = std::min(std::abs(nLo - target), std::abs(nHi - target));
@@ -306,8 +310,8 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   const auto [lo, hi] = std::minmax_element(curve.begin(), curve.end());
   if (test.porosity0 < *lo || test.porosity0 > *hi)
     cylinderClamped_[test.id] = std::clamp(test.porosity0, *lo, *hi);
+  // cylinderFriction returns a friction whose packing it has (an old one packed again).
   const double friction = cylinderFriction(test.porosity0, test.cellPressure_Pa, seed);
-  cylinderPackingPorosity(test.cellPressure_Pa, friction, seed);  // an old packing packed again
   const GrainState& packed = cylinderPacking(test.cellPressure_Pa, friction, seed);
   std::map<std::string, AvatarPtr> avatars;
   for (std::size_t k = 0; k < cylinderLibrary_.size(); ++k)

@@ -86,7 +86,7 @@ class DemSimulator {
   static constexpr double kSeedPorosityScatter = 0.02;
   /// The cylinder's porosity (rigid isotropic state, realisation `seed`) at each of the
   /// options' frictionSteps at `pressure_Pa`, packed on first use. Its wall keeps it looser than
-  /// the periodic cell at the same friction (measured: 0.04-0.05), so a boundary candidate's
+  /// the periodic cell at the same friction (measured: 0.04-0.06), so a boundary candidate's
   /// cylinder is matched to its test on this curve, not the periodic one.
   std::vector<double> cylinderPorosityCurve(double pressure_Pa, uint32_t seed = 1);
   /// The porosity a cylinder for a test of measured `porosity` is packed at: itself, or with a
