@@ -13,17 +13,28 @@
 
 using namespace avatar;
 
+namespace {
+
+// Test T1 at `porosity` and 100 kPa, loaded only to 0.2 %: what these tests compare is the
+// packing and the state kept, not the loading.
+TestCondition shortTest(double porosity, double cellPressure_Pa = 1e5) {
+  TestCondition test;
+  test.id = "T1";
+  test.porosity0 = porosity;
+  test.cellPressure_Pa = cellPressure_Pa;
+  test.maxAxialStrain = 0.002;
+  return test;
+}
+
+}  // namespace
+
 TEST_CASE("DEM simulator state restored gives the same runs", "[diagnose][slow]") {
   DemSimulatorOptions so;
   so.grains = 60;  // the smallest periodic cell twice the grain reach at these porosities
   // One packing (about 13 s of the test's 17): both steps of the porosity curve share it.
   so.frictionSteps = {0.0, 0.0};
   ModelSettings model;
-  TestCondition test;
-  test.id = "T1";
-  test.porosity0 = 0.30;  // denser than 60 spheres pack: clamped, and reported so
-  test.cellPressure_Pa = 1e5;
-  test.maxAxialStrain = 0.002;
+  const TestCondition test = shortTest(0.30);  // denser than 60 spheres pack: clamped, reported
   ModelSettings stiffer = model;
   stiffer.contact.friction = 0.6;
 
@@ -62,11 +73,7 @@ TEST_CASE("cylinder packings are packed once, re-settled per model and restored"
   rigid.form = "rigid";
   ModelSettings stiffer = rigid;
   stiffer.contact.normalStiffness_N_m = 3.0 * rigid.contact.normalStiffness_N_m;
-  TestCondition test;
-  test.id = "T1";
-  test.porosity0 = 0.40;
-  test.cellPressure_Pa = 1e5;
-  test.maxAxialStrain = 0.002;
+  const TestCondition test = shortTest(0.40);
 
   DemSimulator first(so);
   first.porosityCurve(test.cellPressure_Pa);
@@ -118,11 +125,7 @@ TEST_CASE("a model of another shape runs on its own avatars and packings, restor
   so.resettleSteps = 200;
   ModelSettings irregular;
   irregular.shape = "irregular";  // particle_shape's grains
-  TestCondition test;
-  test.id = "T1";
-  test.porosity0 = 0.40;
-  test.cellPressure_Pa = 1e5;
-  test.maxAxialStrain = 0.002;
+  const TestCondition test = shortTest(0.40);
 
   DemSimulator spheres(so);
   const TriaxialCurves first = spheres(irregular, test, 1);
@@ -169,11 +172,7 @@ TEST_CASE("a boundary candidate's cylinder is packed to its test's porosity on i
   const double pressure_Pa = 1e5;
   const std::vector<double> curve = simulator.cylinderPorosityCurve(pressure_Pa);  // seed 1
   REQUIRE(curve.back() > curve.front() + 0.01);
-  TestCondition test;
-  test.id = "T1";
-  test.porosity0 = 0.5 * (curve.front() + curve.back());
-  test.cellPressure_Pa = pressure_Pa;
-  test.maxAxialStrain = 0.002;
+  const TestCondition test = shortTest(0.5 * (curve.front() + curve.back()), pressure_Pa);
   ModelSettings rigid;
   rigid.form = "rigid";
   // Seed 2 at seed 1's friction for the target packed 0.511 for 0.486: its own curve and
