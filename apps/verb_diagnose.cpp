@@ -6,9 +6,11 @@
 
 #include "avatar/dem/diagnose/dem_simulator.h"
 #include "avatar/dem/diagnose/diagnosis_figures.h"
+#include "avatar/dem/diagnose/observations.h"
 #include "avatar/dem/diagnose/simulation_checkpoint.h"
 #include "avatar/vdb/atomic_file.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -39,6 +41,23 @@ int runDiagnose(int argc, char** argv) {
   const std::string dir = args.text("o");
   std::vector<MeasuredTest> tests;
   for (const std::string& f : files) tests.push_back(readMeasuredTest(f));
+  // Final radius profiles (from imaging), each given to its test: TEST=FILE,TEST=FILE...
+  if (args.has("radius-profile"))
+    for (const std::string& item : commaList(args.text("radius-profile"))) {
+      const std::size_t eq = item.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+        throw UsageError(
+            "--radius-profile takes TEST=FILE (comma-separated), e.g. "
+            "TMD7=tmd7-radius.csv; got " +
+            item);
+      const std::string id = item.substr(0, eq);
+      auto test = std::find_if(tests.begin(), tests.end(),
+                               [&](const MeasuredTest& t) { return t.id == id; });
+      if (test == tests.end())
+        throw UsageError("--radius-profile names test " + id +
+                         ", which is not among the measured tests");
+      test->curves.finalRadius = readRadiusProfile(item.substr(eq + 1));
+    }
 
   DiagnosisOptions o;
   if (args.has("calibrate")) o.calibrationTests = commaList(args.text("calibrate"));

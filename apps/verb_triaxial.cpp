@@ -177,6 +177,14 @@ int runTriaxial(int argc, char** argv) {
   }
   writeCurves(dir + "/curves.csv", rows);
   writeTriaxialCurvePlots(dir, rows, "triaxial test, " + config.form + " form");
+  // The membrane's final radius profile (bulging), as `avatar diagnose --radius-profile` reads
+  // a measured one.
+  if (membrane)
+    writeTextAtomically(dir + "/radius_profile.csv", 9, [&](std::ostream& out) {
+      out << "height_m,radius_m\n";
+      for (const Eigen::Vector2d& ring : membrane->membrane().radiusProfile_m(sim.bodies()))
+        out << ring.x() << "," << ring.y() << "\n";
+    });
   checkpoint();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

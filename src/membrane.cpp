@@ -152,4 +152,14 @@ double Membrane::ringRadius_m(const std::vector<Body>& bodies, int ring) const {
   return sum / perRing_;
 }
 
+std::vector<Eigen::Vector2d> Membrane::radiusProfile_m(const std::vector<Body>& bodies) const {
+  std::vector<Eigen::Vector2d> profile;
+  for (int ring = 0; ring < rings_; ++ring) {
+    double z = 0.0;
+    for (int k = 0; k < perRing_; ++k) z += bodies[body(ring, k)].position_m.z() / perRing_;
+    profile.emplace_back(z, ringRadius_m(bodies, ring) - innerDepth_m());
+  }
+  return profile;
+}
+
 }  // namespace avatar

@@ -56,6 +56,9 @@ class Membrane {
   double innerDepth_m() const;
   /// Mean distance of the sphere centres of ring `ring` from the axis (m).
   double ringRadius_m(const std::vector<Body>& bodies, int ring) const;
+  /// The specimen's radius profile: per ring from the bottom, its spheres' mean height and the
+  /// inner surface's distance from the axis there (ringRadius_m less innerDepth_m), in m.
+  std::vector<Eigen::Vector2d> radiusProfile_m(const std::vector<Body>& bodies) const;
 
   std::size_t spheres() const { return reference_.size(); }
   int rings() const { return rings_; }

@@ -43,6 +43,7 @@ add_executable(avatar_tests
   diagnose/test_measured_test.cpp
   diagnose/test_bayesian_optimiser.cpp
   diagnose/test_mechanisms.cpp
+  diagnose/test_observations.cpp
   diagnose/test_diagnosis.cpp
   diagnose/test_dem_simulator_state.cpp)
 target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_diagnose avatar_analysis avatar_plot avatar_dem avatar_shape avatar_vdb Catch2::Catch2 ZLIB::ZLIB avatar_warnings)

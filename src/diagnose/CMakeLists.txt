@@ -10,6 +10,7 @@ add_library(avatar_diagnose
   discrepancy.cpp
   measured_test.cpp
   mechanisms.cpp
+  observations.cpp
   simulation_checkpoint.cpp)
 add_library(avatar::diagnose ALIAS avatar_diagnose)
 target_link_libraries(avatar_diagnose PUBLIC avatar_analysis avatar_dem PRIVATE avatar_plot avatar_warnings)

@@ -1,7 +1,10 @@
 #include "avatar/dem/diagnose/curve_features.h"
 
+#include "avatar/dem/diagnose/observations.h"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -58,9 +61,13 @@ TriaxialCurves meanCurves(const std::vector<TriaxialCurves>& r) {
   if (r.size() == 1) return r.front();
   double end = 1e300;
   for (const TriaxialCurves& c : r) end = std::min(end, c.axialStrain.back());
-  bool stresses = true;  // q and p are averaged where every realisation has them
-  for (const TriaxialCurves& c : r)
+  bool stresses = true, tilts = true;  // averaged where every realisation has them
+  std::vector<RadiusProfile> profiles;
+  for (const TriaxialCurves& c : r) {
     stresses = stresses && c.q_Pa.size() == c.size() && c.p_Pa.size() == c.size();
+    tilts = tilts && c.platenTilt_rad.size() == c.size() && c.size() > 0;
+    profiles.push_back(c.finalRadius);
+  }
   TriaxialCurves m;
   const double n = double(r.size());
   for (double e : r.front().axialStrain) {
@@ -76,16 +83,24 @@ TriaxialCurves meanCurves(const std::vector<TriaxialCurves>& r) {
     m.axialStrain.push_back(e);
     m.volumetricStrain.push_back(v);
     m.stressRatio.push_back(ratio);
+    if (tilts) {
+      double tilt = 0;
+      for (const TriaxialCurves& c : r)
+        tilt += interpolateCurve(c.axialStrain, c.platenTilt_rad, e) / n;
+      m.platenTilt_rad.push_back(tilt);
+    }
     if (!stresses) continue;
     m.q_Pa.push_back(q);
     m.p_Pa.push_back(p);
   }
+  m.finalRadius = meanProfile(profiles);
   return m;
 }
 
 double& CurveFeatures::operator[](int k) {
   double* v[] = {&initialStiffness_Pa, &peakStressRatio,     &axialStrainAtPeak,
-                 &maxDilatancyRate,    &criticalStressRatio, &finalVolumetricStrain};
+                 &maxDilatancyRate,    &criticalStressRatio, &finalVolumetricStrain,
+                 &finalPlatenTilt_rad, &radiusBulging};
   return *v[k];
 }
 
@@ -93,14 +108,16 @@ double CurveFeatures::operator[](int k) const { return (*const_cast<CurveFeature
 
 const std::array<const char*, CurveFeatures::kCount>& CurveFeatures::names() {
   static const std::array<const char*, kCount> n = {
-      "initial_stiffness_Pa", "peak_stress_ratio",     "axial_strain_at_peak",
-      "max_dilatancy_rate",   "critical_stress_ratio", "final_volumetric_strain"};
+      "initial_stiffness_Pa",  "peak_stress_ratio",     "axial_strain_at_peak",
+      "max_dilatancy_rate",    "critical_stress_ratio", "final_volumetric_strain",
+      "final_platen_tilt_rad", "radius_bulging"};
   return n;
 }
 
 double CurveFeatures::scale(int k, const CurveFeatures& m) {
-  // Floors of the strain-like features: 1 % strain, a dilatancy rate of 0.1.
-  const double floors[] = {0.0, 0.0, 0.01, 0.1, 0.0, 0.01};
+  // Floors of the strain-like features: 1 % strain, a dilatancy rate of 0.1; of the
+  // observations: 0.01 rad of tilt, 1 % bulging.
+  const double floors[] = {0.0, 0.0, 0.01, 0.1, 0.0, 0.01, 0.01, 0.01};
   return std::max(std::abs(m[k]), floors[k]);
 }
 
@@ -120,6 +137,9 @@ SmoothedCurves smoothCurves(const TriaxialCurves& c, const FeatureOptions& o) {
     const LocalFit v = fitAt(c.axialStrain, c.volumetricStrain, e, o.smoothingWindow);
     s.volumetricStrain.push_back(v.value);
     s.dilatancyRate.push_back(v.slope);
+    if (c.platenTilt_rad.size() == c.size())
+      s.platenTilt_rad.push_back(
+          fitAt(c.axialStrain, c.platenTilt_rad, e, o.smoothingWindow).value);
   }
   return s;
 }
@@ -158,6 +178,10 @@ CurveFeatures curveFeatures(const TriaxialCurves& c, const FeatureOptions& o,
       ++count;
     }
   f.criticalStressRatio = sum / count;
+  f.finalPlatenTilt_rad =
+      finalPlatenTilt(c, c.axialStrain.front(), s.axialStrain.back(), o.criticalFraction);
+  f.radiusBulging = c.finalRadius.size() >= 2 ? radiusBulging(c.finalRadius)
+                                              : std::numeric_limits<double>::quiet_NaN();
   // E50 on the raw curve: smoothing over the window would blunt the first steep rise. Half the
   // (smoothed) peak deviator, reached first at the strain interpolated between raw points.
   const double qPeak = *std::max_element(s.q_Pa.begin(), s.q_Pa.end()), half = 0.5 * qPeak;
@@ -184,7 +208,9 @@ CurveFeatures featureNoise(const TriaxialCurves& c, const FeatureOptions& o, int
   while (n < c.size() && c.axialStrain[n] <= end) ++n;
   TriaxialCurves smooth;
   smooth.axialStrain.assign(c.axialStrain.begin(), c.axialStrain.begin() + long(n));
-  std::vector<std::array<double, 3>> residual(n);
+  smooth.finalRadius = c.finalRadius;  // one profile: no scatter of its own here
+  const bool tilt = !s.platenTilt_rad.empty();
+  std::vector<std::array<double, 4>> residual(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double e = c.axialStrain[i];
     const double r = interpolateCurve(s.axialStrain, s.stressRatio, e);
@@ -194,7 +220,10 @@ CurveFeatures featureNoise(const TriaxialCurves& c, const FeatureOptions& o, int
     smooth.volumetricStrain.push_back(v);
     smooth.q_Pa.push_back(q);
     smooth.p_Pa.push_back(c.p_Pa[i]);
-    residual[i] = {c.stressRatio[i] - r, c.volumetricStrain[i] - v, c.q_Pa[i] - q};
+    const double a = tilt ? interpolateCurve(s.axialStrain, s.platenTilt_rad, e) : 0.0;
+    if (tilt) smooth.platenTilt_rad.push_back(a);
+    residual[i] = {c.stressRatio[i] - r, c.volumetricStrain[i] - v, c.q_Pa[i] - q,
+                   tilt ? c.platenTilt_rad[i] - a : 0.0};
   }
   // Blocks as long as the smoothing window keep the residuals' correlation along the curve.
   const double spacing = (smooth.axialStrain.back() - smooth.axialStrain.front()) / double(n);
@@ -211,6 +240,7 @@ CurveFeatures featureNoise(const TriaxialCurves& c, const FeatureOptions& o, int
         t.stressRatio[i + j] += residual[from + j][0];
         t.volumetricStrain[i + j] += residual[from + j][1];
         t.q_Pa[i + j] += residual[from + j][2];
+        if (tilt) t.platenTilt_rad[i + j] += residual[from + j][3];
       }
     }
     const CurveFeatures f = curveFeatures(t, o);

@@ -1,8 +1,9 @@
 // The features of a triaxial curve that a diagnosis compares (issue: model discrepancy): initial
 // stiffness, peak stress ratio and the strain at the peak, maximum dilatancy rate, critical-state
-// stress ratio and final volumetric strain. Read from the curves resampled on a uniform strain
-// grid and smoothed by local linear fits, so measurement noise and the simulation's jitter do not
-// pick the peak or the dilatancy rate.
+// stress ratio and final volumetric strain, and where the test observed them the final platen
+// tilt and the bulging of the final radius profile (observations.h). Read from the curves resampled
+// on a uniform strain grid and smoothed by local linear fits, so measurement noise and the
+// simulation's jitter do not pick the peak or the dilatancy rate.
 #pragma once
 
 #include "avatar/dem/diagnose/measured_test.h"
@@ -21,7 +22,7 @@ struct FeatureOptions {
 };
 
 struct CurveFeatures {
-  static constexpr int kCount = 6;
+  static constexpr int kCount = 8;
   double initialStiffness_Pa = 0.0;  ///< E50: half the peak deviator over the strain reaching it
   double peakStressRatio = 0.0;      ///< max sigma1 / sigma3 (smoothed)
   /// Where the (smoothed) stress ratio first comes within 5 % of its rise to the peak: robust
@@ -30,15 +31,19 @@ struct CurveFeatures {
   double maxDilatancyRate = 0.0;       ///< max d(eps_v) / d(eps_1), dilation positive
   double criticalStressRatio = 0.0;    ///< mean sigma1 / sigma3 over the last part of the range
   double finalVolumetricStrain = 0.0;  ///< smoothed, at the end of the range
+  /// Richer observations, NaN where the curves have none: the platen's mean |tilt| over the
+  /// critical-state part of the range (rad), and radiusBulging of the final radius profile.
+  double finalPlatenTilt_rad = 0.0;
+  double radiusBulging = 0.0;
 
   double& operator[](int k);
   double operator[](int k) const;
   /// initial_stiffness_Pa, peak_stress_ratio, axial_strain_at_peak, max_dilatancy_rate,
-  /// critical_stress_ratio, final_volumetric_strain.
+  /// critical_stress_ratio, final_volumetric_strain, final_platen_tilt_rad, radius_bulging.
   static const std::array<const char*, kCount>& names();
   /// Features whose relative error is taken against their own size; the strain-like ones
-  /// (axial strain at the peak, dilatancy rate, final volumetric strain) can be near zero, so
-  /// theirs is against this scale instead.
+  /// (axial strain at the peak, dilatancy rate, final volumetric strain) and the observations
+  /// (tilt, bulging) can be near zero, so theirs is against this scale instead.
   static double scale(int k, const CurveFeatures& measured);
 };
 
@@ -50,6 +55,7 @@ CurveFeatures curveFeatures(const TriaxialCurves& curves, const FeatureOptions& 
 /// and the fit's slope of the volumetric strain: what the features are read from, for plots.
 struct SmoothedCurves {
   std::vector<double> axialStrain, stressRatio, volumetricStrain, dilatancyRate, q_Pa;
+  std::vector<double> platenTilt_rad;  ///< empty without a tilt curve
 };
 SmoothedCurves smoothCurves(const TriaxialCurves& curves, const FeatureOptions& options);
 
@@ -57,7 +63,8 @@ SmoothedCurves smoothCurves(const TriaxialCurves& curves, const FeatureOptions& 
 double interpolateCurve(const std::vector<double>& x, const std::vector<double>& y, double at);
 
 /// The mean of several realisations' curves, pointwise at the first one's axial strains up to
-/// where the shortest ends (one curve: itself). A diagnosis compares the measured curves with
+/// where the shortest ends (one curve: itself); the tilt and the radius profile where every
+/// realisation has them. A diagnosis compares the measured curves with
 /// this mean: each realisation's error against them carries the realisations' scatter, which
 /// no number of realisations averages away; the mean's shrinks as 1 / realisations.
 TriaxialCurves meanCurves(const std::vector<TriaxialCurves>& realisations);

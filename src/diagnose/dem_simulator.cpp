@@ -320,7 +320,14 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
       cylinderConfig(model, test.cellPressure_Pa, friction, test.maxAxialStrain, seed);
   TriaxialRun run(c, bodiesFromState(packed, avatars));
   ++runs_;
-  return curvesOf(runTriaxialCurves(run, c.axialStrain, 50));
+  TriaxialCurves curves = curvesOf(runTriaxialCurves(run, c.axialStrain, 50));
+  // The membrane's final radius profile (rigid walls keep the radius uniform: none given).
+  if (const MembraneTriaxial* m = run.membrane())
+    for (const Eigen::Vector2d& ring : m->membrane().radiusProfile_m(m->simulation().bodies())) {
+      curves.finalRadius.height_m.push_back(ring.x());
+      curves.finalRadius.radius_m.push_back(ring.y());
+    }
+  return curves;
 }
 
 TriaxialConfig DemSimulator::cylinderConfig(const ModelSettings& model, double pressure_Pa,

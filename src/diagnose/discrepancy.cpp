@@ -1,5 +1,7 @@
 #include "avatar/dem/diagnose/discrepancy.h"
 
+#include "avatar/dem/diagnose/observations.h"
+
 #include <boost/math/distributions/students_t.hpp>
 
 #include <algorithm>
@@ -42,7 +44,15 @@ CurveError curveError(const TriaxialCurves& m, const TriaxialCurves& s, double m
   // 0.001, a volumetric strain 0.1 %).
   c.stressRatio = std::sqrt(sumRatio / n) / std::max(ratioHi - ratioLo, 1e-3);
   c.volumetricStrain = std::sqrt(sumVolume / n) / std::max(volumeHi - volumeLo, 1e-3);
-  c.combined = 0.5 * (c.stressRatio + c.volumetricStrain);
+  c.platenTilt = platenTiltError(m, s, start, end, gridStep);
+  c.radiusProfile = radiusProfileError(m.finalRadius, s.finalRadius);
+  double sum = c.stressRatio + c.volumetricStrain, terms = 2;
+  for (double observed : {c.platenTilt, c.radiusProfile})
+    if (std::isfinite(observed)) {
+      sum += observed;
+      ++terms;
+    }
+  c.combined = sum / terms;
   return c;
 }
 
@@ -70,13 +80,14 @@ void poolScatter(std::vector<FeatureScatter>& perTest, const std::vector<CurveFe
     double sum = 0.0, dof = 0.0;
     for (std::size_t t = 0; t < perTest.size(); ++t) {
       const double nu = double(perTest[t].realisations) - 1.0;
-      if (nu < 1) continue;
       const double relative = perTest[t].sd[k] / CurveFeatures::scale(k, measured[t]);
+      if (nu < 1 || !std::isfinite(relative)) continue;  // a test without the observation
       sum += nu * relative * relative;
       dof += nu;
     }
     if (dof < 1) continue;  // one realisation each: nothing to pool
     for (std::size_t t = 0; t < perTest.size(); ++t) {
+      if (!std::isfinite(measured[t][k])) continue;
       perTest[t].sd[k] = std::sqrt(sum / dof) * CurveFeatures::scale(k, measured[t]);
       perTest[t].degreesOfFreedom = dof;
     }
@@ -89,16 +100,21 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
   std::vector<Discrepancy> out;
   const double n = double(std::max<std::size_t>(simulated.realisations, 1));
   for (int k = 0; k < CurveFeatures::kCount; ++k) {
+    if (!std::isfinite(measured[k])) continue;  // an observation this test does not have
+    // A simulation without the observation shows none (no tilt, a uniform radius).
+    const bool simulatedHasIt = std::isfinite(simulated.mean[k]);
     Discrepancy d;
     d.test = test;
     d.feature = CurveFeatures::names()[std::size_t(k)];
     d.measured = measured[k];
-    d.simulated = simulated.mean[k];
+    d.simulated = simulatedHasIt ? simulated.mean[k] : 0.0;
     const double difference = d.simulated - d.measured;
     d.relativeError = difference / CurveFeatures::scale(k, measured);
     // The realisations' spread (a new realisation's, and their mean's) and the measurement's.
-    const double realisationVariance = simulated.sd[k] * simulated.sd[k] * (1.0 + 1.0 / n);
-    const double measurementVariance = measurementSd[k] * measurementSd[k];
+    const double sd = simulatedHasIt && std::isfinite(simulated.sd[k]) ? simulated.sd[k] : 0.0;
+    const double realisationVariance = sd * sd * (1.0 + 1.0 / n);
+    const double noise = std::isfinite(measurementSd[k]) ? measurementSd[k] : 0.0;
+    const double measurementVariance = noise * noise;
     const double variance = realisationVariance + measurementVariance;
     // Welch-Satterthwaite: all the uncertainty in the estimated variance is the realisations'.
     const double nu = simulated.degreesOfFreedom > 0 ? simulated.degreesOfFreedom : n - 1;
@@ -127,12 +143,17 @@ std::vector<DiscrepancyTrend> discrepancyTrends(
   if (states.size() < 3) return out;  // a slope and its error need at least three tests
   for (int k = 0; k < CurveFeatures::kCount; ++k)
     for (const char* variable : {"density", "pressure"}) {
+      const std::string feature = CurveFeatures::names()[std::size_t(k)];
       std::vector<double> x, y;
       for (std::size_t t = 0; t < states.size(); ++t) {
+        const auto has = std::find_if(perTest[t].begin(), perTest[t].end(),
+                                      [&](const Discrepancy& d) { return d.feature == feature; });
+        if (has == perTest[t].end()) continue;  // an observation this test does not have
         x.push_back(std::string(variable) == "density" ? states[t].porosity0
                                                        : std::log10(states[t].cellPressure_Pa));
-        y.push_back(perTest[t][std::size_t(k)].relativeError);
+        y.push_back(has->relativeError);
       }
+      if (x.size() < 3) continue;
       const double n = double(x.size());
       double mx = 0, my = 0;
       for (std::size_t i = 0; i < x.size(); ++i) {
@@ -145,7 +166,7 @@ std::vector<DiscrepancyTrend> discrepancyTrends(
         sxy += (x[i] - mx) * (y[i] - my);
       }
       DiscrepancyTrend t;
-      t.feature = CurveFeatures::names()[std::size_t(k)];
+      t.feature = feature;
       t.variable = variable;
       if (!(sxx > 1e-12 * (1 + mx * mx))) {  // all tests at one state: no trend to read
         out.push_back(t);

@@ -12,10 +12,12 @@ namespace avatar {
 
 /// RMS difference of the stress ratio and of the volumetric strain on a common grid of axial
 /// strain over [0, the shorter range], each over the measured curve's range of that quantity;
-/// `combined` is their mean. 0 for identical curves; a constant offset d in the stress ratio
-/// gives d / range.
+/// where the measured test has them, the platen tilt's and the final radius profile's error
+/// terms too (observations.h; NaN otherwise); `combined` is the mean of the terms there are. 0
+/// for identical curves; a constant offset d in the stress ratio gives d / range.
 struct CurveError {
   double stressRatio = 0.0, volumetricStrain = 0.0, combined = 0.0;
+  double platenTilt = 0.0, radiusProfile = 0.0;
 };
 CurveError curveError(const TriaxialCurves& measured, const TriaxialCurves& simulated,
                       double maxAxialStrain = 0.0, double gridStep = 1e-3);
@@ -52,6 +54,8 @@ struct Discrepancy {
 /// the strain at the peak to be compared: below it the curve is a plateau and that
 /// discrepancy's confidence is 0.
 constexpr double kPeakProminence = 0.03;
+/// One per feature the measured test has (the observations only where it observed them); a
+/// simulated observation missing (NaN) counts as none: tilt 0, bulging 0.
 std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatures& measured,
                                        const CurveFeatures& measurementSd,
                                        const FeatureScatter& simulated);
@@ -59,7 +63,7 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
 /// How a feature's relative error changes across tests with a state variable (initial porosity
 /// for density, log10 of the cell pressure for pressure): least-squares slope, its standard
 /// error, and the confidence that the slope is not zero (two-sided Student t, tests - 2 degrees
-/// of freedom).
+/// of freedom); over the tests that have the feature, where at least three do.
 struct DiscrepancyTrend {
   std::string feature, variable;  ///< variable: "density" (per unit porosity) | "pressure"
   double slope = 0.0, standardError = 0.0, confidence = 0.0;

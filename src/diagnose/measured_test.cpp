@@ -43,6 +43,7 @@ void sortByStrain(TriaxialCurves& c) {
   permute(c.stressRatio);
   permute(c.q_Pa);
   permute(c.p_Pa);
+  if (!c.platenTilt_rad.empty()) permute(c.platenTilt_rad);
 }
 
 }  // namespace
@@ -58,6 +59,9 @@ void checkCurves(const TriaxialCurves& c, const std::string& what) {
       if (!std::isfinite(v))
         throw std::runtime_error(what + ": point " + std::to_string(i + 1) +
                                  " has a value that is not a finite number");
+    if (!c.platenTilt_rad.empty() && !std::isfinite(c.platenTilt_rad.at(i)))
+      throw std::runtime_error(what + ": point " + std::to_string(i + 1) +
+                               " has a platen tilt that is not a finite number");
     if (!(c.p_Pa[i] > 0.0) || !(c.stressRatio[i] > 0.0))
       throw std::runtime_error(what + ": point " + std::to_string(i + 1) +
                                " has a non-positive mean stress or stress ratio");
@@ -194,6 +198,15 @@ MeasuredTest readMeasuredCsv(const std::string& path) {
     t.curves.stressRatio.push_back(ratioOf(t.curves.q_Pa[i], t.curves.p_Pa[i]));
     sigma3.push_back(t.curves.p_Pa[i] - t.curves.q_Pa[i] / 3.0);
   }
+  // The platen's tilt, where it was measured: its magnitude (the direction is the specimen's).
+  for (const auto& [name, toRad] : {std::pair<const char*, double>{"platen_tilt_rad", 1.0},
+                                    {"platen_tilt_deg", M_PI / 180.0}}) {
+    if (!table.has(name)) continue;
+    if (!t.curves.platenTilt_rad.empty())
+      throwFileError(path, "give the platen tilt once: platen_tilt_rad or platen_tilt_deg");
+    for (std::size_t i = 0; i < table.rows(); ++i)
+      t.curves.platenTilt_rad.push_back(std::abs(table.at(i, table.column(name)) * toRad));
+  }
   checkCurves(t.curves, path);
   sortByStrain(t.curves);
   t.cellPressure_Pa = std::isfinite(cell) ? cell : median(sigma3);
@@ -228,6 +241,7 @@ TriaxialCurves curvesOf(const std::vector<TriaxialPoint>& points) {
     c.stressRatio.push_back(p.stressRatio);
     c.q_Pa.push_back(p.q_Pa);
     c.p_Pa.push_back(p.p_Pa);
+    c.platenTilt_rad.push_back(std::abs(p.platenTilt_rad));
   }
   return c;
 }

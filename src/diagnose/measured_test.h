@@ -12,12 +12,25 @@
 
 namespace avatar {
 
-/// One test's curves, all the same length, ordered by axial strain.
+/// The specimen's radius over its height at the end of a test (bulging): from imaging, or a
+/// simulation's membrane. Heights ascending; empty: not observed (a simulation without one
+/// deforms uniformly: a periodic cell, rigid walls).
+struct RadiusProfile {
+  std::vector<double> height_m, radius_m;
+  std::size_t size() const { return height_m.size(); }
+};
+
+/// One test's curves, all the same length, ordered by axial strain, and the optional richer
+/// observations beside them.
 struct TriaxialCurves {
   std::vector<double> axialStrain;       ///< 1 - H / H0
   std::vector<double> volumetricStrain;  ///< (V - V0) / V0, positive = dilation
   std::vector<double> stressRatio;       ///< sigma1 / sigma3
   std::vector<double> q_Pa, p_Pa;        ///< sigma1 - sigma3, (sigma1 + 2 sigma3) / 3
+  /// The loading platen's tilt per point (rad, its magnitude), or empty: not observed (in a
+  /// simulation: a platen that cannot tilt, tilt 0).
+  std::vector<double> platenTilt_rad;
+  RadiusProfile finalRadius;  ///< at the last point
   std::size_t size() const { return axialStrain.size(); }
 };
 
@@ -41,12 +54,13 @@ MeasuredTest readKfsdbTest(const std::string& path);
 /// metadata lines before the header (`# key=value`): void_ratio0 or porosity0, and
 /// cell_pressure_Pa (needed with stress_ratio alone). The id is the file's stem.
 /// Volumetric strain may be given as volumetric_strain_compression (positive = contraction).
+/// Optional column: platen_tilt_rad (or platen_tilt_deg), the loading platen's tilt.
 MeasuredTest readMeasuredCsv(const std::string& path);
 
 /// By extension: .dat -> readKfsdbTest, anything else -> readMeasuredCsv.
 MeasuredTest readMeasuredTest(const std::string& path);
 
-/// The curves of a simulated test (TriaxialRun / runTriaxialCurves).
+/// The curves of a simulated test (TriaxialRun / runTriaxialCurves), the platen's tilt included.
 TriaxialCurves curvesOf(const std::vector<TriaxialPoint>& points);
 
 /// A "measured" test made by a simulation (the hidden-mechanism tests and benches): its initial

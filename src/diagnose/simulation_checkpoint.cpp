@@ -131,12 +131,33 @@ void SimulationCheckpoint::load(const std::string& options) {
         state_[t[1]] = v;
       } else if (t[0] == "sim") {
         const std::size_t n = count(2, t.size());
-        if (t.size() != 3 + 5 * n) corrupt(lineNo, "expected 5 x " + std::to_string(n) + " values");
+        if (t.size() < 3 + 5 * n) corrupt(lineNo, "expected 5 x " + std::to_string(n) + " values");
         TriaxialCurves c;
         std::vector<double>* columns[5] = {&c.axialStrain, &c.volumetricStrain, &c.stressRatio,
                                            &c.q_Pa, &c.p_Pa};
         for (std::size_t a = 0; a < 5; ++a)
           for (std::size_t i = 0; i < n; ++i) columns[a]->push_back(number(3 + a * n + i));
+        // The observations after the curves, each tagged: "tilt" and n values, "profile", m,
+        // m heights and m radii.
+        for (std::size_t at = 3 + 5 * n; at < t.size();) {
+          if (t[at] == "tilt") {
+            if (t.size() < at + 1 + n)
+              corrupt(lineNo, "a tilt needs " + std::to_string(n) + " values");
+            for (std::size_t i = 0; i < n; ++i) c.platenTilt_rad.push_back(number(at + 1 + i));
+            at += 1 + n;
+          } else if (t[at] == "profile") {
+            const std::size_t m = count(at + 1, t.size());
+            if (t.size() < at + 2 + 2 * m)
+              corrupt(lineNo, "a profile needs 2 x " + std::to_string(m) + " values");
+            for (std::size_t i = 0; i < m; ++i) {
+              c.finalRadius.height_m.push_back(number(at + 2 + i));
+              c.finalRadius.radius_m.push_back(number(at + 2 + m + i));
+            }
+            at += 2 + 2 * m;
+          } else {
+            corrupt(lineNo, "unknown observation \"" + t[at] + "\" after the curves");
+          }
+        }
         simulations_[t[1]] = c;
       } else if (t[0] == "fail") {
         // The message is the rest of the line (one line, see wrap()).
@@ -210,6 +231,19 @@ TestSimulator SimulationCheckpoint::wrap(TestSimulator simulate, std::function<v
         if (column->size() != c.size())
           throw std::logic_error("checkpoint: a simulation's curves have unequal lengths");
         for (double v : *column) line += " " + exactText(v);
+      }
+      // A platen that never tilted is not written (replayed without a tilt: the same, none).
+      if (std::any_of(c.platenTilt_rad.begin(), c.platenTilt_rad.end(),
+                      [](double a) { return a != 0.0; })) {
+        if (c.platenTilt_rad.size() != c.size())
+          throw std::logic_error("checkpoint: a simulation's tilt and curves have unequal lengths");
+        line += " tilt";
+        for (double v : c.platenTilt_rad) line += " " + exactText(v);
+      }
+      if (c.finalRadius.size() > 0) {
+        line += " profile " + std::to_string(c.finalRadius.size());
+        for (const std::vector<double>* column : {&c.finalRadius.height_m, &c.finalRadius.radius_m})
+          for (double v : *column) line += " " + exactText(v);
       }
       append(line);
       simulations_[k] = c;

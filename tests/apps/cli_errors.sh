@@ -86,6 +86,11 @@ expect_error "pressure-group must be 0 (off)" diagnose --measured "$dir/m1.csv" 
 printf 'eps1 epsv eps3 epsq e q p eta\n[%%] [%%] [%%] [%%] [-] [MPa] [kPa] [-]\n\n' > "$dir/T1.dat"
 expect_error "column q is in [MPa]" diagnose --measured "$dir/T1.dat" "$dir/m2.csv" -o "$dir/dg"
 expect_error "T9" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --calibrate T9 --grains 8 -o "$dir/dg"
+printf 'height_m,radius_m\n0,0.035\n0.05,0.036\n0.1,0.035\n' > "$dir/p1.csv"
+expect_error "names test T7, which is not among" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --radius-profile T7="$dir/p1.csv" -o "$dir/dg"
+expect_error "takes TEST=FILE" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --radius-profile "$dir/p1.csv" -o "$dir/dg"
+printf 'height_m,radius_m\n0,0.035\n' > "$dir/p2.csv"
+expect_error "p2.csv: a radius profile needs at least 3" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --radius-profile m1="$dir/p2.csv" -o "$dir/dg"
 [[ -e "$dir/dg" ]] && { echo "FAIL: diagnose left output (or a checkpoint) after an error"; fail=1; }
 # A checkpoint written with other simulator options is refused, not replayed.
 mkdir -p "$dir/dg2" && printf '# avatar diagnosis checkpoint 1\noptions grains 7\n' > "$dir/dg2/checkpoint.txt"
@@ -103,6 +108,10 @@ for form in rigid membrane; do
   cmp -s "$dir/whole_$form/curves.csv" "$dir/part_$form/curves.csv" || { echo "FAIL: resumed triaxial curves.csv differs ($form)"; fail=1; }
 done
 expect_error "checkpoint.txt" triaxial "$dir/r0.006.cfg" -o "$dir/nothing_here" --resume
+# The membrane run's final radius profile is what diagnose reads as a measured one (read before
+# the run is refused for its calibration set).
+[[ $(wc -l < "$dir/whole_membrane/radius_profile.csv") -gt 4 ]] || { echo "FAIL: membrane radius_profile.csv"; fail=1; }
+expect_error "T9" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --radius-profile m1="$dir/whole_membrane/radius_profile.csv" --calibrate T9 --grains 8 -o "$dir/dg"
 printf 'form = membrane\ngrains = 60\ngrains_across = 3\nshape = sphere\n' > "$dir/thin.cfg"
 expect_error "grains_across must be at least 5" triaxial "$dir/thin.cfg" -o "$dir/thin"
 # Imaging verbs: bad scans are named with the fix and leave no output folder; a specimen is

@@ -96,6 +96,13 @@ TEST_CASE("membrane under pressure shrinks as a thin elastic cylinder", "[dem][m
   CHECK(sim.kineticEnergy_J() < 1e-20);
   // The fixed rows did not move.
   CHECK(m.ringRadius_m(sim.bodies(), 0) == Approx(r.o.radius_m).epsilon(1e-12));
+  // The radius profile (what a diagnosis compares with imaging): the inner surface per ring,
+  // from the bottom, narrowed at mid-height by the thin cylinder's change and fixed at the ends.
+  const std::vector<Eigen::Vector2d> profile = m.radiusProfile_m(sim.bodies());
+  REQUIRE(profile.size() == std::size_t(m.rings()));
+  for (std::size_t i = 1; i < profile.size(); ++i) CHECK(profile[i].x() > profile[i - 1].x());
+  CHECK(profile[0].y() == Approx(r.o.radius_m - m.innerDepth_m()).epsilon(1e-12));
+  CHECK(profile[std::size_t(middle)].y() - profile[0].y() == Approx(expected).epsilon(0.03));
 }
 
 TEST_CASE("tilting platen: rotation about the ram tip with the inertia about the tip",

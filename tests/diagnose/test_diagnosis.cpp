@@ -5,12 +5,15 @@
 // suite.)
 #include "../test_helpers.h"
 #include "avatar/dem/diagnose/diagnosis.h"
+#include "avatar/dem/diagnose/diagnosis_figures.h"
 #include "avatar/dem/diagnose/simulation_checkpoint.h"
 #include "diagnose_fixtures.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -78,7 +81,29 @@ TriaxialCurves periodicOnlySimulation(const ModelSettings& s, const TestConditio
   return analyticSimulation(s, c, seed);
 }
 
-std::vector<MeasuredTest> measuredWith(const ModelSettings& hidden) {
+// The boundary forms with the observations each leaves, and here with the same curves (the
+// tilting platen's are the membrane's): curves alone cannot tell them apart. The membrane
+// bulges the specimen by 4 % (r = R (1 + b sin(pi h / H))) and its platen stays level; the
+// tilting platen bulges it by 1.5 % and tilts from 2 % axial strain to 0.03 rad at the end.
+TriaxialCurves observedBoundarySimulation(const ModelSettings& s, const TestCondition& c,
+                                          uint32_t seed) {
+  ModelSettings membraneCurves = s;
+  membraneCurves.platenTilts = false;
+  TriaxialCurves curves = analyticSimulation(membraneCurves, c, seed);
+  if (s.form != "membrane") return curves;  // the periodic cell: no platen, no radius
+  const double bulge = s.platenTilts ? 0.015 : 0.04;
+  for (int k = 0; k <= 20; ++k) {
+    curves.finalRadius.height_m.push_back(0.1 * k / 20);
+    curves.finalRadius.radius_m.push_back(0.035 * (1 + bulge * std::sin(M_PI * k / 20)));
+  }
+  for (double e : curves.axialStrain)
+    curves.platenTilt_rad.push_back(
+        s.platenTilts ? 0.03 * std::max(0.0, e - 0.02) / (c.maxAxialStrain - 0.02) : 0.0);
+  return curves;
+}
+
+std::vector<MeasuredTest> measuredWith(const ModelSettings& hidden,
+                                       const TestSimulator& simulate = analyticSimulation) {
   std::vector<MeasuredTest> tests;
   for (double porosity : {0.37, 0.40, 0.43})
     for (double pressure : {5e4, 2e5}) {
@@ -88,9 +113,13 @@ std::vector<MeasuredTest> measuredWith(const ModelSettings& hidden) {
       c.cellPressure_Pa = pressure;
       c.maxAxialStrain = 0.2;
       // Measurement noise on top.
-      const MeasuredTest t = simulatedMeasurement(
-          c.id, porosity, pressure, analyticSimulation(hidden, c, 1000 + uint32_t(tests.size())),
-          uint32_t(tests.size()) + 17);
+      MeasuredTest t = simulatedMeasurement(c.id, porosity, pressure,
+                                            simulate(hidden, c, 1000 + uint32_t(tests.size())),
+                                            uint32_t(tests.size()) + 17);
+      // The tilt as measured: 2e-4 rad of noise (the profile is imaged, taken as exact).
+      std::mt19937 rng(uint32_t(tests.size()) + 91);
+      std::normal_distribution<double> tiltNoise(0.0, 2e-4);
+      for (double& a : t.curves.platenTilt_rad) a = std::abs(a + tiltNoise(rng));
       tests.push_back(t);
     }
   return tests;
@@ -151,6 +180,66 @@ TEST_CASE("diagnosis finds a hidden flexible membrane and a hidden tilting plate
     CHECK(d.candidates[own].predictionError < 0.5 * d.baseline.predictionError);
     CHECK(d.candidates[own].predictionError < d.candidates[other].predictionError);
     CHECK(d.candidates[own].parameters[1] == Approx(0.5).margin(0.05));  // friction found again
+  }
+}
+
+// Where the curves of two candidates agree, what else the test observed decides: the platen's
+// tilt and the final radius profile (here the two boundary forms' curves are the same).
+TEST_CASE("richer observations tell a membrane from a tilting platen whose curves agree",
+          "[diagnose]") {
+  DiagnosisOptions o = options();
+  o.candidates = {"membrane", "platen_rotation"};
+  for (const auto& [id, own, other] :
+       {std::tuple<const char*, std::size_t, std::size_t>{"platen_rotation", 1, 0},
+        {"membrane", 0, 1}}) {
+    const ModelSettings hidden = findModel(id).settings({3e4, 0.5});
+    const std::vector<MeasuredTest> tests = measuredWith(hidden, observedBoundarySimulation);
+    // The curves alone: the two candidates are one model to the diagnosis.
+    std::vector<MeasuredTest> curvesOnly = tests;
+    for (MeasuredTest& t : curvesOnly) {
+      t.curves.platenTilt_rad.clear();
+      t.curves.finalRadius = {};
+    }
+    const Diagnosis blind = diagnose(curvesOnly, observedBoundarySimulation, o);
+    CHECK(blind.candidates[0].predictionError == blind.candidates[1].predictionError);
+    CHECK(blind.cause == "membrane");  // a tie goes to the first listed: wrong for the platen
+
+    const Diagnosis d = diagnose(tests, observedBoundarySimulation, o);
+    INFO("hidden " << id << ": " << d.summary << "baseline prediction "
+                   << d.baseline.predictionError << " membrane " << d.candidates[0].predictionError
+                   << " platen " << d.candidates[1].predictionError << "; curves alone "
+                   << blind.baseline.predictionError << " -> "
+                   << blind.candidates[0].predictionError);
+    CHECK(d.cause == id);
+    CHECK(d.candidates[own].predictionError < 0.5 * d.baseline.predictionError);
+    CHECK(d.candidates[own].predictionError < 0.5 * d.candidates[other].predictionError);
+    CHECK(d.candidates[own].parameters[1] == Approx(0.5).margin(0.05));  // friction found again
+    // The baseline's periodic cell shows neither: its discrepancies say so on every test.
+    std::size_t tilts = 0, bulges = 0;
+    for (const Discrepancy& x : d.discrepancies) {
+      if (x.feature == "final_platen_tilt_rad" && std::string(id) == "platen_rotation") {
+        CHECK(x.simulated == 0.0);
+        CHECK(x.measured == Approx(0.03 * 0.9).margin(0.002));  // the mean over the last 20 %
+        CHECK(x.confidence > 0.99);
+        ++tilts;
+      }
+      if (x.feature == "radius_bulging") {
+        CHECK(x.relativeError == Approx(-1.0));
+        ++bulges;
+      }
+    }
+    CHECK(tilts == (std::string(id) == "platen_rotation" ? 6u : 0u));
+    CHECK(bulges == 6);
+    // The figures: the observations' own beside the curves', for the tests that have them.
+    const std::string dir = test::tempFolder(std::string("observation-figures-") + id);
+    writeDiagnosisFigures(dir, tests, d);
+    std::filesystem::create_directories(dir + "/blind");
+    writeDiagnosisFigures(dir + "/blind", curvesOnly, blind);
+    for (const char* figure : {"stress_ratio", "platen_tilt", "radius_profile"}) {
+      CHECK(std::filesystem::file_size(dir + "/T1_" + figure + ".png") > 1000);
+      CHECK(std::filesystem::exists(dir + "/blind/T1_" + figure + ".png") ==
+            (std::string(figure) == "stress_ratio"));
+    }
   }
 }
 
