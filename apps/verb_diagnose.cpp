@@ -41,24 +41,30 @@ int runDiagnose(int argc, char** argv) {
   const std::string dir = args.text("o");
   std::vector<MeasuredTest> tests;
   for (const std::string& f : files) tests.push_back(readMeasuredTest(f));
-  // Final radius profiles (from imaging), each given to its test: TEST=FILE,TEST=FILE...
-  if (args.has("radius-profile"))
-    for (const std::string& item : commaList(args.text("radius-profile"))) {
+  // Richer observations, each file given to its test: TEST=FILE,TEST=FILE... Final radius
+  // profiles (imaging) and grain rotations over the test (avatar track's kinematics.csv).
+  auto observations = [&](const std::string& flag, const auto& read) {
+    if (!args.has(flag)) return;
+    for (const std::string& item : commaList(args.text(flag))) {
       const std::size_t eq = item.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
-        throw UsageError(
-            "--radius-profile takes TEST=FILE (comma-separated), e.g. "
-            "TMD7=tmd7-radius.csv; got " +
-            item);
+        throw UsageError("--" + flag +
+                         " takes TEST=FILE (comma-separated), e.g. TMD7=tmd7.csv; got " + item);
       const std::string id = item.substr(0, eq);
       auto test = std::find_if(tests.begin(), tests.end(),
                                [&](const MeasuredTest& t) { return t.id == id; });
       if (test == tests.end())
-        throw UsageError("--radius-profile names test " + id +
+        throw UsageError("--" + flag + " names test " + id +
                          ", which is not among the measured tests");
-      test->curves.finalRadius = readRadiusProfile(item.substr(eq + 1));
+      read(item.substr(eq + 1), test->curves);
     }
-
+  };
+  observations("radius-profile", [](const std::string& path, TriaxialCurves& c) {
+    c.finalRadius = readRadiusProfile(path);
+  });
+  observations("kinematics", [](const std::string& path, TriaxialCurves& c) {
+    c.grainRotation_rad = readGrainRotations(path);
+  });
   DiagnosisOptions o;
   if (args.has("calibrate")) o.calibrationTests = commaList(args.text("calibrate"));
   if (args.has("candidates")) o.candidates = commaList(args.text("candidates"));

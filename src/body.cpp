@@ -22,4 +22,21 @@ Body makeBody(AvatarPtr avatar, const Eigen::Vector3d& position_m,
   return b;
 }
 
+std::vector<Eigen::Quaterniond> grainOrientations(const std::vector<Body>& bodies) {
+  std::vector<Eigen::Quaterniond> q;
+  for (const Body& b : bodies)
+    if (b.group == 0) q.push_back(b.orientation);
+  return q;
+}
+
+std::vector<double> grainRotationAngles_rad(const std::vector<Eigen::Quaterniond>& start,
+                                            const std::vector<Body>& bodies) {
+  const std::vector<Eigen::Quaterniond> now = grainOrientations(bodies);
+  if (now.size() != start.size())
+    throw std::invalid_argument("grain rotations: the bodies are not the grains of the start");
+  std::vector<double> angle(now.size());
+  for (std::size_t g = 0; g < now.size(); ++g) angle[g] = now[g].angularDistance(start[g]);
+  return angle;
+}
+
 }  // namespace avatar

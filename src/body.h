@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <random>
+#include <vector>
 
 namespace avatar {
 
@@ -44,5 +45,12 @@ Eigen::Quaterniond randomOrientation(std::mt19937& rng);
 Body makeBody(AvatarPtr avatar, const Eigen::Vector3d& position_m,
               const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity(),
               double density_kg_m3 = 0.0);
+
+/// The grains' (group 0) orientations, in body order.
+std::vector<Eigen::Quaterniond> grainOrientations(const std::vector<Body>& bodies);
+/// Each grain's rotation angle (rad) since `start`, the grainOrientations of the same bodies
+/// earlier: what image tracking measures between two load stations.
+std::vector<double> grainRotationAngles_rad(const std::vector<Eigen::Quaterniond>& start,
+                                            const std::vector<Body>& bodies);
 
 }  // namespace avatar

@@ -130,10 +130,12 @@ PeriodicTriaxialResult runPeriodicTriaxial(const std::vector<AvatarPtr>& library
   };
   out.points.push_back(point());
   out.porosity0 = out.points.back().porosity;
+  const std::vector<Eigen::Quaterniond> start = grainOrientations(sim.bodies());
   while (out.points.back().axialStrain < o.axialStrain) {
     sim.step();
     if (++out.loadingSteps % o.stepsPerPoint == 0) out.points.push_back(point());
   }
+  out.grainRotation_rad = grainRotationAngles_rad(start, sim.bodies());
   return out;
 }
 

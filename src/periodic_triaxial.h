@@ -44,6 +44,8 @@ struct PeriodicTriaxialResult {
   std::vector<TriaxialPoint> points;  ///< from the isotropic state (strain 0) on
   double porosity0 = 0.0;             ///< at the isotropic state
   GrainState packing;                 ///< the isotropic state loading started from
+  /// Each grain's rotation angle from the start of loading to the end (rad, grain order).
+  std::vector<double> grainRotation_rad;
   std::size_t isotropicSteps = 0, loadingSteps = 0;
 };
 

@@ -131,13 +131,17 @@ std::vector<TriaxialPoint> runTriaxialCurves(const TriaxialConfig& config,
 }
 
 std::vector<TriaxialPoint> runTriaxialCurves(TriaxialRun& run, double axialStrain,
-                                             std::size_t stepsPerPoint, std::ostream* progress) {
+                                             std::size_t stepsPerPoint, std::ostream* progress,
+                                             std::vector<double>* grainRotation_rad) {
   run.compactIsotropically(progress);
   std::vector<TriaxialPoint> rows{run.point()};
+  const std::vector<Eigen::Quaterniond> start = grainOrientations(run.simulation().bodies());
   for (std::size_t step = 1; rows.back().axialStrain < axialStrain; ++step) {
     run.stepAxial();
     if (step % stepsPerPoint == 0) rows.push_back(run.point());
   }
+  if (grainRotation_rad)
+    *grainRotation_rad = grainRotationAngles_rad(start, run.simulation().bodies());
   return rows;
 }
 

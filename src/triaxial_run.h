@@ -71,9 +71,11 @@ class TriaxialRun {
 std::vector<TriaxialPoint> runTriaxialCurves(const TriaxialConfig& config,
                                              std::size_t stepsPerPoint = 50,
                                              std::ostream* progress = nullptr);
-/// The same for a run already built (from given grains, say), loaded to `axialStrain`.
+/// The same for a run already built (from given grains, say), loaded to `axialStrain`;
+/// `grainRotation_rad`, when given, receives each grain's rotation angle over the loading.
 std::vector<TriaxialPoint> runTriaxialCurves(TriaxialRun& run, double axialStrain,
                                              std::size_t stepsPerPoint = 50,
-                                             std::ostream* progress = nullptr);
+                                             std::ostream* progress = nullptr,
+                                             std::vector<double>* grainRotation_rad = nullptr);
 
 }  // namespace avatar

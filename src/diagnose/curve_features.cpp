@@ -69,6 +69,9 @@ TriaxialCurves meanCurves(const std::vector<TriaxialCurves>& r) {
     profiles.push_back(c.finalRadius);
   }
   TriaxialCurves m;
+  for (const TriaxialCurves& c : r)
+    m.grainRotation_rad.insert(m.grainRotation_rad.end(), c.grainRotation_rad.begin(),
+                               c.grainRotation_rad.end());
   const double n = double(r.size());
   for (double e : r.front().axialStrain) {
     if (e > end) break;
@@ -100,7 +103,7 @@ TriaxialCurves meanCurves(const std::vector<TriaxialCurves>& r) {
 double& CurveFeatures::operator[](int k) {
   double* v[] = {&initialStiffness_Pa, &peakStressRatio,     &axialStrainAtPeak,
                  &maxDilatancyRate,    &criticalStressRatio, &finalVolumetricStrain,
-                 &finalPlatenTilt_rad, &radiusBulging};
+                 &finalPlatenTilt_rad, &radiusBulging,       &medianGrainRotation_rad};
   return *v[k];
 }
 
@@ -110,16 +113,18 @@ const std::array<const char*, CurveFeatures::kCount>& CurveFeatures::names() {
   static const std::array<const char*, kCount> n = {
       "initial_stiffness_Pa",  "peak_stress_ratio",     "axial_strain_at_peak",
       "max_dilatancy_rate",    "critical_stress_ratio", "final_volumetric_strain",
-      "final_platen_tilt_rad", "radius_bulging"};
+      "final_platen_tilt_rad", "radius_bulging",        "median_grain_rotation_rad"};
   return n;
 }
 
 double CurveFeatures::scale(int k, const CurveFeatures& m) {
   // Floors of the strain-like features: 1 % strain, a dilatancy rate of 0.1; of the
-  // observations: 0.01 rad of tilt, 1 % bulging.
-  const double floors[] = {0.0, 0.0, 0.01, 0.1, 0.0, 0.01, 0.01, 0.01};
+  // observations: 0.01 rad of tilt, 1 % bulging, 0.01 rad of rotation.
+  const double floors[] = {0.0, 0.0, 0.01, 0.1, 0.0, 0.01, 0.01, 0.01, 0.01};
   return std::max(std::abs(m[k]), floors[k]);
 }
+
+bool CurveFeatures::absentMeansNone(int k) { return k == 6 || k == 7; }
 
 SmoothedCurves smoothCurves(const TriaxialCurves& c, const FeatureOptions& o) {
   const double end = rangeEnd(c, o), start = c.axialStrain.front();
@@ -182,6 +187,8 @@ CurveFeatures curveFeatures(const TriaxialCurves& c, const FeatureOptions& o,
       finalPlatenTilt(c, c.axialStrain.front(), s.axialStrain.back(), o.criticalFraction);
   f.radiusBulging = c.finalRadius.size() >= 2 ? radiusBulging(c.finalRadius)
                                               : std::numeric_limits<double>::quiet_NaN();
+  f.medianGrainRotation_rad = c.grainRotation_rad.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                                          : quantile(c.grainRotation_rad, 0.5);
   // E50 on the raw curve: smoothing over the window would blunt the first steep rise. Half the
   // (smoothed) peak deviator, reached first at the strain interpolated between raw points.
   const double qPeak = *std::max_element(s.q_Pa.begin(), s.q_Pa.end()), half = 0.5 * qPeak;
@@ -234,6 +241,12 @@ CurveFeatures featureNoise(const TriaxialCurves& c, const FeatureOptions& o, int
   CurveFeatures mean, square;
   for (int b = 0; b < samples; ++b) {
     TriaxialCurves t = smooth;
+    // The grains tracked are a sample of the specimen's: resampled with replacement.
+    if (!c.grainRotation_rad.empty()) {
+      std::uniform_int_distribution<std::size_t> grain(0, c.grainRotation_rad.size() - 1);
+      for (std::size_t g = 0; g < c.grainRotation_rad.size(); ++g)
+        t.grainRotation_rad.push_back(c.grainRotation_rad[grain(rng)]);
+    }
     for (std::size_t i = 0; i < n; i += block) {
       const std::size_t from = pick(rng);
       for (std::size_t j = 0; j < block && i + j < n; ++j) {

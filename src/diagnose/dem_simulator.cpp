@@ -295,8 +295,11 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
     if (test.porosity0 < lo || test.porosity0 > hi)
       clamped_[test.id] = std::clamp(test.porosity0, lo, hi);
     const GrainState& start = realisationPacking(test.porosity0, test.cellPressure_Pa, seed);
-    return curvesOf(
-        periodic(model.contact, test.cellPressure_Pa, start, test.maxAxialStrain, seed).points);
+    PeriodicTriaxialResult run =
+        periodic(model.contact, test.cellPressure_Pa, start, test.maxAxialStrain, seed);
+    TriaxialCurves curves = curvesOf(run.points);
+    curves.grainRotation_rad = std::move(run.grainRotation_rad);
+    return curves;
   }
   if (model.form != "rigid" && model.form != "membrane")
     throw std::invalid_argument("DEM simulator: unknown form " + model.form);
@@ -320,7 +323,9 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
       cylinderConfig(model, test.cellPressure_Pa, friction, test.maxAxialStrain, seed);
   TriaxialRun run(c, bodiesFromState(packed, avatars));
   ++runs_;
-  TriaxialCurves curves = curvesOf(runTriaxialCurves(run, c.axialStrain, 50));
+  std::vector<double> rotations;
+  TriaxialCurves curves = curvesOf(runTriaxialCurves(run, c.axialStrain, 50, nullptr, &rotations));
+  curves.grainRotation_rad = std::move(rotations);
   // The membrane's final radius profile (rigid walls keep the radius uniform: none given).
   if (const MembraneTriaxial* m = run.membrane())
     for (const Eigen::Vector2d& ring : m->membrane().radiusProfile_m(m->simulation().bodies())) {

@@ -4,6 +4,7 @@
 #include "avatar/dem/plot/charts.h"
 #include "avatar/dem/plot/png_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -74,6 +75,17 @@ void writeDiagnosisFigures(const std::string& dir, const std::vector<MeasuredTes
          }
        },
        [](const TriaxialCurves& c) { return c.finalRadius.size() > 0; }},
+      {"grain_rotations", "grain rotations over the test", "rotation (degrees)",
+       "fraction of the grains",
+       [](const TriaxialCurves& c, auto& x, auto& y) {
+         std::vector<double> sorted = c.grainRotation_rad;
+         std::sort(sorted.begin(), sorted.end());
+         for (std::size_t k = 0; k < sorted.size(); ++k) {
+           x.push_back(sorted[k] * 180 / M_PI);
+           y.push_back(double(k + 1) / double(sorted.size()));
+         }
+       },
+       [](const TriaxialCurves& c) { return !c.grainRotation_rad.empty(); }},
   };
   for (std::size_t t = 0; t < tests.size(); ++t)
     for (const Figure& figure : figures) {

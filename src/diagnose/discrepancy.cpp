@@ -46,8 +46,9 @@ CurveError curveError(const TriaxialCurves& m, const TriaxialCurves& s, double m
   c.volumetricStrain = std::sqrt(sumVolume / n) / std::max(volumeHi - volumeLo, 1e-3);
   c.platenTilt = platenTiltError(m, s, start, end, gridStep);
   c.radiusProfile = radiusProfileError(m.finalRadius, s.finalRadius);
+  c.grainRotation = grainRotationError(m.grainRotation_rad, s.grainRotation_rad);
   double sum = c.stressRatio + c.volumetricStrain, terms = 2;
-  for (double observed : {c.platenTilt, c.radiusProfile})
+  for (double observed : {c.platenTilt, c.radiusProfile, c.grainRotation})
     if (std::isfinite(observed)) {
       sum += observed;
       ++terms;
@@ -101,8 +102,10 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
   const double n = double(std::max<std::size_t>(simulated.realisations, 1));
   for (int k = 0; k < CurveFeatures::kCount; ++k) {
     if (!std::isfinite(measured[k])) continue;  // an observation this test does not have
-    // A simulation without the observation shows none (no tilt, a uniform radius).
+    // A simulation without the observation shows none (no tilt, a uniform radius), or cannot
+    // be compared on it (grain rotations).
     const bool simulatedHasIt = std::isfinite(simulated.mean[k]);
+    if (!simulatedHasIt && !CurveFeatures::absentMeansNone(k)) continue;
     Discrepancy d;
     d.test = test;
     d.feature = CurveFeatures::names()[std::size_t(k)];

@@ -12,12 +12,13 @@ namespace avatar {
 
 /// RMS difference of the stress ratio and of the volumetric strain on a common grid of axial
 /// strain over [0, the shorter range], each over the measured curve's range of that quantity;
-/// where the measured test has them, the platen tilt's and the final radius profile's error
-/// terms too (observations.h; NaN otherwise); `combined` is the mean of the terms there are. 0
-/// for identical curves; a constant offset d in the stress ratio gives d / range.
+/// where the measured test has them, the platen tilt's, the final radius profile's and the
+/// grain rotations' error terms too (observations.h; NaN otherwise); `combined` is the mean of the
+/// terms there are. 0 for identical curves; a constant offset d in the stress ratio gives d /
+/// range.
 struct CurveError {
   double stressRatio = 0.0, volumetricStrain = 0.0, combined = 0.0;
-  double platenTilt = 0.0, radiusProfile = 0.0;
+  double platenTilt = 0.0, radiusProfile = 0.0, grainRotation = 0.0;
 };
 CurveError curveError(const TriaxialCurves& measured, const TriaxialCurves& simulated,
                       double maxAxialStrain = 0.0, double gridStep = 1e-3);
@@ -55,7 +56,8 @@ struct Discrepancy {
 /// discrepancy's confidence is 0.
 constexpr double kPeakProminence = 0.03;
 /// One per feature the measured test has (the observations only where it observed them); a
-/// simulated observation missing (NaN) counts as none: tilt 0, bulging 0.
+/// simulated observation missing (NaN) counts as none where CurveFeatures::absentMeansNone
+/// (tilt 0, bulging 0) and is left out otherwise (grain rotations).
 std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatures& measured,
                                        const CurveFeatures& measurementSd,
                                        const FeatureScatter& simulated);

@@ -31,6 +31,10 @@ struct TriaxialCurves {
   /// simulation: a platen that cannot tilt, tilt 0).
   std::vector<double> platenTilt_rad;
   RadiusProfile finalRadius;  ///< at the last point
+  /// Per grain, its rotation angle from the first point to the last (rad): image tracking
+  /// between two load stations (avatar track's kinematics.csv), or a simulation's grains;
+  /// empty: not observed.
+  std::vector<double> grainRotation_rad;
   std::size_t size() const { return axialStrain.size(); }
 };
 

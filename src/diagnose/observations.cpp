@@ -4,16 +4,20 @@
 #include "avatar/dem/diagnose/curve_features.h"
 #include "avatar/vdb/atomic_file.h"
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 
 namespace avatar {
 namespace {
 
 constexpr double kTiltFloor_rad = 0.01;
 constexpr double kProfileFloor = 0.01;
+constexpr double kRotationFloor_rad = 0.01;
 
 // The radius at fraction f of the profile's height range.
 double radiusAt(const RadiusProfile& p, double f) {
@@ -144,6 +148,54 @@ double radiusProfileError(const RadiusProfile& m, const RadiusProfile& s) {
     sum += (simulated[k] - measured[k]) * (simulated[k] - measured[k]);
   const auto [lo, hi] = std::minmax_element(measured.begin(), measured.end());
   return std::sqrt(sum / double(measured.size())) / std::max(*hi - *lo, kProfileFloor);
+}
+
+std::vector<double> readGrainRotations(const std::string& path) {
+  const CsvTable table = CsvTable::read(path);
+  std::size_t columns[3];
+  const char* names[3] = {"rotx_rad", "roty_rad", "rotz_rad"};
+  for (int a = 0; a < 3; ++a) {
+    if (!table.has(names[a]))
+      throwFileError(path, std::string("grain rotations need the columns rotx_rad, roty_rad, "
+                                       "rotz_rad (avatar track's kinematics.csv); ") +
+                               names[a] + " is missing");
+    columns[a] = table.column(names[a]);
+  }
+  const bool hasConverged = table.has("converged");
+  std::vector<double> angle;
+  for (std::size_t row = 0; row < table.rows(); ++row) {
+    if (hasConverged && table.at(row, table.column("converged")) == 0.0) continue;
+    const Eigen::Vector3d r(table.at(row, columns[0]), table.at(row, columns[1]),
+                            table.at(row, columns[2]));
+    if (!r.allFinite())
+      throwFileError(path + ":" + std::to_string(table.lineOf(row)),
+                     "a rotation that is not a finite number");
+    angle.push_back(r.norm());
+  }
+  if (angle.size() < 5)
+    throwFileError(path, "grain rotations of at least 5 tracked grains are needed; " +
+                             std::to_string(angle.size()) + " converged");
+  return angle;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) throw std::invalid_argument("quantile of no values");
+  std::sort(v.begin(), v.end());
+  const double at = std::clamp(q, 0.0, 1.0) * double(v.size() - 1);
+  const std::size_t below = std::size_t(std::floor(at));
+  const std::size_t above = std::min(below + 1, v.size() - 1);
+  return v[below] + (at - double(below)) * (v[above] - v[below]);
+}
+
+double grainRotationError(const std::vector<double>& m, const std::vector<double>& s) {
+  if (m.empty() || s.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (int decile = 1; decile <= 9; ++decile) {
+    const double d = quantile(s, decile / 10.0) - quantile(m, decile / 10.0);
+    sum += d * d;
+  }
+  const double range = quantile(m, 0.9) - quantile(m, 0.1);
+  return std::sqrt(sum / 9.0) / std::max(range, kRotationFloor_rad);
 }
 
 }  // namespace avatar

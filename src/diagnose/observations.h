@@ -1,8 +1,10 @@
 // The richer observations a diagnosis compares where a test has them (issue: model discrepancy):
-// the loading platen's tilt over the test and the specimen's final radius profile (its bulging).
-// They tell apart mechanisms whose stress-strain curves alike: a membrane bulges the specimen,
-// a tilting platen tilts and shears it to one side. A model that cannot show them (a periodic
-// cell, rigid walls) predicts none: tilt 0 and a uniform radius.
+// the loading platen's tilt over the test, the specimen's final radius profile (its bulging)
+// and the grains' rotations over the test (image tracking). They tell apart mechanisms whose
+// stress-strain curves are alike: a membrane bulges the specimen, a tilting platen tilts and
+// shears it to one side, rolling resistance holds the grains' rotations back. A model that
+// cannot show the first two (a periodic cell, rigid walls) predicts none: tilt 0 and a uniform
+// radius; every LS-DEM form gives its grains' rotations.
 #pragma once
 
 #include "avatar/dem/diagnose/measured_test.h"
@@ -40,5 +42,17 @@ RadiusProfile meanProfile(const std::vector<RadiusProfile>& realisations);
 double platenTiltError(const TriaxialCurves& measured, const TriaxialCurves& simulated,
                        double start, double end, double gridStep);
 double radiusProfileError(const RadiusProfile& measured, const RadiusProfile& simulated);
+
+/// A kinematics CSV (avatar track's kinematics.csv, or any table with rotx_rad, roty_rad,
+/// rotz_rad: the rotation vector of each grain between two stations; rows with converged = 0
+/// dropped): each grain's rotation angle, its norm. At least 5 grains.
+std::vector<double> readGrainRotations(const std::string& path);
+/// The q-quantile (0 <= q <= 1, linear between order statistics) of `values` (non-empty).
+double quantile(std::vector<double> values, double q);
+/// The rotations' distributions compared: the RMS difference of their deciles (10 % to 90 %)
+/// over the measured deciles' range (10 % to 90 %), floored at 0.01 rad. NaN when either has
+/// none (a simulator without grain rotations is compared on the rest).
+double grainRotationError(const std::vector<double>& measured,
+                          const std::vector<double>& simulated);
 
 }  // namespace avatar

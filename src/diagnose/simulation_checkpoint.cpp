@@ -138,7 +138,7 @@ void SimulationCheckpoint::load(const std::string& options) {
         for (std::size_t a = 0; a < 5; ++a)
           for (std::size_t i = 0; i < n; ++i) columns[a]->push_back(number(3 + a * n + i));
         // The observations after the curves, each tagged: "tilt" and n values, "profile", m,
-        // m heights and m radii.
+        // m heights and m radii, "rotation", m and m grain rotations.
         for (std::size_t at = 3 + 5 * n; at < t.size();) {
           if (t[at] == "tilt") {
             if (t.size() < at + 1 + n)
@@ -154,6 +154,12 @@ void SimulationCheckpoint::load(const std::string& options) {
               c.finalRadius.radius_m.push_back(number(at + 2 + m + i));
             }
             at += 2 + 2 * m;
+          } else if (t[at] == "rotation") {
+            const std::size_t m = count(at + 1, t.size());
+            if (t.size() < at + 2 + m)
+              corrupt(lineNo, "a rotation needs " + std::to_string(m) + " values");
+            for (std::size_t i = 0; i < m; ++i) c.grainRotation_rad.push_back(number(at + 2 + i));
+            at += 2 + m;
           } else {
             corrupt(lineNo, "unknown observation \"" + t[at] + "\" after the curves");
           }
@@ -244,6 +250,10 @@ TestSimulator SimulationCheckpoint::wrap(TestSimulator simulate, std::function<v
         line += " profile " + std::to_string(c.finalRadius.size());
         for (const std::vector<double>* column : {&c.finalRadius.height_m, &c.finalRadius.radius_m})
           for (double v : *column) line += " " + exactText(v);
+      }
+      if (!c.grainRotation_rad.empty()) {
+        line += " rotation " + std::to_string(c.grainRotation_rad.size());
+        for (double v : c.grainRotation_rad) line += " " + exactText(v);
       }
       append(line);
       simulations_[k] = c;

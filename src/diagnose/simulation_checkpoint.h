@@ -10,7 +10,8 @@
 //   options <one line describing the inputs; a checkpoint is refused for other inputs>
 //   state <key> <count> <values...>        simulator state that later runs depend on
 //   sim <key> <points> <axial strain...> <volumetric strain...> <stress ratio...> <q...> <p...>
-//       [tilt <platen tilt...>] [profile <m> <heights...> <radii...>]   (observations, if any)
+//       [tilt <platen tilt...>] [profile <m> <heights...> <radii...>] [rotation <m> <angles...>]
+//       (the observations, where the run has them)
 //   fail <key> <message>                   a run that threw std::runtime_error: replayed as such
 // A last line cut short by a kill is dropped (and the file truncated to the last whole record).
 #pragma once

@@ -266,3 +266,22 @@ TEST_CASE("a level-set sphere rolling on a plane gains under 10 % kinetic energy
   CHECK((roll.bodies()[0].position_m.x() - x0) / radius == Approx(17.4).epsilon(0.05));
   CHECK(roll.kineticEnergy_J() / before == Approx(1.0).margin(0.10));
 }
+
+TEST_CASE("grain rotation angles since a start, the walls' bodies left out", "[dem]") {
+  std::vector<Body> bodies(3);
+  bodies[1].group = 1;  // a membrane sphere: not a grain
+  const std::vector<Eigen::Quaterniond> start = grainOrientations(bodies);
+  REQUIRE(start.size() == 2);
+  bodies[0].orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+  bodies[1].orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitX()));
+  bodies[2].orientation = Eigen::Quaterniond(Eigen::AngleAxisd(-2.5, Eigen::Vector3d::UnitZ()));
+  const std::vector<double> angle = grainRotationAngles_rad(start, bodies);
+  REQUIRE(angle.size() == 2);
+  CHECK(angle[0] == Approx(0.3).epsilon(1e-12));
+  CHECK(angle[1] == Approx(2.5).epsilon(1e-12));
+  // From a rotated start: the rotation between the two orientations, not from the identity.
+  const std::vector<double> since = grainRotationAngles_rad(grainOrientations(bodies), bodies);
+  CHECK(since[0] == Approx(0.0).margin(1e-12));
+  CHECK_THROWS(grainRotationAngles_rad({start[0]}, bodies));
+}

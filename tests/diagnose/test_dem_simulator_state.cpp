@@ -2,6 +2,7 @@
 // state (porosity curve, packings, clamped porosities) restored into a new simulator gives the
 // same curves to the bit as the simulator that made it.
 #include "avatar/dem/diagnose/dem_simulator.h"
+#include "avatar/dem/diagnose/observations.h"
 
 #include <catch2/catch.hpp>
 
@@ -53,6 +54,12 @@ TEST_CASE("DEM simulator state restored gives the same runs", "[diagnose][slow]"
   CHECK(again.volumetricStrain == reused.volumetricStrain);
   CHECK(resumed.clamped().at("T1") == first.clamped().at("T1"));
   CHECK(resumed.runs() == 1);  // nothing packed again
+  // Every grain's rotation over the loading, what image tracking measures: the same again,
+  // one per grain, and bounded (0.3 rad) at 0.2 % axial strain.
+  REQUIRE(reused.grainRotation_rad.size() == so.grains);
+  CHECK(again.grainRotation_rad == reused.grainRotation_rad);
+  for (double a : reused.grainRotation_rad) CHECK((a >= 0.0 && a < 0.3));
+  CHECK(quantile(reused.grainRotation_rad, 0.5) > 0.0);
 
   CHECK_THROWS_WITH(resumed.restoreState({{"packing@x@1@2", {1.0}}}),
                     Catch::Contains("packing@x@1@2"));
@@ -94,6 +101,7 @@ TEST_CASE("cylinder packings are packed once, re-settled per model and restored"
     CHECK(std::abs(c->q_Pa.front()) < 0.06 * test.cellPressure_Pa);
   }
   CHECK(stiff.stressRatio != soft.stressRatio);
+  CHECK(soft.grainRotation_rad.size() == so.cylinderGrains);  // the grains, not the walls
 
   DemSimulator resumed(so);
   resumed.restoreState(state);

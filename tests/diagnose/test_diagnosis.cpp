@@ -102,6 +102,21 @@ TriaxialCurves observedBoundarySimulation(const ModelSettings& s, const TestCond
   return curves;
 }
 
+// The analytic curves with the grains' rotations over the test beside them: 200 grains whose
+// angles are log-normal (sigma 0.5) about a median of 0.1 rad x (strain range / 0.2), held back
+// by rolling resistance (x (1 - 2.5 mu_r): what it is for) and a little by interlocking
+// irregular grains (x 0.85).
+TriaxialCurves rotatingGrainsSimulation(const ModelSettings& s, const TestCondition& c,
+                                        uint32_t seed) {
+  TriaxialCurves curves = analyticSimulation(s, c, seed);
+  double median = 0.1 * (c.maxAxialStrain / 0.2) * (1 - 2.5 * s.contact.rollingFriction);
+  if (s.shape == "irregular") median *= 0.85;
+  std::mt19937 rng(seed * 104729u + uint32_t(c.cellPressure_Pa));
+  std::normal_distribution<double> n(0.0, 0.5);
+  for (int g = 0; g < 200; ++g) curves.grainRotation_rad.push_back(median * std::exp(n(rng)));
+  return curves;
+}
+
 std::vector<MeasuredTest> measuredWith(const ModelSettings& hidden,
                                        const TestSimulator& simulate = analyticSimulation) {
   std::vector<MeasuredTest> tests;
@@ -241,6 +256,34 @@ TEST_CASE("richer observations tell a membrane from a tilting platen whose curve
             (std::string(figure) == "stress_ratio"));
     }
   }
+}
+
+TEST_CASE("tracked grain rotations: the baseline's grains turn too much, rolling resistance named",
+          "[diagnose]") {
+  const ModelSettings hidden = findModel("rolling_resistance").settings({3e4, 0.45, 0.12});
+  const Diagnosis d =
+      diagnose(measuredWith(hidden, rotatingGrainsSimulation), rotatingGrainsSimulation, options());
+  const ModelFit& rolling = d.candidates[1];
+  INFO(d.summary << "baseline prediction " << d.baseline.predictionError << " rolling "
+                 << rolling.predictionError << " shape " << d.candidates[4].predictionError);
+  CHECK(d.cause == "rolling_resistance");
+  CHECK(rolling.predictionError < 0.5 * d.baseline.predictionError);
+  CHECK(rolling.parameters[2] == Approx(0.12).margin(0.03));  // mu_r found again
+  // The baseline's grains turn 1 / (1 - 0.3) - 1 = 43 % more than the measured ones: on
+  // average over the tests, and beyond the scatter of 200 grains (the median's about 4.4 %
+  // per set) on each.
+  std::size_t compared = 0;
+  double mean = 0.0;
+  for (const Discrepancy& x : d.discrepancies)
+    if (x.feature == "median_grain_rotation_rad") {
+      INFO(x.test << ": measured " << x.measured << ", simulated " << x.simulated);
+      CHECK(x.relativeError > 0.2);
+      CHECK(x.confidence > 0.95);
+      mean += x.relativeError / 6;
+      ++compared;
+    }
+  CHECK(compared == 6);
+  CHECK(mean == Approx(0.43).margin(0.08));
 }
 
 TEST_CASE("diagnosis finds hidden irregular particle shape", "[diagnose]") {

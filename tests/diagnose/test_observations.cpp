@@ -1,6 +1,7 @@
 // The richer observations a diagnosis reads where a test has them: the platen's tilt (a CSV
-// column) and the final radius profile (a CSV of its own), their features against closed
-// forms, their error terms beside the curve error's, and their round trip through a checkpoint.
+// column), the final radius profile (a CSV of its own) and the grains' rotations (a kinematics
+// table), their features against closed forms, their error terms beside the curve error's, and
+// their round trip through a checkpoint.
 #include "../test_helpers.h"
 #include "avatar/dem/diagnose/curve_features.h"
 #include "avatar/dem/diagnose/discrepancy.h"
@@ -114,7 +115,7 @@ TEST_CASE("observation features: final tilt, bulging, their discrepancies and a 
   sim.mean = plain;
   const CurveFeatures noise;
   const std::vector<Discrepancy> d = discrepancies("T", f, noise, sim);
-  REQUIRE(d.size() == std::size_t(CurveFeatures::kCount));
+  REQUIRE(d.size() == 8);  // the six of the curves, the two observed (no rotations)
   CHECK(d[6].feature == std::string("final_platen_tilt_rad"));
   CHECK(d[6].simulated == 0.0);
   CHECK(d[6].relativeError == Approx(-1.0));
@@ -192,6 +193,7 @@ TEST_CASE("a checkpoint keeps a simulation's tilt and radius profile", "[diagnos
   TriaxialCurves observed = a.curves();
   for (double e : observed.axialStrain) observed.platenTilt_rad.push_back(0.1 * e + 1e-17);
   observed.finalRadius = barrel(0.03, 7);
+  observed.grainRotation_rad = {0.01, 0.2, 1e-9};
   TriaxialCurves flat = a.curves();
   flat.platenTilt_rad.assign(flat.size(), 0.0);  // a platen that never tilted
   const TestSimulator simulate = [&](const ModelSettings& m, const TestCondition&, uint32_t) {
@@ -217,6 +219,7 @@ TEST_CASE("a checkpoint keeps a simulation's tilt and radius profile", "[diagnos
   CHECK(back.platenTilt_rad == observed.platenTilt_rad);  // to the bit
   CHECK(back.finalRadius.height_m == observed.finalRadius.height_m);
   CHECK(back.finalRadius.radius_m == observed.finalRadius.radius_m);
+  CHECK(back.grainRotation_rad == observed.grainRotation_rad);
   // Tilt 0 throughout is not written: replayed as no tilt, which compares as tilt 0.
   CHECK(again.wrap(never)(ModelSettings(), t, 1).platenTilt_rad.empty());
   {
@@ -225,4 +228,74 @@ TEST_CASE("a checkpoint keeps a simulation's tilt and radius profile", "[diagnos
   }
   CHECK_THROWS_WITH(SimulationCheckpoint(path, "observations"),
                     Catch::Contains("unknown observation") && Catch::Contains("bend"));
+}
+
+TEST_CASE("grain rotations: read from a kinematics table, compared by their deciles",
+          "[diagnose]") {
+  const std::string dir = test::tempFolder("observations-rotations");
+  {  // avatar track's columns; one grain did not converge
+    std::ofstream out(dir + "/kinematics.csv");
+    out << "id,id_b,tx_m,ty_m,tz_m,rotx_rad,roty_rad,rotz_rad,converged\n";
+    for (int g = 0; g < 7; ++g)
+      out << g << "," << g << ",0,0,0," << 0.03 * g << "," << 0.04 * g << ",0," << (g != 3) << "\n";
+  }
+  const std::vector<double> r = readGrainRotations(dir + "/kinematics.csv");
+  REQUIRE(r.size() == 6);
+  CHECK(r[5] == Approx(0.05 * 6));  // |(0.18, 0.24, 0)|
+  {
+    std::ofstream out(dir + "/few.csv");
+    out << "rotx_rad,roty_rad,rotz_rad\n0,0,0.1\n0,0,0.2\n";
+  }
+  CHECK_THROWS_WITH(readGrainRotations(dir + "/few.csv"), Catch::Contains("at least 5"));
+  {
+    std::ofstream out(dir + "/angles.csv");
+    out << "id,angle_deg\n1,3\n";
+  }
+  CHECK_THROWS_WITH(readGrainRotations(dir + "/angles.csv"),
+                    Catch::Contains("angles.csv") && Catch::Contains("rotx_rad"));
+
+  // Quantiles linear between order statistics: 0..100 in steps of 1.
+  std::vector<double> m;
+  for (int k = 100; k >= 0; --k) m.push_back(0.001 * k);
+  CHECK(quantile(m, 0.5) == Approx(0.05));
+  CHECK(quantile(m, 0.25) == Approx(0.025));
+  CHECK(quantile({1.0, 2.0}, 0.75) == Approx(1.75));
+  // Every grain 0.01 rad more: each decile 0.01 more, over the measured 10-90 % range 0.08.
+  std::vector<double> s = m;
+  for (double& a : s) a += 0.01;
+  CHECK(grainRotationError(m, s) == Approx(0.01 / 0.08).epsilon(1e-9));
+  CHECK(std::isnan(grainRotationError(m, {})));  // a simulator without them: left out
+
+  // In the curve error, the features and the discrepancies.
+  test::AnalyticCurve a;
+  a.maxStrain = 0.1;
+  TriaxialCurves measured = a.curves(), simulated = a.curves();
+  measured.grainRotation_rad = m;
+  simulated.grainRotation_rad = s;
+  const CurveError e = curveError(measured, simulated);
+  CHECK(e.grainRotation == Approx(0.125).epsilon(1e-9));
+  CHECK(e.combined == Approx(0.125 / 3).epsilon(1e-9));
+  const CurveFeatures f = curveFeatures(measured);
+  CHECK(f.medianGrainRotation_rad == Approx(0.05));
+  FeatureScatter sim;
+  sim.realisations = 2;
+  sim.mean = curveFeatures(simulated);
+  const std::vector<Discrepancy> d = discrepancies("T", f, CurveFeatures(), sim);
+  REQUIRE(d.size() == 7);
+  CHECK(d[6].feature == std::string("median_grain_rotation_rad"));
+  CHECK(d[6].relativeError == Approx(0.2));  // 0.01 over 0.05
+  // A simulation without rotations is not compared on them (not "no rotation").
+  sim.mean = curveFeatures(a.curves());
+  CHECK(discrepancies("T", f, CurveFeatures(), sim).size() == 6);
+  // The measured median's own scatter, from the grains sampled: for n log-normal angles (sigma
+  // s) about a median M, asymptotically M s sqrt(2 pi) / (2 sqrt n).
+  std::mt19937 rng(5);
+  std::normal_distribution<double> logNormal(0.0, 0.5);
+  measured.grainRotation_rad.clear();
+  for (int g = 0; g < 400; ++g)
+    measured.grainRotation_rad.push_back(0.1 * std::exp(logNormal(rng)));
+  CHECK(featureNoise(measured, FeatureOptions(), 400).medianGrainRotation_rad ==
+        Approx(0.1 * 0.5 * std::sqrt(2 * M_PI) / (2 * 20)).epsilon(0.25));
+  // Realisations pooled: the mean curve holds both's grains.
+  CHECK(meanCurves({measured, simulated}).grainRotation_rad.size() == 400 + m.size());
 }
