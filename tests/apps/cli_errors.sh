@@ -90,6 +90,8 @@ printf 'height_m,radius_m\n0,0.035\n0.05,0.036\n0.1,0.035\n' > "$dir/p1.csv"
 expect_error "names test T7, which is not among" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --radius-profile T7="$dir/p1.csv" -o "$dir/dg"
 expect_error "takes TEST=FILE" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --radius-profile "$dir/p1.csv" -o "$dir/dg"
 printf 'height_m,radius_m\n0,0.035\n' > "$dir/p2.csv"
+printf 'rotx_rad,roty_rad,rotz_rad\n0,0,0.1\n' > "$dir/k1.csv"
+expect_error "k1.csv: grain rotations of at least 5" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --kinematics m2="$dir/k1.csv" -o "$dir/dg"
 expect_error "p2.csv: a radius profile needs at least 3" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --radius-profile m1="$dir/p2.csv" -o "$dir/dg"
 [[ -e "$dir/dg" ]] && { echo "FAIL: diagnose left output (or a checkpoint) after an error"; fail=1; }
 # A checkpoint written with other simulator options is refused, not replayed.
