@@ -39,18 +39,25 @@ Simulation makeSpecimen(const std::vector<AvatarPtr>& library, const RigidTriaxi
   const double spacing = 2.0 * rMax;
   const double radius = 0.5 * spacing * double(o.grainsAcross);
   std::mt19937 rng(o.seed);
-  std::vector<Body> bodies;
   // Lattice sites inside the cylinder, layer by layer.
+  std::vector<Eigen::Vector3d> sites;
   const int across = int(o.grainsAcross);
-  for (int k = 0; bodies.size() < o.grains; ++k)
-    for (int j = 0; j < across && bodies.size() < o.grains; ++j)
-      for (int i = 0; i < across && bodies.size() < o.grains; ++i) {
+  for (int k = 0; sites.size() < o.grains; ++k)
+    for (int j = 0; j < across && sites.size() < o.grains; ++j)
+      for (int i = 0; i < across && sites.size() < o.grains; ++i) {
         const Eigen::Vector3d p((i + 0.5) * spacing - radius, (j + 0.5) * spacing - radius,
                                 (k + 0.5) * spacing);
-        if (std::hypot(p.x(), p.y()) > radius - 0.5 * spacing) continue;
-        bodies.push_back(
-            makeBody(library[bodies.size() % library.size()], p, randomOrientation(rng)));
+        if (std::hypot(p.x(), p.y()) <= radius - 0.5 * spacing) sites.push_back(p);
       }
+  // The library's avatars shuffled over the sites by the seed (as the periodic packing does):
+  // assigned in site order, realisations differed only in orientation, which does not change a
+  // sphere, and frictionless cylinders of seeds 1 and 2 packed to the same porosity to the bit.
+  std::vector<std::size_t> which(sites.size());
+  for (std::size_t n = 0; n < which.size(); ++n) which[n] = n % library.size();
+  std::shuffle(which.begin(), which.end(), rng);
+  std::vector<Body> bodies;
+  for (std::size_t n = 0; n < sites.size(); ++n)
+    bodies.push_back(makeBody(library[which[n]], sites[n], randomOrientation(rng)));
   double top = 0.0;
   for (const Body& b : bodies) top = std::max(top, b.position_m.z() + 0.5 * spacing);
   return specimenInside(std::move(bodies), o, 0.0, top, radius);

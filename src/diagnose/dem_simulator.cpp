@@ -494,10 +494,11 @@ std::map<std::string, std::vector<double>> DemSimulator::state() const {
         placementValues(packing);
   }
   for (const auto& [key, packing] : cylinderPackings_)
-    out["cylinder_packing@" + exactText(std::get<0>(key)) + "@" + std::to_string(std::get<1>(key)) +
-        "@" + std::to_string(std::get<2>(key))] = placementValues(packing);
+    out["shuffled_cylinder_packing@" + exactText(std::get<0>(key)) + "@" +
+        std::to_string(std::get<1>(key)) + "@" + std::to_string(std::get<2>(key))] =
+        placementValues(packing);
   for (const auto& [key, porosity] : cylinderPorosities_)
-    out["cylinder_porosity@" + exactText(std::get<0>(key)) + "@" +
+    out["shuffled_cylinder_porosity@" + exactText(std::get<0>(key)) + "@" +
         std::to_string(std::get<1>(key)) + "@" + std::to_string(std::get<2>(key))] = {porosity};
   for (const auto& [id, porosity] : cylinderMatched_) out["cylinder_matched@" + id] = {porosity};
   for (const auto& [id, porosity] : cylinderClamped_) out["cylinder_clamped@" + id] = {porosity};
@@ -523,14 +524,18 @@ void DemSimulator::restoreState(const std::map<std::string, std::vector<double>>
         g.periodicCell_m = Eigen::Vector3d(v[0], v[1], v[2]);
         packings_[std::make_tuple(number(f[1], key), std::stol(f[2]), uint32_t(std::stoul(f[3])),
                                   f.size() == 5 ? number(f[4], key) : 0.0)] = g;
-      } else if (f[0] == "cylinder_porosity" && f.size() == 4 && v.size() == 1) {
+      } else if (f[0] == "cylinder_packing" || f[0] == "cylinder_porosity") {
+        // Cylinders of before the sizes were shuffled over the lattice sites by the seed
+        // (rigid_triaxial.cpp, 2026-12-21): their realisations differed in orientation only.
+        // Dropped: the records of runs on them are not replayed either (";cylinder=shuffled").
+      } else if (f[0] == "shuffled_cylinder_porosity" && f.size() == 4 && v.size() == 1) {
         cylinderPorosities_[std::make_tuple(number(f[1], key), std::stol(f[2]),
                                             uint32_t(std::stoul(f[3])))] = v[0];
       } else if (f[0] == "cylinder_matched" && f.size() == 2 && v.size() == 1) {
         cylinderMatched_[f[1]] = v[0];
       } else if (f[0] == "cylinder_clamped" && f.size() == 2 && v.size() == 1) {
         cylinderClamped_[f[1]] = v[0];
-      } else if (f[0] == "cylinder_packing" && f.size() == 4) {
+      } else if (f[0] == "shuffled_cylinder_packing" && f.size() == 4) {
         cylinderPackings_[std::make_tuple(number(f[1], key), std::stol(f[2]),
                                           uint32_t(std::stoul(f[3])))] =
             placementsOf(v, cylinderLibrary_.size(), key);

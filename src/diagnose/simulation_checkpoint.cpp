@@ -66,10 +66,11 @@ std::string SimulationCheckpoint::key(const ModelSettings& m, const TestConditio
     << ";eps=" << exactText(t.maxAxialStrain) << ";seed=" << seed;
   // Added with the particle_shape mechanism: keys of the simulator's own grains are as before.
   if (!m.shape.empty()) k << ";shape=" << token(m.shape);
-  // Cylinders packed to their test's density on their own porosity curve (DemSimulator, from
-  // 2026-12-21): the cylinder records of before, packed at the periodic cell's compaction
-  // friction, are other runs. Periodic records keep their keys.
-  if (m.form != "periodic") k << ";cylinder=matched";
+  // Cylinders packed to their test's density on their own porosity curve, their sizes shuffled
+  // over the lattice sites by the seed (DemSimulator, rigid_triaxial.cpp, from 2026-12-21): the
+  // cylinder records of before (";cylinder=matched", and none) are other runs. Periodic records
+  // keep their keys.
+  if (m.form != "periodic") k << ";cylinder=shuffled";
   return k.str();
 }
 

@@ -77,15 +77,19 @@ struct Curve {
 // friction (dense) or with the loading friction (loose), then loaded to 8 % axial strain.
 // Polydisperse: 200 equal spheres order against the smooth walls and platens, and packed dense
 // (porosity 0.459) they neither dilated (-0.12 %) nor packed 0.03 denser than loose ones (0.489).
-// Measured here (sphere pairs in closed form): dense 0.437, peak 2.89, 2.50 at the end, +3.1 %;
-// loose 0.459, 1.92 early, 2.17 at the end, -0.5 %. Through the 12-voxel level sets, dense:
-// 0.432, 2.52 -> 2.32, +2.6 %.
-Curve sphereTriaxial(double compactionFriction) {
+// Measured here (the 12-voxel level sets; the seed shuffles the sizes over the lattice sites):
+// dense, seeds 1 / 2 / 3, porosity 0.435 / 0.441 / 0.438, peak 2.49 / 2.52 / 2.73, at the end
+// 2.44 / 1.98 / 2.48, +2.1 / +1.9 / +4.1 %: how far one 200-grain specimen softens by 8 % is
+// its own (2-21 %); loose, seed 1: 0.488, 1.32 early, 1.51 at the end, -3.9 % (seeds 2 and 3
+// alike). Before the shuffle every seed packed the sizes in site order: dense 0.432, 2.52 ->
+// 2.32, +2.6 %.
+Curve sphereTriaxial(double compactionFriction, uint32_t seed = 1) {
   AvatarOptions ao;
   ao.material.voxelSize_m = 3.4e-4 / 12;
   RigidTriaxialOptions o = test::servoTriaxialOptions(200, 0.5);
   o.grainsAcross = 6;
   o.compactionFriction = compactionFriction;
+  o.seed = seed;
   o.axialStrainRate_1_s = 5.0;
   RigidTriaxial test({makeSphereAvatar(10, ao), makeSphereAvatar(12, ao), makeSphereAvatar(14, ao)},
                      o);
@@ -106,17 +110,23 @@ Curve sphereTriaxial(double compactionFriction) {
 
 TEST_CASE("dense specimen: peak, softening and dilation, loose: hardening and contraction",
           "[dem][triaxial][slow]") {
-  const Curve dense = sphereTriaxial(0.0), loose = sphereTriaxial(0.5);
-  INFO("porosity dense " << dense.porosity0 << " loose " << loose.porosity0);
-  CHECK(dense.porosity0 < loose.porosity0 - 0.015);
-  // Dense: the stress ratio peaks before 5 % and has fallen by more than 5 % at the end; it
-  // dilates by more than 1 %.
-  const double densePeak = dense.peakRatio(0.05), denseEnd = dense.meanRatio(0.06, 0.08);
-  INFO("dense ratio at the peak " << densePeak << ", at the end " << denseEnd
-                                  << "; volumetric strain "
-                                  << dense.points.back().volumetricStrain);
+  const Curve loose = sphereTriaxial(0.5);
+  // Dense: the stress ratio peaks before 5 % and, over three realisations, has fallen by more
+  // than 5 % at the end; each dilates by more than 1 %.
+  double densePeak = 0.0, denseEnd = 0.0;
+  for (const uint32_t seed : {1u, 2u, 3u}) {
+    const Curve dense = sphereTriaxial(0.0, seed);
+    INFO("seed " << seed << ": porosity dense " << dense.porosity0 << " loose " << loose.porosity0
+                 << "; dense ratio at the peak " << dense.peakRatio(0.05) << ", at the end "
+                 << dense.meanRatio(0.06, 0.08) << "; volumetric strain "
+                 << dense.points.back().volumetricStrain);
+    CHECK(dense.porosity0 < loose.porosity0 - 0.015);
+    CHECK(dense.points.back().volumetricStrain > 0.01);
+    densePeak += dense.peakRatio(0.05) / 3;
+    denseEnd += dense.meanRatio(0.06, 0.08) / 3;
+  }
+  INFO("dense, mean of 3: ratio at the peak " << densePeak << ", at the end " << denseEnd);
   CHECK(denseEnd < 0.95 * densePeak);
-  CHECK(dense.points.back().volumetricStrain > 0.01);
   // Loose: the ratio keeps rising (the end above the early part) and it contracts.
   const double looseEarly = loose.meanRatio(0.025, 0.045), looseEnd = loose.meanRatio(0.06, 0.08);
   INFO("loose ratio early " << looseEarly << ", at the end " << looseEnd << "; volumetric strain "

@@ -91,7 +91,8 @@ TEST_CASE("cylinder packings are packed once, re-settled per model and restored"
   const TriaxialCurves stiff = first(stiffer, test, 1);
   CHECK(first.runs() == packed + 3);  // the same packing, re-settled under the stiffer law
   std::size_t cylinderKeys = 0;
-  for (const auto& [key, values] : state) cylinderKeys += key.rfind("cylinder_packing@", 0) == 0;
+  for (const auto& [key, values] : state)
+    cylinderKeys += key.rfind("shuffled_cylinder_packing@", 0) == 0;
   CHECK(cylinderKeys == 1);
   // Each law's isotropic state is its own, at the cell pressure on both servos (their 1 % window
   // admits 3 % at a step).
@@ -110,17 +111,23 @@ TEST_CASE("cylinder packings are packed once, re-settled per model and restored"
   CHECK(resumed.runs() == 1);  // nothing packed again
   CHECK(again.axialStrain == stiff.axialStrain);
   CHECK(again.stressRatio == stiff.stressRatio);
-  // A checkpoint from before the cylinder's porosity was kept: its packing is packed again (to
-  // the bit: the same lattice, seed and law) rather than used at an unknown porosity.
+  // A packing whose porosity the state lacks (a checkpoint from before it was kept) is packed
+  // again (to the bit: the same lattice, seed and law) rather than used at an unknown porosity.
   auto old = state;
   for (auto at = old.begin(); at != old.end();)
-    at = at->first.rfind("cylinder_porosity@", 0) == 0 ? old.erase(at) : std::next(at);
+    at = at->first.rfind("shuffled_cylinder_porosity@", 0) == 0 ? old.erase(at) : std::next(at);
   REQUIRE(old.size() < state.size());
   DemSimulator fromOld(so);
   fromOld.restoreState(old);
   const TriaxialCurves repacked = fromOld(stiffer, test, 1);
   CHECK(fromOld.runs() == 2);
   CHECK(repacked.stressRatio == stiff.stressRatio);
+  // Cylinders of before the seed shuffled the sizes over the lattice (their realisations were
+  // one packing turned): accepted from an old checkpoint and dropped.
+  DemSimulator unshuffled(so);
+  unshuffled.restoreState({{"cylinder_packing@0x1.86ap+16@0@1", {0.0, 0.0, 0.0}},
+                           {"cylinder_porosity@0x1.86ap+16@0@1", {0.42}}});
+  CHECK(unshuffled.state().empty());
   CHECK(again.volumetricStrain == stiff.volumetricStrain);
 }
 
@@ -288,8 +295,8 @@ TEST_CASE("relative density maps the sand's void ratio range onto the avatars' p
   CHECK(matched.runs() == 0);  // nothing packed
   // The cylinder on its own reach (its porosity per compaction friction, seed 1, as a checkpoint
   // holds it): its wall keeps it looser than the periodic cell.
-  matched.restoreState({{"cylinder_porosity@0x1.86ap+16@0@1", {0.41}},
-                        {"cylinder_porosity@0x1.86ap+16@500@1", {0.47}},
+  matched.restoreState({{"shuffled_cylinder_porosity@0x1.86ap+16@0@1", {0.41}},
+                        {"shuffled_cylinder_porosity@0x1.86ap+16@500@1", {0.47}},
                         {"cylinder_matched@T1", {0.44}}});
   CHECK(matched.cylinderPorosityCurve(1e5) == std::vector<double>{0.41, 0.47});
   CHECK(matched.cylinderPorosity(porosityOfVoidRatio(eMax), 1e5) == Approx(0.47));
