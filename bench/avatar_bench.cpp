@@ -24,7 +24,8 @@ void runImagingPipeline(std::size_t grains, int size);
 void runImagingContacts(int across);
 void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
                        std::size_t evaluationsPerParameter, std::size_t realisations,
-                       double maxAxialStrain, std::size_t measuredRealisations, std::string out);
+                       double maxAxialStrain, std::size_t measuredRealisations, std::string out,
+                       bool observations);
 void runDiagnoseSignatures(double porosity, double cellPressure_Pa, int seeds);
 void runDiagnoseProbe(const std::string& dir, const std::string& voidRatios, double maxAxialStrain,
                       const std::string& parameters, const std::vector<std::string>& files);
@@ -67,7 +68,8 @@ int main(int argc, char** argv) {
           argv[2], argc >= 4 ? std::strtoul(argv[3], nullptr, 10) : 100,
           argc >= 5 ? std::strtoul(argv[4], nullptr, 10) : 6,
           argc >= 6 ? std::strtoul(argv[5], nullptr, 10) : 2, argc >= 7 ? std::atof(argv[6]) : 0.08,
-          argc >= 8 ? std::strtoul(argv[7], nullptr, 10) : 3, argc >= 9 ? argv[8] : "");
+          argc >= 8 ? std::strtoul(argv[7], nullptr, 10) : 3, argc >= 9 ? argv[8] : "",
+          !(argc >= 10 && std::strcmp(argv[9], "curves") == 0));
     } catch (const std::exception& e) {  // a bad mechanism, a checkpoint of other options
       std::cerr << "avatar-bench diagnose-hidden: " << e.what() << "\n";
       return 1;
@@ -90,17 +92,18 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  std::cerr << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
-               "[all|tracking|tracking-distance|contacts|bound]\n"
-               "         [DIAMETER_VOX] [NOISE] [FIRST_TRIAL]\n"
-               "       | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity] "
-               "[blur=VOXELS]\n"
-               "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n"
-               "       | diagnose-hidden baseline|hertz|rolling_resistance [GRAINS] "
-               "[EVALUATIONS_PER_PARAMETER] [REALISATIONS] [MAX_AXIAL_STRAIN]\n"
-               "         [MEASURED_REALISATIONS] [OUT]\n"
-               "       | diagnose-signatures [POROSITY] [CELL_PRESSURE_Pa] [SEEDS]\n"
-               "       | diagnose-probe DIAGNOSIS_DIR EMIN,EMAX|- MAX_AXIAL_STRAIN KN,MU,MU_R "
-               "FILE...\n";
+  std::cerr
+      << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
+         "[all|tracking|tracking-distance|contacts|bound]\n"
+         "         [DIAMETER_VOX] [NOISE] [FIRST_TRIAL]\n"
+         "       | imaging-segmentation [GRAINS] [SPREAD] [gac|region] [global-intensity] "
+         "[blur=VOXELS]\n"
+         "       | imaging-pipeline [GRAINS] [SIZE] | imaging-contacts [ACROSS]\n"
+         "       | diagnose-hidden baseline|hertz|rolling_resistance|membrane|platen_rotation "
+         "[GRAINS] [EVALUATIONS_PER_PARAMETER]\n"
+         "         [REALISATIONS] [MAX_AXIAL_STRAIN] [MEASURED_REALISATIONS] [OUT] [curves]\n"
+         "       | diagnose-signatures [POROSITY] [CELL_PRESSURE_Pa] [SEEDS]\n"
+         "       | diagnose-probe DIAGNOSIS_DIR EMIN,EMAX|- MAX_AXIAL_STRAIN KN,MU,MU_R "
+         "FILE...\n";
   return 2;
 }
