@@ -383,6 +383,33 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
   }
   d.trends = discrepancyTrends(states, perTest);
 
+  // Calibrated on a narrow band of densities, the model's other predictions extrapolate, and a
+  // candidate can win there for reasons of its own (measured on the Karlsruhe tests: calibrated
+  // on three dense ones, the baseline took friction 0.95 and dilated the loose ones, and a
+  // boundary candidate was named, with its cylinder's density unmatched and again matched;
+  // calibrated on three that span the densities, no candidate gained).
+  double lo = 1.0, hi = 0.0, calibrationLo = 1.0, calibrationHi = 0.0;
+  for (std::size_t t = 0; t < tests.size(); ++t) {
+    lo = std::min(lo, tests[t].porosity0);
+    hi = std::max(hi, tests[t].porosity0);
+    if (chosen[t]) {
+      calibrationLo = std::min(calibrationLo, tests[t].porosity0);
+      calibrationHi = std::max(calibrationHi, tests[t].porosity0);
+    }
+  }
+  const bool narrow = hi > lo && calibrationHi - calibrationLo < 0.5 * (hi - lo);
+  // There a cause must also gain on the predicted tests within the calibration set's densities
+  // (where neither model extrapolates), if any lie there.
+  std::vector<std::size_t> interpolated;
+  for (std::size_t t : prediction)
+    if (narrow && tests[t].porosity0 >= calibrationLo && tests[t].porosity0 <= calibrationHi)
+      interpolated.push_back(t);
+  auto meanError = [&](const ModelFit& f, const std::vector<std::size_t>& which) {
+    double sum = 0.0;
+    for (std::size_t t : which) sum += f.testErrors.at(t);
+    return sum / double(which.size());
+  };
+
   // Each candidate calibrated on the same tests; its gain on the others.
   for (const std::string& id : o.candidates) {
     const Mechanism& m = findModel(id);
@@ -402,6 +429,11 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
     const double se = f.dropStandardError;
     const double z = se > 0 ? drop / se : (drop > 0 ? 1e9 : 0.0);
     f.significant = f.gain >= o.minimumGain && z >= o.significance + double(extraParameters(m));
+    if (!interpolated.empty() &&
+        meanError(f, interpolated) >= meanError(d.baseline, interpolated)) {
+      f.gainsOnlyWhereExtrapolated = true;
+      f.significant = false;
+    }
     d.candidates.push_back(f);
   }
   d.simulations = runner.simulations;
@@ -438,25 +470,16 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
       << "to calibrate " << std::setprecision(3) << d.baseline.predictionError << " -> "
       << best->predictionError;
   s << "\n";
-  // Calibrated on a narrow band of densities, the model's other predictions extrapolate, and a
-  // candidate can win there for reasons of its own (measured on the Karlsruhe tests: calibrated
-  // on three dense ones, the baseline took friction 0.95 and dilated the loose ones, and a
-  // boundary candidate whose cylinder was packed looser was named; calibrated on three that span
-  // the densities, no candidate gained).
-  double lo = 1.0, hi = 0.0, calibrationLo = 1.0, calibrationHi = 0.0;
-  for (std::size_t t = 0; t < tests.size(); ++t) {
-    lo = std::min(lo, tests[t].porosity0);
-    hi = std::max(hi, tests[t].porosity0);
-    if (chosen[t]) {
-      calibrationLo = std::min(calibrationLo, tests[t].porosity0);
-      calibrationHi = std::max(calibrationHi, tests[t].porosity0);
-    }
-  }
-  if (hi > lo && calibrationHi - calibrationLo < 0.5 * (hi - lo))
+  if (narrow)
     s << "note: the calibration tests span porosity " << std::setprecision(3) << calibrationLo
       << "-" << calibrationHi << " of the tests' " << lo << "-" << hi
       << ": the other predictions extrapolate in density, and a cause named may be the "
          "calibration set's (calibrate on tests that span the densities)\n";
+  for (const ModelFit& f : d.candidates)
+    if (f.gainsOnlyWhereExtrapolated)
+      s << "note: " << f.id << " gains " << percent(f.gain)
+        << " but not on the predicted tests within the calibration set's densities ("
+        << interpolated.size() << "): not named\n";
   if (runner.failedSimulations > 0)
     s << runner.failedSimulations << " of " << runner.simulations
       << " simulations failed and were scored as a curve error of " << kFailedRunError
@@ -494,6 +517,8 @@ void writeDiagnosisJson(const std::string& path, const Diagnosis& d) {
           << ", \"prediction_standard_error\": " << number(f.predictionStandardError)
           << ", \"gain\": " << number(f.gain)
           << ", \"drop_standard_error\": " << number(f.dropStandardError)
+          << ", \"gains_only_where_extrapolated\": "
+          << (f.gainsOnlyWhereExtrapolated ? "true" : "false")
           << ", \"significant\": " << (f.significant ? "true" : "false") << "}";
     }
     out << "\n  ],\n  \"discrepancies\": [";

@@ -286,6 +286,40 @@ TEST_CASE("tracked grain rotations: the baseline's grains turn too much, rolling
   CHECK(mean == Approx(0.43).margin(0.08));
 }
 
+// Calibrated on a narrow band of densities, a cause must also gain on the predicted tests within
+// that band: the Karlsruhe dense calibration set named a boundary candidate that gained only on
+// the loose tests, where the baseline's dense calibration extrapolated.
+TEST_CASE("a cause from a narrow calibration set must gain where nothing extrapolates",
+          "[diagnose]") {
+  const ModelSettings hidden = findModel("membrane").settings({3e4, 0.5});
+  const std::vector<MeasuredTest> tests = measuredWith(hidden);
+  DiagnosisOptions o = options();
+  o.candidates = {"membrane"};
+  o.calibrationTests = {"T1"};  // porosity 0.37 of 0.37-0.43: T2 (0.37, 200 kPa) interpolates
+  const Diagnosis real = diagnose(tests, analyticSimulation, o);
+  INFO(real.summary);
+  CHECK(real.cause == "membrane");  // it gains on T2 too
+  CHECK_FALSE(real.candidates[0].gainsOnlyWhereExtrapolated);
+  // The same candidate, its cylinder off on the one interpolated test (a stress ratio 2.5 high):
+  // it gains as much elsewhere, but not there.
+  const TestSimulator offThere = [](const ModelSettings& m, const TestCondition& c, uint32_t seed) {
+    TriaxialCurves curves = analyticSimulation(m, c, seed);
+    if (m.form == "membrane" && c.id == "T2")
+      for (double& r : curves.stressRatio) r += 2.5;
+    return curves;
+  };
+  const Diagnosis extrapolated = diagnose(tests, offThere, o);
+  INFO(extrapolated.summary);
+  const ModelFit& f = extrapolated.candidates[0];
+  INFO("T2: baseline " << extrapolated.baseline.testErrors[1] << ", membrane " << f.testErrors[1]);
+  CHECK(f.gain > 0.3);
+  CHECK(f.gainsOnlyWhereExtrapolated);
+  CHECK_FALSE(f.significant);
+  CHECK(extrapolated.cause == "unexplained");
+  CHECK(extrapolated.summary.find("not on the predicted tests within the calibration set's "
+                                  "densities (1): not named") != std::string::npos);
+}
+
 TEST_CASE("diagnosis finds hidden irregular particle shape", "[diagnose]") {
   ModelSettings hidden = findModel("particle_shape").settings({3e4, 0.45});
   const Diagnosis d = diagnose(measuredWith(hidden), analyticSimulation, options());
