@@ -429,7 +429,7 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
     const double se = f.dropStandardError;
     const double z = se > 0 ? drop / se : (drop > 0 ? 1e9 : 0.0);
     f.significant = f.gain >= o.minimumGain && z >= o.significance + double(extraParameters(m));
-    if (!interpolated.empty() &&
+    if (f.significant && !interpolated.empty() &&
         meanError(f, interpolated) >= meanError(d.baseline, interpolated)) {
       f.gainsOnlyWhereExtrapolated = true;
       f.significant = false;

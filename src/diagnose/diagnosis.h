@@ -70,9 +70,9 @@ struct ModelFit {
   /// Candidates: standard error of the baseline's prediction error minus this one's (the
   /// significance test's), paired over the realisations (see dropStandardError).
   double dropStandardError = 0.0;
-  /// A calibration set spanning under half the tests' porosities: the candidate did not beat
-  /// the baseline on the predicted tests within the set's densities, so its gain is where the
-  /// models extrapolate, and it is not significant.
+  /// A calibration set spanning under half the tests' porosities: the candidate would have been
+  /// significant but did not beat the baseline on the predicted tests within the set's
+  /// densities, so its gain is where the models extrapolate, and it is not significant.
   bool gainsOnlyWhereExtrapolated = false;
 };
 
