@@ -19,6 +19,14 @@ constexpr double kTiltFloor_rad = 0.01;
 constexpr double kProfileFloor = 0.01;
 constexpr double kRotationFloor_rad = 0.01;
 
+// The q-quantile of values already sorted ascending (non-empty), linear between order statistics.
+double sortedQuantile(const std::vector<double>& v, double q) {
+  const double at = std::clamp(q, 0.0, 1.0) * double(v.size() - 1);
+  const std::size_t below = std::size_t(std::floor(at));
+  const std::size_t above = std::min(below + 1, v.size() - 1);
+  return v[below] + (at - double(below)) * (v[above] - v[below]);
+}
+
 // The radius at fraction f of the profile's height range.
 double radiusAt(const RadiusProfile& p, double f) {
   const double h = p.height_m.front() + f * (p.height_m.back() - p.height_m.front());
@@ -162,9 +170,10 @@ std::vector<double> readGrainRotations(const std::string& path) {
     columns[a] = table.column(names[a]);
   }
   const bool hasConverged = table.has("converged");
+  const std::size_t converged = hasConverged ? table.column("converged") : 0;
   std::vector<double> angle;
   for (std::size_t row = 0; row < table.rows(); ++row) {
-    if (hasConverged && table.at(row, table.column("converged")) == 0.0) continue;
+    if (hasConverged && table.at(row, converged) == 0.0) continue;
     const Eigen::Vector3d r(table.at(row, columns[0]), table.at(row, columns[1]),
                             table.at(row, columns[2]));
     if (!r.allFinite())
@@ -181,20 +190,22 @@ std::vector<double> readGrainRotations(const std::string& path) {
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) throw std::invalid_argument("quantile of no values");
   std::sort(v.begin(), v.end());
-  const double at = std::clamp(q, 0.0, 1.0) * double(v.size() - 1);
-  const std::size_t below = std::size_t(std::floor(at));
-  const std::size_t above = std::min(below + 1, v.size() - 1);
-  return v[below] + (at - double(below)) * (v[above] - v[below]);
+  return sortedQuantile(v, q);
 }
 
-double grainRotationError(const std::vector<double>& m, const std::vector<double>& s) {
-  if (m.empty() || s.empty()) return std::numeric_limits<double>::quiet_NaN();
+double grainRotationError(const std::vector<double>& measured,
+                          const std::vector<double>& simulated) {
+  if (measured.empty() || simulated.empty()) return std::numeric_limits<double>::quiet_NaN();
+  // Each sorted once for its eleven quantiles (every calibration run's curve error reads them).
+  std::vector<double> m = measured, s = simulated;
+  std::sort(m.begin(), m.end());
+  std::sort(s.begin(), s.end());
   double sum = 0.0;
   for (int decile = 1; decile <= 9; ++decile) {
-    const double d = quantile(s, decile / 10.0) - quantile(m, decile / 10.0);
+    const double d = sortedQuantile(s, decile / 10.0) - sortedQuantile(m, decile / 10.0);
     sum += d * d;
   }
-  const double range = quantile(m, 0.9) - quantile(m, 0.1);
+  const double range = sortedQuantile(m, 0.9) - sortedQuantile(m, 0.1);
   return std::sqrt(sum / 9.0) / std::max(range, kRotationFloor_rad);
 }
 
