@@ -54,6 +54,8 @@ void usage(std::ostream& out) {
       << "        [--evaluations-per-parameter 15] [--max-axial-strain 0.15] [--d50 M]\n"
       << "        [--porosity-tolerance 0.003] [--pressure-group 0.1] [--void-ratio-range "
          "EMIN,EMAX]\n"
+      << "        [--shape sphere|irregular | --sand-atlas TABLE.csv | --avatars DIR]\n"
+      << "        [--distinct-grains 4 (16 with --sand-atlas)] [--max-isotropic-steps 100000]\n"
       << "        [--radius-profile T1=FILE,...] [--kinematics T1=FILE,...] -o DIR\n"
       << "        what LS-DEM gets wrong against measured tests (KFSDB .dat or CSV), the cause\n"
       << "        among the model extensions and its gain: report.json, summary.txt, PNGs\n"

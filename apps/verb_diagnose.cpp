@@ -6,6 +6,7 @@
 
 #include "avatar/dem/diagnose/dem_simulator.h"
 #include "avatar/dem/diagnose/diagnosis_figures.h"
+#include "avatar/dem/diagnose/grain_library.h"
 #include "avatar/dem/diagnose/observations.h"
 #include "avatar/dem/diagnose/simulation_checkpoint.h"
 #include "avatar/vdb/atomic_file.h"
@@ -80,8 +81,29 @@ int runDiagnose(int argc, char** argv) {
   DemSimulatorOptions so;
   so.grains = std::size_t(args.number("grains", "", true, 100));
   so.cylinderGrains = std::size_t(args.number("cylinder-grains", "", true, 300));
+  so.maxIsotropicSteps =
+      std::size_t(args.number("max-isotropic-steps", "", true, double(so.maxIsotropicSteps)));
   so.d50_m = args.number("d50", "m", true, so.d50_m);
   so.shape = args.text("shape", so.shape);
+  // Grain information: the sand's shape statistics, or its own avatars.
+  if (args.has("sand-atlas") && args.has("avatars"))
+    throw UsageError("give the grains once: --sand-atlas TABLE or --avatars DIR");
+  if ((args.has("sand-atlas") || args.has("avatars")) && args.has("shape"))
+    throw UsageError("--shape makes generic grains; --sand-atlas and --avatars give the sand's");
+  if (args.has("avatars") && args.has("d50"))
+    throw UsageError("--avatars are simulated at their own size: leave out --d50");
+  if (args.has("avatars") && args.has("distinct-grains"))
+    throw UsageError("--avatars are simulated as given: leave out --distinct-grains");
+  if (args.has("sand-atlas")) {
+    so.shape = "sand";
+    so.grainSource = args.text("sand-atlas");
+    so.shapes = 16;  // a sample of the table's shapes, not four of them
+  } else if (args.has("avatars")) {
+    so.shape = "given";
+    so.grainSource = args.text("avatars");
+  }
+  so.shapes = std::size_t(args.number("distinct-grains", "", true, double(so.shapes)));
+  if (so.shapes < 1) throw UsageError("--distinct-grains must be at least 1");
   // 0 packs every realisation at the porosity curve's friction (what checkpoints before the
   // per-realisation match hold).
   so.porosityTolerance = args.number("porosity-tolerance", "", false, so.porosityTolerance);
@@ -97,9 +119,12 @@ int runDiagnose(int argc, char** argv) {
     so.minVoidRatio = lo;
     so.maxVoidRatio = hi;
   }
-  if (so.shape != "sphere" && so.shape != "irregular")
+  if (args.has("shape") && so.shape != "sphere" && so.shape != "irregular")
     throw UsageError("--shape must be sphere or irregular");
   auto simulator = std::make_shared<DemSimulator>(so, &std::cerr);
+  const std::string grainNote = grainLibraryNote({so.shape, so.grainSource}, simulator->grains(),
+                                                 so.d50_m, so.voxelsPerDiameter);
+  if (!grainNote.empty()) std::cerr << "diagnose: " << grainNote;
   // Every simulation is appended to OUT/checkpoint.txt as it finishes: the same command run
   // again after a kill replays them and goes on where it stopped. Records are keyed by model and
   // test conditions, so another candidate list or calibration set reuses them too; other
@@ -122,6 +147,7 @@ int runDiagnose(int argc, char** argv) {
   writeDiagnosisJson(dir + "/report.json", d);
   writeTextAtomically(dir + "/summary.txt", 4, [&](std::ostream& out) {
     out << d.summary;
+    out << grainNote;
     for (const auto& [id, porosity] : simulator->matched())
       out << "note: " << id << " matched by relative density (e_min " << so.minVoidRatio
           << ", e_max " << so.maxVoidRatio << "): simulated at porosity " << porosity << "\n";

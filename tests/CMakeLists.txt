@@ -45,7 +45,8 @@ add_executable(avatar_tests
   diagnose/test_mechanisms.cpp
   diagnose/test_observations.cpp
   diagnose/test_diagnosis.cpp
-  diagnose/test_dem_simulator_state.cpp)
+  diagnose/test_dem_simulator_state.cpp
+  diagnose/test_grain_library.cpp)
 target_link_libraries(avatar_tests PRIVATE avatar_imaging avatar_diagnose avatar_analysis avatar_plot avatar_dem avatar_shape avatar_vdb Catch2::Catch2 ZLIB::ZLIB avatar_warnings)
 target_compile_definitions(avatar_tests PRIVATE
   AVATAR_DEFAULT_MEASURED_DATA="${CMAKE_SOURCE_DIR}/../shared/data/measured")

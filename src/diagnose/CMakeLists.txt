@@ -6,6 +6,7 @@ add_library(avatar_diagnose
   curve_features.cpp
   diagnosis.cpp
   dem_simulator.cpp
+  grain_library.cpp
   diagnosis_figures.cpp
   discrepancy.cpp
   measured_test.cpp

@@ -1,5 +1,6 @@
 #include "avatar/dem/diagnose/dem_simulator.h"
 
+#include "avatar/dem/diagnose/grain_library.h"
 #include "avatar/dem/diagnose/simulation_checkpoint.h"
 
 #include "avatar/dem/box_deposition.h"
@@ -18,20 +19,14 @@ DemSimulator::DemSimulator(const DemSimulatorOptions& o, std::ostream* progress)
     : o_(o), progress_(progress) {
   if (o.frictionSteps.size() < 2)
     throw std::invalid_argument("DEM simulator: at least two compaction friction steps");
-  AvatarOptions ao;
-  ao.material.voxelSize_m = o.d50_m / o.voxelsPerDiameter;
-  ao.material.density_kg_m3 = o.density_kg_m3;
-  cylinderLibrary_ = specimenLibrary(cylinderConfig({}, 1e5, 0.0, 0.0, 1));
-  if (o.shape != "sphere" && o.shape != "irregular")
-    throw std::invalid_argument("DEM simulator: shape " + o.shape + " (sphere or irregular)");
-  for (std::size_t k = 0; k < o.shapes; ++k) {
-    // D50 (1 +- 0.18): equal spheres crystallise in a small periodic cell; irregular grains are
-    // graded alike, so that particle_shape changes the shape alone.
-    const double d =
-        o.voxelsPerDiameter * (o.shapes > 1 ? 0.82 + 0.36 * double(k) / double(o.shapes - 1) : 1.0);
-    library_.push_back(o.shape == "sphere" ? makeSphereAvatar(d, ao)
-                                           : makeIrregularGrain(d, uint32_t(k + 1), ao));
-  }
+  library_ = diagnosisGrains({o.shape, o.grainSource}, o.shapes, o.d50_m, o.voxelsPerDiameter,
+                             o.density_kg_m3);
+  // The cylinder's avatars: as the triaxial verb makes them for generated spheres and irregular
+  // grains (what earlier checkpoints' cylinders hold), the sand's shape or own avatars as the
+  // periodic cell's.
+  cylinderLibrary_ = o.shape == "sphere" || o.shape == "irregular"
+                         ? specimenLibrary(cylinderConfig({}, 1e5, 0.0, 0.0, 1))
+                         : library_;
 }
 
 DemSimulator& DemSimulator::ofShape(const std::string& shape) {
@@ -95,6 +90,32 @@ std::size_t DemSimulator::runs() const {
   return n;
 }
 
+namespace {
+
+// runPeriodicTriaxial, where a cell too small for the avatars is the user's grain count to
+// change, not a mechanism the simulator cannot run (the diagnosis reports invalid_argument as
+// that): elongated grains (a sand's, L up to twice D) need several times the spheres' cell.
+PeriodicTriaxialResult runCell(const std::vector<AvatarPtr>& library,
+                               const PeriodicTriaxialOptions& p) {
+  try {
+    return runPeriodicTriaxial(library, p);
+  } catch (const std::invalid_argument& e) {
+    if (std::string(e.what()).rfind("periodic cell: side", 0) != 0) throw;
+    double reach = 0.0;
+    for (const AvatarPtr& a : library) reach = std::max(reach, a->boundingRadius_m());
+    throw std::runtime_error(std::string("DEM simulator: ") + e.what() + ": " +
+                             std::to_string(p.grains) +
+                             " grains make too small a cell for these avatars (largest bounding "
+                             "radius " +
+                             std::to_string(reach) + " m); give more grains (--grains)");
+  } catch (const std::runtime_error& e) {
+    if (std::string(e.what()).find("raise max_isotropic_steps") == std::string::npos) throw;
+    throw std::runtime_error(std::string(e.what()) + " (avatar diagnose: --max-isotropic-steps)");
+  }
+}
+
+}  // namespace
+
 const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uint32_t seed,
                                         double targetPorosity) {
   const auto key = std::make_tuple(pressure_Pa, std::lround(friction * 1000), seed, targetPorosity);
@@ -110,7 +131,7 @@ const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uin
       periodicOptions(ContactParameters(), pressure_Pa, friction, 1e-4, seed);
   p.targetPorosity = targetPorosity;
   ++runs_;
-  return packings_[key] = runPeriodicTriaxial(library_, p).packing;
+  return packings_[key] = runCell(library_, p).packing;
 }
 
 PeriodicTriaxialOptions DemSimulator::periodicOptions(const ContactParameters& contact,
@@ -126,6 +147,7 @@ PeriodicTriaxialOptions DemSimulator::periodicOptions(const ContactParameters& c
   p.seed = seed;
   p.resettleSteps = o_.resettleSteps;
   p.maxServoRate_1_s = o_.maxServoRate_1_s;
+  p.maxIsotropicSteps = o_.maxIsotropicSteps;
   return p;
 }
 
@@ -143,20 +165,29 @@ PeriodicTriaxialResult DemSimulator::periodic(const ContactParameters& contact, 
   PeriodicTriaxialOptions p = periodicOptions(contact, pressure_Pa, 0.0, axialStrain, seed);
   p.packing = &start;
   ++runs_;
-  return runPeriodicTriaxial(library_, p);
+  return runCell(library_, p);
 }
 
 const std::vector<double>& DemSimulator::porosityCurve(double pressure_Pa) {
-  std::vector<double>& curve = porosityCurves_[pressure_Pa];
-  if (curve.empty()) {
+  const auto known = porosityCurves_.find(pressure_Pa);
+  if (known != porosityCurves_.end()) return known->second;
+  const auto failed = failedCurves_.find(pressure_Pa);
+  if (failed != failedCurves_.end()) throw std::runtime_error(failed->second);
+  std::vector<double> curve;
+  try {
     for (double friction : o_.frictionSteps) {
       curve.push_back(porosityOf(packing(pressure_Pa, friction, 1)));
       if (progress_)
         *progress_ << "diagnose: compaction friction " << friction << " packs porosity "
                    << curve.back() << " at " << pressure_Pa << " Pa (" << o_.shape << " avatars)\n";
     }
+  } catch (const std::runtime_error& e) {
+    // Kept whole or not at all (a partial curve would be taken for a complete one).
+    failedCurves_[pressure_Pa] =
+        "the porosity curve at " + std::to_string(pressure_Pa) + " Pa: " + e.what();
+    throw std::runtime_error(failedCurves_[pressure_Pa]);
   }
-  return curve;
+  return porosityCurves_[pressure_Pa] = curve;
 }
 
 double DemSimulator::compactionFriction(double porosity, double pressure_Pa) {
@@ -277,6 +308,12 @@ const GrainState& DemSimulator::realisationPacking(double porosity, double press
 TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCondition& given,
                                         uint32_t seed) {
   if (!model.shape.empty() && model.shape != o_.shape) {
+    // particle_shape puts generic irregular grains in place of spheres; in place of the sand's
+    // own shape it would test nothing the user asked.
+    if (o_.shape == "sand" || o_.shape == "given")
+      throw std::invalid_argument("DEM simulator: the grains are already the sand's (" + o_.shape +
+                                  ": " + o_.grainSource + "); a model of " + model.shape +
+                                  " grains does not apply");
     ModelSettings own = model;
     own.shape.clear();
     return ofShape(model.shape)(own, given, seed);
@@ -461,6 +498,8 @@ std::string describe(const DemSimulatorOptions& o) {
     s += " resettle_steps " + std::to_string(o.resettleSteps);
   if (o.maxServoRate_1_s != defaults.maxServoRate_1_s)
     s += " servo_rate_1_s " + exactText(o.maxServoRate_1_s);
+  if (o.maxIsotropicSteps != defaults.maxIsotropicSteps)
+    s += " isotropic_steps " + std::to_string(o.maxIsotropicSteps);
   // Written whenever on: checkpoints from before the per-realisation friction ramp hold
   // runs at the curve's friction or from the earlier search over compaction frictions
   // ("porosity_tolerance ... porosity_packings ..."), which are not the runs of this simulator.
@@ -476,7 +515,9 @@ std::string describe(const DemSimulatorOptions& o) {
   if (o.maxVoidRatio > o.minVoidRatio)
     s += " void_ratio_range " + exactText(o.minVoidRatio) + " " + exactText(o.maxVoidRatio);
   // Irregular grains graded as the spheres are (before: all of D50).
-  if (o.shape != "sphere") s += " graded 1";
+  if (o.shape == "irregular") s += " graded 1";
+  if (o.shape == "sand" || o.shape == "given")
+    s += " grain_source " + grainSourceFingerprint({o.shape, o.grainSource});
   return s;
 }
 

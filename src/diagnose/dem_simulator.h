@@ -27,8 +27,13 @@ namespace avatar {
 struct DemSimulatorOptions {
   std::size_t grains = 100;          ///< periodic cell
   std::size_t cylinderGrains = 300;  ///< boundary mechanisms
-  std::string shape = "sphere";      ///< sphere (polydisperse, +-18 %) | irregular
-  std::size_t shapes = 4;
+  /// sphere (polydisperse, +-18 %) | irregular (graded alike) | sand: grains generated to the
+  /// shape statistics of the Sand Atlas table `grainSource` (graded alike) | given: the avatars
+  /// of the folder `grainSource` (the sand's own, at their own size; d50_m, shapes and
+  /// voxelsPerDiameter do not apply to them). grain_library.h.
+  std::string shape = "sphere";
+  std::string grainSource;
+  std::size_t shapes = 4;  ///< distinct generated avatars (not for given ones)
   double d50_m = 3.4e-4;
   double voxelsPerDiameter = 8.0;
   double density_kg_m3 = 2650.0;
@@ -43,6 +48,9 @@ struct DemSimulatorOptions {
   /// Periodic cell: steps a reused packing settles under a model's law before loading.
   std::size_t resettleSteps = 2000;
   double maxServoRate_1_s = 50.0;  ///< periodic cell: the packing servo's fastest strain rate
+  /// Periodic cell: steps a packing may take to reach the cell pressure (elongated grains, which
+  /// start from a sparse lattice and jam slowly, may need more than spheres).
+  std::size_t maxIsotropicSteps = 100000;
   /// Periodic cell: > 0, each realisation is compacted looser than its test's porosity, then
   /// densified by lowering its friction (PeriodicPackingOptions::targetPorosity) to that
   /// porosity; a miss beyond this (a seed that packs denser than the target even compacted
@@ -63,7 +71,8 @@ struct DemSimulatorOptions {
 double porosityAtRelativeDensity(double porosity, double minVoidRatio, double maxVoidRatio,
                                  double densest, double loosest);
 
-/// Every option on one line: what a checkpoint of this simulator's runs is valid for.
+/// Every option on one line: what a checkpoint of this simulator's runs is valid for (a grain
+/// source by its content's fingerprint, not its path).
 std::string describe(const DemSimulatorOptions& options);
 
 class DemSimulator {
@@ -105,6 +114,8 @@ class DemSimulator {
   /// With a void ratio range: each test's relative-density porosity (test id -> porosity), a
   /// model of another shape's as "id (SHAPE avatars)", a cylinder's as "id (cylinder)".
   std::map<std::string, double> matched() const;
+  /// The periodic cell's avatars (the cylinder's too for sand and given grains).
+  const std::vector<AvatarPtr>& grains() const { return library_; }
   /// Simulations and packings run, those of other shapes included.
   std::size_t runs() const;
 
@@ -162,6 +173,10 @@ class DemSimulator {
   /// that shape: its own avatars, porosity reach (irregular grains pack denser frictionless and
   /// looser frictional than spheres) and packings.
   std::map<std::string, std::unique_ptr<DemSimulator>> otherShapes_;
+  /// Pressures whose porosity curve failed (pressure -> the error): every later run at that
+  /// pressure fails at once with it instead of packing the curve again (a failed curve of 300
+  /// sand-like grains cost 15 minutes per try).
+  std::map<double, std::string> failedCurves_;
   DemSimulator& ofShape(const std::string& shape);
 };
 

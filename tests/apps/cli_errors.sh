@@ -93,6 +93,12 @@ printf 'height_m,radius_m\n0,0.035\n' > "$dir/p2.csv"
 printf 'rotx_rad,roty_rad,rotz_rad\n0,0,0.1\n' > "$dir/k1.csv"
 expect_error "k1.csv: grain rotations of at least 5" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --kinematics m2="$dir/k1.csv" -o "$dir/dg"
 expect_error "p2.csv: a radius profile needs at least 3" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --radius-profile m1="$dir/p2.csv" -o "$dir/dg"
+# Grain information: the sand's shape statistics or its own avatars, each checked before a run.
+expect_error "give the grains once" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --sand-atlas "$dir/atlas.csv" --avatars "$dir" -o "$dir/dg"
+expect_error "leave out --d50" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --avatars "$dir" --d50 3e-4 -o "$dir/dg"
+expect_error "--shape makes generic grains" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --avatars "$dir" --shape sphere -o "$dir/dg"
+expect_error "$dir/none: no such avatar folder" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --avatars "$dir/none" -o "$dir/dg"
+expect_error "atlas.csv: cannot open the Sand Atlas table" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --sand-atlas "$dir/atlas.csv" -o "$dir/dg"
 [[ -e "$dir/dg" ]] && { echo "FAIL: diagnose left output (or a checkpoint) after an error"; fail=1; }
 # A checkpoint written with other simulator options is refused, not replayed.
 mkdir -p "$dir/dg2" && printf '# avatar diagnosis checkpoint 1\noptions grains 7\n' > "$dir/dg2/checkpoint.txt"

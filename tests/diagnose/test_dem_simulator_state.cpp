@@ -174,7 +174,7 @@ TEST_CASE("a model of another shape runs on its own avatars and packings, restor
   CHECK(again.stressRatio == first.stressRatio);
   CHECK(resumed.runs() == 1);  // nothing packed again
   CHECK_THROWS_WITH(resumed.restoreState({{"shape@cube@porosity_curve@0x1.86ap+16", {0.4, 0.4}}}),
-                    Catch::Contains("shape@cube") && Catch::Contains("sphere or irregular"));
+                    Catch::Contains("shape@cube") && Catch::Contains("sphere, irregular"));
 }
 
 TEST_CASE("a boundary candidate's cylinder is packed to its test's porosity on its own curve",
@@ -311,4 +311,26 @@ TEST_CASE("relative density maps the sand's void ratio range onto the avatars' p
   CHECK(matched.matched().at("T1 (irregular avatars)") == 0.33);
   CHECK(matched.matched().at("T1") == 0.39);
   CHECK(matched.state().at("shape@irregular@matched@T1") == std::vector<double>{0.33});
+}
+
+TEST_CASE("a porosity curve that cannot be packed fails its pressure's runs at once",
+          "[diagnose]") {
+  DemSimulatorOptions so;
+  so.maxIsotropicSteps = 10;  // no packing reaches the cell pressure in ten steps
+  CHECK_THAT(describe(so), Catch::Contains("isotropic_steps 10"));
+  CHECK_THAT(describe(DemSimulatorOptions{}), !Catch::Contains("isotropic_steps"));
+  DemSimulator simulator(so);
+  // Named: Catch's && keeps references to its parts.
+  const auto curve = Catch::Contains("the porosity curve at 100000");
+  const auto steps = Catch::Contains("in 10 steps");
+  const auto flag = Catch::Contains("--max-isotropic-steps");
+  const auto fails = curve && steps && flag;
+  CHECK_THROWS_WITH(simulator(ModelSettings{}, shortTest(0.40), 1), fails);
+  const std::size_t tried = simulator.runs();
+  CHECK(tried == 1);  // the curve's first packing
+  // Again, for another test at that pressure: the same error, nothing packed (a curve of 300
+  // sand-like grains took 15 minutes per try), and nothing of it in the state.
+  CHECK_THROWS_WITH(simulator(ModelSettings{}, shortTest(0.45), 2), fails);
+  CHECK(simulator.runs() == tried);
+  CHECK(simulator.state().empty());
 }
