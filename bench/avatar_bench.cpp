@@ -29,6 +29,8 @@ void runDiagnoseHidden(const std::string& mechanism, std::size_t grains,
 void runDiagnoseSignatures(double porosity, double cellPressure_Pa, int seeds);
 void runDiagnoseProbe(const std::string& dir, const std::string& voidRatios, double maxAxialStrain,
                       const std::string& parameters, const std::vector<std::string>& files);
+void runDiagnosePacking(const std::string& shape, std::size_t grains, std::size_t maxSteps,
+                        const std::string& source);
 }  // namespace avatar::bench
 
 int main(int argc, char** argv) {
@@ -92,6 +94,17 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  if (argc >= 5 && std::strcmp(argv[1], "diagnose-packing") == 0) {
+    try {
+      avatar::bench::runDiagnosePacking(argv[2], std::strtoul(argv[3], nullptr, 10),
+                                        std::strtoul(argv[4], nullptr, 10),
+                                        argc >= 6 ? argv[5] : "");
+    } catch (const std::exception& e) {  // a bad shape, a table or folder it cannot read
+      std::cerr << "avatar-bench diagnose-packing: " << e.what() << "\n";
+      return 1;
+    }
+    return 0;
+  }
   std::cerr
       << "usage: avatar-bench vdb | analysis [GRAINS] | imaging-accuracy [TRIALS] "
          "[all|tracking|tracking-distance|contacts|bound]\n"
@@ -104,6 +117,8 @@ int main(int argc, char** argv) {
          "         [REALISATIONS] [MAX_AXIAL_STRAIN] [MEASURED_REALISATIONS] [OUT] [curves]\n"
          "       | diagnose-signatures [POROSITY] [CELL_PRESSURE_Pa] [SEEDS]\n"
          "       | diagnose-probe DIAGNOSIS_DIR EMIN,EMAX|- MAX_AXIAL_STRAIN KN,MU,MU_R "
-         "FILE...\n";
+         "FILE...\n"
+         "       | diagnose-packing sphere|irregular|sand|given GRAINS MAX_STEPS "
+         "[TABLE|AVATAR_DIR]\n";
   return 2;
 }

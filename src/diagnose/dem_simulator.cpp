@@ -168,6 +168,29 @@ PeriodicTriaxialResult DemSimulator::periodic(const ContactParameters& contact, 
   return runCell(library_, p);
 }
 
+void DemSimulator::warnOfSmallCell(double axialStrain) {
+  if (warnedOfSmallCell_ || !progress_) return;
+  // The cell at porosity 0.3 (denser than any packing here) shortened by the axial strain
+  // against the four largest bounding radii the contact search needs (the skin left out): a
+  // lower bound, so a warning means the run will fail, after minutes of packing.
+  double volume = 0.0, reach = 0.0;
+  for (const AvatarPtr& a : library_) {
+    volume += a->volume_m3() / double(library_.size());
+    reach = std::max(reach, a->boundingRadius_m());
+  }
+  const double side = std::cbrt(double(o_.grains) * volume / 0.7) * (1.0 - axialStrain);
+  if (side < 4.0 * reach) {
+    warnedOfSmallCell_ = true;
+    *progress_ << "diagnose: warning: " << o_.grains << " grains make a periodic cell about "
+               << side << " m across at " << axialStrain << " axial strain, less than the "
+               << 4.0 * reach
+               << " m (four of the largest bounding radii) the contact search needs; give "
+                  "about "
+               << std::ceil(double(o_.grains) * std::pow(4.0 * reach / side, 3.0))
+               << " or more (--grains)\n";
+  }
+}
+
 const std::vector<double>& DemSimulator::porosityCurve(double pressure_Pa) {
   const auto known = porosityCurves_.find(pressure_Pa);
   if (known != porosityCurves_.end()) return known->second;
@@ -326,6 +349,7 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   test.cellPressure_Pa = std::round(test.cellPressure_Pa / decade) * decade;
   const bool byRelativeDensity = o_.maxVoidRatio > o_.minVoidRatio;
   if (model.form == "periodic") {
+    warnOfSmallCell(test.maxAxialStrain);
     if (byRelativeDensity)
       test.porosity0 = matched_[test.id] = simulatedPorosity(test.porosity0, test.cellPressure_Pa);
     const auto [lo, hi] = porosityReach(test.cellPressure_Pa);

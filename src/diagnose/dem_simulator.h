@@ -177,6 +177,9 @@ class DemSimulator {
   /// pressure fails at once with it instead of packing the curve again (a failed curve of 300
   /// sand-like grains cost 15 minutes per try).
   std::map<double, std::string> failedCurves_;
+  /// Warns once (progress) where the periodic cell will be too small for the avatars.
+  void warnOfSmallCell(double axialStrain);
+  bool warnedOfSmallCell_ = false;
   DemSimulator& ofShape(const std::string& shape);
 };
 

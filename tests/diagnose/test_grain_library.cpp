@@ -2,6 +2,7 @@
 // generated to a Sand Atlas table's shape statistics, or the sand's own avatars.
 #include "avatar/dem/diagnose/dem_simulator.h"
 #include "avatar/dem/diagnose/grain_library.h"
+#include "avatar/vdb/avatar_builders.h"
 #include "avatar/vdb/avatar_io.h"
 #include "avatar/vdb/shape/sand_atlas.h"
 #include "avatar/vdb/shape/shape_statistics.h"
@@ -158,4 +159,33 @@ TEST_CASE("grains generated to a Sand Atlas table keep its form at the simulated
   CHECK(median(elongation) == Approx(0.70).epsilon(0.10));
   CHECK(median(diameter) == Approx(3.4e-4).epsilon(0.10));
   CHECK(grainSourceFingerprint({"sand", table}).size() == 16);
+}
+
+TEST_CASE("a periodic cell too small for elongated grains is warned of before it packs",
+          "[diagnose]") {
+  // One needle-like avatar (semi-axes 12 x 3 x 3 voxels): a bounding radius 2.5 x its
+  // volume-equivalent one.
+  const fs::path dir = freshFolder("needles");
+  AvatarOptions ao;
+  ao.material.voxelSize_m = 3.4e-4 / 8.0;
+  writeAvatarVdb((dir / "needle.vdb").string(), *makeEllipsoidAvatar({12.0, 3.0, 3.0}, ao));
+  auto run = [&](std::size_t grains) {
+    DemSimulatorOptions so;
+    so.shape = "given";
+    so.grainSource = dir.string();
+    so.grains = grains;
+    so.maxIsotropicSteps = 10;  // the run fails at once: the warning comes before it
+    std::ostringstream progress;
+    DemSimulator simulator(so, &progress);
+    TestCondition test = shortTest();
+    test.maxAxialStrain = 0.08;
+    CHECK_THROWS_AS(simulator(ModelSettings{}, test, 1), std::runtime_error);
+    return progress.str();
+  };
+  // 100 needles: a cell of about cbrt(100 x 452 / 0.7) x 0.92 = 37 voxels, under the 4 x 12.
+  const std::string hundred = run(100);
+  CHECK_THAT(hundred, Catch::Contains("warning: 100 grains make a periodic cell"));
+  CHECK_THAT(hundred, Catch::Contains("(--grains)"));
+  // 400: about 58 voxels, enough.
+  CHECK_THAT(run(400), !Catch::Contains("warning"));
 }
