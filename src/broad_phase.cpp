@@ -38,11 +38,14 @@ std::vector<CandidatePair> BroadPhase::build(const std::vector<Body>& bodies,
   Eigen::Vector3d origin = lo, cellSize;
   for (int a = 0; a < 3; ++a) {
     if (cell.enabled) {
+      // A runtime error, not a bad argument: a servo-controlled cell shrinks below this during
+      // a run (the diagnosis scores such a run as failed; invalid_argument there means a model
+      // the simulator cannot run at all, and the whole candidate was skipped).
       if (cell.size_m[a] < 2.0 * reachMax)
-        throw std::invalid_argument("periodic cell: side " + std::to_string(a) + " = " +
-                                    std::to_string(cell.size_m[a]) +
-                                    " m is shorter than twice the largest grain reach (" +
-                                    std::to_string(2 * reachMax) + " m); use a larger cell");
+        throw std::runtime_error("periodic cell: side " + std::to_string(a) + " = " +
+                                 std::to_string(cell.size_m[a]) +
+                                 " m is shorter than twice the largest grain reach (" +
+                                 std::to_string(2 * reachMax) + " m); use a larger cell");
       origin[a] = 0.0;
       dims[a] = std::max(1, int(std::floor(cell.size_m[a] / reachMax)));
       cellSize[a] = cell.size_m[a] / dims[a];

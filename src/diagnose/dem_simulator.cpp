@@ -92,25 +92,26 @@ std::size_t DemSimulator::runs() const {
 
 namespace {
 
-// runPeriodicTriaxial, where a cell too small for the avatars is the user's grain count to
-// change, not a mechanism the simulator cannot run (the diagnosis reports invalid_argument as
-// that): elongated grains (a sand's, L up to twice D) need several times the spheres' cell.
+// runPeriodicTriaxial, its failures told in the diagnosis's terms: a cell too small for the
+// avatars is the user's grain count to change (elongated grains, a sand's L up to twice D, need
+// several times the spheres' cell), a packing short of steps --max-isotropic-steps.
 PeriodicTriaxialResult runCell(const std::vector<AvatarPtr>& library,
                                const PeriodicTriaxialOptions& p) {
   try {
     return runPeriodicTriaxial(library, p);
-  } catch (const std::invalid_argument& e) {
-    if (std::string(e.what()).rfind("periodic cell: side", 0) != 0) throw;
-    double reach = 0.0;
-    for (const AvatarPtr& a : library) reach = std::max(reach, a->boundingRadius_m());
-    throw std::runtime_error(std::string("DEM simulator: ") + e.what() + ": " +
-                             std::to_string(p.grains) +
-                             " grains make too small a cell for these avatars (largest bounding "
-                             "radius " +
-                             std::to_string(reach) + " m); give more grains (--grains)");
   } catch (const std::runtime_error& e) {
-    if (std::string(e.what()).find("raise max_isotropic_steps") == std::string::npos) throw;
-    throw std::runtime_error(std::string(e.what()) + " (avatar diagnose: --max-isotropic-steps)");
+    const std::string what = e.what();
+    if (what.rfind("periodic cell: side", 0) == 0) {
+      double reach = 0.0;
+      for (const AvatarPtr& a : library) reach = std::max(reach, a->boundingRadius_m());
+      throw std::runtime_error("DEM simulator: " + what + ": " + std::to_string(p.grains) +
+                               " grains make too small a cell for these avatars (largest "
+                               "bounding radius " +
+                               std::to_string(reach) + " m); give more grains (--grains)");
+    }
+    if (what.find("raise max_isotropic_steps") != std::string::npos)
+      throw std::runtime_error(what + " (avatar diagnose: --max-isotropic-steps)");
+    throw;
   }
 }
 

@@ -85,3 +85,24 @@ TEST_CASE("stress servo: an FCC lattice reaches the target with k_n delta = sigm
         Approx(target * spacing * spacing / (2 * std::sqrt(2.0))).epsilon(0.02));
   CHECK(sim.statistics().touchingPairs == bodies.size() * 6);
 }
+
+TEST_CASE("a periodic cell shorter than twice the grain reach is a runtime error",
+          "[dem][periodic]") {
+  // A servo-controlled cell shrinks during a run: a run-time state, which a diagnosis scores as
+  // a failed run (an invalid_argument would mean a model it cannot run at all).
+  const AvatarPtr s = test::sphereAvatar(46);
+  const double d = s->equivalentDiameter_vox() * s->voxelSize_m();
+  SimulationOptions o;
+  o.narrowPhase.mode = ContactMode::PerPair;
+  o.timeStep_s = 1e-8;
+  Simulation sim({makeBody(s, Eigen::Vector3d::Constant(0.5 * d)),
+                  makeBody(s, Eigen::Vector3d::Constant(1.5 * d))},
+                 o);
+  sim.setPeriodicCell(cube(1.5 * d));  // under 2 x (2 bounding radii): at least 2 d is needed
+  CHECK_THROWS_MATCHES(
+      sim.step(), std::runtime_error,
+      Catch::Predicate<std::runtime_error>([](const std::runtime_error& e) {
+        return std::string(e.what()).find("is shorter than twice the largest grain reach") !=
+               std::string::npos;
+      }));
+}
