@@ -56,6 +56,7 @@ void usage(std::ostream& out) {
          "EMIN,EMAX]\n"
       << "        [--shape sphere|irregular | --sand-atlas TABLE.csv | --avatars DIR]\n"
       << "        [--distinct-grains 4 (16 with --sand-atlas)] [--max-isotropic-steps 100000]\n"
+      << "        [--contact-mode per-pair|per-node (per-node with --sand-atlas, --avatars)]\n"
       << "        [--radius-profile T1=FILE,...] [--kinematics T1=FILE,...] -o DIR\n"
       << "        what LS-DEM gets wrong against measured tests (KFSDB .dat or CSV), the cause\n"
       << "        among the model extensions and its gain: report.json, summary.txt, PNGs\n"

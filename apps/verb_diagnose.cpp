@@ -121,6 +121,13 @@ int runDiagnose(int argc, char** argv) {
   }
   if (args.has("shape") && so.shape != "sphere" && so.shape != "irregular")
     throw UsageError("--shape must be sphere or irregular");
+  // Unset: per node for the sand's grains, per pair for generic ones (contactModeOf).
+  if (args.has("contact-mode")) {
+    const std::string mode = args.text("contact-mode");
+    if (mode != "per-pair" && mode != "per-node")
+      throw UsageError("--contact-mode must be per-pair or per-node (got " + mode + ")");
+    so.contactMode = mode == "per-node" ? ContactMode::PerNode : ContactMode::PerPair;
+  }
   auto simulator = std::make_shared<DemSimulator>(so, &std::cerr);
   const std::string grainNote = grainLibraryNote({so.shape, so.grainSource}, simulator->grains(),
                                                  so.d50_m, so.voxelsPerDiameter);

@@ -30,7 +30,7 @@ void runDiagnoseSignatures(double porosity, double cellPressure_Pa, int seeds);
 void runDiagnoseProbe(const std::string& dir, const std::string& voidRatios, double maxAxialStrain,
                       const std::string& parameters, const std::vector<std::string>& files);
 void runDiagnosePacking(const std::string& shape, std::size_t grains, std::size_t maxSteps,
-                        const std::string& source);
+                        const std::vector<std::string>& extra);
 }  // namespace avatar::bench
 
 int main(int argc, char** argv) {
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
     try {
       avatar::bench::runDiagnosePacking(argv[2], std::strtoul(argv[3], nullptr, 10),
                                         std::strtoul(argv[4], nullptr, 10),
-                                        argc >= 6 ? argv[5] : "");
+                                        std::vector<std::string>(argv + 5, argv + argc));
     } catch (const std::exception& e) {  // a bad shape, a table or folder it cannot read
       std::cerr << "avatar-bench diagnose-packing: " << e.what() << "\n";
       return 1;
@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
          "       | diagnose-probe DIAGNOSIS_DIR EMIN,EMAX|- MAX_AXIAL_STRAIN KN,MU,MU_R "
          "FILE...\n"
          "       | diagnose-packing sphere|irregular|sand|given GRAINS MAX_STEPS "
-         "[TABLE|AVATAR_DIR]\n";
+         "[TABLE|AVATAR_DIR]\n"
+         "         [per-pair|per-node] [strain=AXIAL_STRAIN] [friction=COMPACTION_FRICTION]\n";
   return 2;
 }

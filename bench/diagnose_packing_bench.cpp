@@ -1,11 +1,17 @@
 // What one isotropic packing of a diagnosis's periodic cell costs with each kind of grains: the
 // frictionless compaction (the porosity curve's first, densest packing) at 100 kPa, as
 // DemSimulator packs it (issue: model discrepancy; a cell of 300 grains generated to the
-// Hamburg sand's Sand Atlas statistics did not reach 100 kPa in 100,000 steps):
+// Hamburg sand's Sand Atlas statistics did not reach 100 kPa in 100,000 steps per pair):
 //   avatar-bench diagnose-packing SHAPE GRAINS MAX_STEPS [SAND_ATLAS_TABLE | AVATAR_DIR]
-// SHAPE sphere | irregular | sand | given. Prints
-//   BENCH packing shape=S grains=N distinct=N max_bounding_over_equivalent_radius=X steps=N
-//         reached=0|1 pressure_Pa=X porosity=X wall_s=X ms_per_step=X
+//                [per-pair | per-node] [strain=AXIAL_STRAIN] [friction=COMPACTION_FRICTION]
+// SHAPE sphere | irregular | sand | given; the contact mode the diagnosis's (per node for sand
+// and given grains) unless given; strain: load the packing on to this axial strain (default
+// 1e-4: the isotropic state only); friction: the compaction friction (default 0). Prints
+//   BENCH packing shape=S contact=per_pair|per_node grains=N distinct=N
+//         max_bounding_over_equivalent_radius=X steps=N reached=0|1 pressure_Pa=X porosity=X
+//         wall_s=X ms_per_step=X axial_strain=X loading_steps=N final_stress_ratio=X
+//         compaction_friction=X compaction_at_rest=0|1
+#include "avatar/dem/diagnose/dem_simulator.h"
 #include "avatar/dem/diagnose/grain_library.h"
 #include "avatar/dem/periodic_triaxial.h"
 
@@ -16,11 +22,27 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace avatar::bench {
 
 void runDiagnosePacking(const std::string& shape, std::size_t grains, std::size_t maxSteps,
-                        const std::string& source) {
+                        const std::vector<std::string>& extra) {
+  std::string source;
+  DemSimulatorOptions simulator;  // the contact mode the diagnosis resolves for this shape
+  simulator.shape = shape;
+  double axialStrain = 1e-4, compactionFriction = 0.0;
+  for (const std::string& e : extra) {
+    if (e == "per-pair" || e == "per-node")
+      simulator.contactMode = e == "per-node" ? ContactMode::PerNode : ContactMode::PerPair;
+    else if (e.rfind("strain=", 0) == 0)
+      axialStrain = std::atof(e.c_str() + 7);
+    else if (e.rfind("friction=", 0) == 0)
+      compactionFriction = std::atof(e.c_str() + 9);
+    else
+      source = e;
+  }
+  if (!(axialStrain > 0)) throw std::invalid_argument("strain= takes a positive axial strain");
   const std::vector<AvatarPtr> library =
       diagnosisGrains({shape, source}, shape == "sand" ? 16 : 4, 3.4e-4, 8.0, 2650.0);
   double elongation = 0.0;
@@ -30,22 +52,27 @@ void runDiagnosePacking(const std::string& shape, std::size_t grains, std::size_
   PeriodicTriaxialOptions p;  // DemSimulator::packing's: reference law, strain 1e-4
   p.grains = grains;
   p.cellPressure_Pa = 1e5;
-  p.compactionFriction = 0.0;
-  p.axialStrain = 1e-4;
+  p.compactionFriction = compactionFriction;
+  p.axialStrain = axialStrain;
+  p.contactMode = contactModeOf(simulator);
   p.axialStrainRate_1_s = 15.0;
   p.maxIsotropicSteps = maxSteps;
   p.maxServoRate_1_s = 50.0;
   p.seed = 1;
   const auto start = std::chrono::steady_clock::now();
   bool reached = true;
-  std::size_t steps = 0;
-  double pressure = 0.0, porosity = 0.0;
+  std::size_t steps = 0, loadingSteps = 0;
+  bool compactionAtRest = false;
+  double pressure = 0.0, porosity = 0.0, stressRatio = 0.0;
   try {
     const PeriodicTriaxialResult r =
         runPeriodicTriaxial(library, p, &std::cerr);  // every 500 steps
     steps = r.isotropicSteps;
     pressure = p.cellPressure_Pa;
     porosity = r.porosity0;
+    loadingSteps = r.loadingSteps;
+    compactionAtRest = r.compactionAtRest;
+    if (!r.points.empty()) stressRatio = r.points.back().stressRatio;
   } catch (const std::runtime_error& e) {
     reached = false;
     steps = maxSteps;
@@ -56,11 +83,16 @@ void runDiagnosePacking(const std::string& shape, std::size_t grains, std::size_
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const bool perNode = p.contactMode == ContactMode::PerNode;
   std::printf(
-      "BENCH packing shape=%s grains=%zu distinct=%zu max_bounding_over_equivalent_radius=%.3f "
-      "steps=%zu reached=%d pressure_Pa=%.0f porosity=%.4f wall_s=%.1f ms_per_step=%.3f\n",
-      shape.c_str(), grains, library.size(), elongation, steps, reached ? 1 : 0, pressure, porosity,
-      wall, steps > 0 ? 1e3 * wall / double(steps) : 0.0);
+      "BENCH packing shape=%s contact=%s grains=%zu distinct=%zu "
+      "max_bounding_over_equivalent_radius=%.3f steps=%zu reached=%d pressure_Pa=%.0f "
+      "porosity=%.4f wall_s=%.1f ms_per_step=%.3f axial_strain=%g loading_steps=%zu "
+      "final_stress_ratio=%.4f compaction_friction=%g compaction_at_rest=%d\n",
+      shape.c_str(), perNode ? "per_node" : "per_pair", grains, library.size(), elongation, steps,
+      reached ? 1 : 0, pressure, porosity, wall,
+      steps + loadingSteps > 0 ? 1e3 * wall / double(steps + loadingSteps) : 0.0, axialStrain,
+      loadingSteps, stressRatio, compactionFriction, compactionAtRest ? 1 : 0);
 }
 
 }  // namespace avatar::bench

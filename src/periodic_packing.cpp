@@ -8,6 +8,7 @@
 #include <ostream>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 namespace avatar {
 namespace {
@@ -69,7 +70,7 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
   so.timeStep_s = o.timeStep_s;
   so.contact = o.contact;
   so.contact.friction = o.compactionFriction;  // 0 (frictionless) packs densest
-  so.narrowPhase.mode = ContactMode::PerPair;
+  so.narrowPhase.mode = o.contactMode;
   so.damping = {Damping::Kind::NonViscous, 0.4};
   Simulation sim(bodies, so);
   PeriodicCell cell;
@@ -83,11 +84,32 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
 
   PeriodicPacking out;
   auto meanStress = [&] { return sim.contactStress_Pa().trace() / 3.0; };
+  // The rest test: the pressure within 2 % of the target and the coordination above 3.5 for
+  // kCalmSteps steps running. Per node the pressure is the mean of the last kCalmSteps steps
+  // (its steps scatter +-2 % as nodes touch and part), counted once that many are in.
+  constexpr std::size_t kCalmSteps = 200;
+  const bool perNode = o.contactMode == ContactMode::PerNode;
+  std::vector<double> recent;  // per node: the last kCalmSteps pressures, a ring
+  std::size_t next = 0;
+  auto heldPressure = [&] {
+    if (!perNode) return meanStress();
+    if (recent.size() < kCalmSteps) {
+      recent.push_back(meanStress());
+      if (recent.size() < kCalmSteps) return 0.0;  // not yet a window: not held
+    } else {
+      recent[next] = meanStress();
+      next = (next + 1) % kCalmSteps;
+    }
+    double sum = 0.0;  // summed afresh: no drift of a running sum over 100,000 steps
+    for (double p : recent) sum += p;
+    return sum / double(kCalmSteps);
+  };
+  double held = 0.0;
   auto atRest = [&] {
-    const double p = meanStress();
+    held = heldPressure();
     // Coordination above 3.5, not 4: a packing compacted with friction 1 is at rest near 4
     // (measured: 100 spheres at 200 kPa never reached 4.0 in 100,000 steps).
-    return std::abs(p - o.pressure_Pa) < 0.02 * o.pressure_Pa &&
+    return std::abs(held - o.pressure_Pa) < 0.02 * o.pressure_Pa &&
            2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) > 3.5;
   };
   for (const Body& b : sim.bodies()) solid += b.avatar->volume_m3();
@@ -102,6 +124,8 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
       sim.setContactParameters(withFriction);
     }
     std::size_t calm = 0;
+    recent.clear();  // a window of this phase's friction only
+    next = 0;
     for (std::size_t n = 0; n < o.maxSteps / 2; ++n) {
       // While the grains are a gas (coordination below 1) the cell closes 20 x faster: at the
       // servo's rate the gaps of the start lattice took the whole first phase (100 spheres at
@@ -120,10 +144,13 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
                     << " Pa  coordination "
                     << 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) << "\n"
                     << std::flush;
-      if (calm >= 200) break;
+      if (calm >= kCalmSteps) {
+        if (phase == 0) out.compactionAtRest = true;
+        break;
+      }
     }
   }
-  out.pressure_Pa = meanStress();
+  out.pressure_Pa = perNode && recent.size() == kCalmSteps ? held : meanStress();
   out.coordination = 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size());
   out.solidFraction = solid / sim.periodicCell().volume_m3();
   out.state.periodicCell_m = sim.periodicCell().size_m;

@@ -44,7 +44,7 @@ PeriodicTriaxialResult runPeriodicTriaxial(const std::vector<AvatarPtr>& library
   }
   SimulationOptions so;
   so.contact = o.contact;
-  so.narrowPhase.mode = ContactMode::PerPair;
+  so.narrowPhase.mode = o.contactMode;
   so.damping = {Damping::Kind::NonViscous, o.damping};
   if (probe.size() == 1)
     probe.push_back(
@@ -60,6 +60,7 @@ PeriodicTriaxialResult runPeriodicTriaxial(const std::vector<AvatarPtr>& library
   po.maxStrainRate_1_s = o.maxServoRate_1_s;
   po.maxSteps = o.maxIsotropicSteps;
   po.seed = o.seed;
+  po.contactMode = o.contactMode;
   po.progress = progress;
   PeriodicTriaxialResult out;
   PeriodicPacking packing;
@@ -69,6 +70,7 @@ PeriodicTriaxialResult runPeriodicTriaxial(const std::vector<AvatarPtr>& library
   } else {
     packing = packPeriodic(library, ids, po);
     out.isotropicSteps = packing.steps;
+    out.compactionAtRest = packing.compactionAtRest;
   }
   if (!packing.state.periodicCell_m)
     throw std::invalid_argument("periodic triaxial: the packing given has no periodic cell");

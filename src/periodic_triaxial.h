@@ -29,6 +29,9 @@ struct PeriodicTriaxialOptions {
   double lateralServoGain = 20.0;  ///< the same during loading (max rate 2 x the axial one)
   double damping = 0.3;            ///< local (non-viscous) damping
   double timeStepFraction = 1.0;   ///< of the critical estimate
+  /// Packing and loading: PerPair (spheres in closed form) or PerNode, which elongated grains
+  /// need (PeriodicPackingOptions::contactMode); the critical time step is the mode's.
+  ContactMode contactMode = ContactMode::PerPair;
   std::size_t stepsPerPoint = 25;
   std::size_t maxIsotropicSteps = 100000;
   uint32_t seed = 1;
@@ -47,6 +50,8 @@ struct PeriodicTriaxialResult {
   /// Each grain's rotation angle from the start of loading to the end (rad, grain order).
   std::vector<double> grainRotation_rad;
   std::size_t isotropicSteps = 0, loadingSteps = 0;
+  /// PeriodicPacking::compactionAtRest of the packing made here (a packing given: true).
+  bool compactionAtRest = true;
 };
 
 /// Grain n uses library[n % size]. Throws when the isotropic state is not reached.

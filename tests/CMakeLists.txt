@@ -20,6 +20,7 @@ add_executable(avatar_tests
   dem/test_invariance.cpp
   dem/test_output.cpp
   dem/test_periodic.cpp
+  dem/test_periodic_packing.cpp
   dem/test_rigid_triaxial.cpp
   dem/test_membrane.cpp
   dem/test_membrane_triaxial.cpp

@@ -132,7 +132,14 @@ const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uin
       periodicOptions(ContactParameters(), pressure_Pa, friction, 1e-4, seed);
   p.targetPorosity = targetPorosity;
   ++runs_;
-  return packings_[key] = runCell(library_, p).packing;
+  const PeriodicTriaxialResult made = runCell(library_, p);
+  if (!made.compactionAtRest && progress_)
+    *progress_ << "diagnose: warning: the packing at " << pressure_Pa << " Pa, compaction friction "
+               << friction << ", seed " << seed << " did not come to rest in half of "
+               << o_.maxIsotropicSteps
+               << " steps; the loading friction finished it, looser than the compaction friction "
+                  "packs (give more --max-isotropic-steps)\n";
+  return packings_[key] = made.packing;
 }
 
 PeriodicTriaxialOptions DemSimulator::periodicOptions(const ContactParameters& contact,
@@ -149,6 +156,7 @@ PeriodicTriaxialOptions DemSimulator::periodicOptions(const ContactParameters& c
   p.resettleSteps = o_.resettleSteps;
   p.maxServoRate_1_s = o_.maxServoRate_1_s;
   p.maxIsotropicSteps = o_.maxIsotropicSteps;
+  p.contactMode = contactModeOf(o_);
   return p;
 }
 
@@ -335,9 +343,9 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
     // particle_shape puts generic irregular grains in place of spheres; in place of the sand's
     // own shape it would test nothing the user asked.
     if (o_.shape == "sand" || o_.shape == "given")
-      throw std::invalid_argument("DEM simulator: the grains are already the sand's (" + o_.shape +
-                                  ": " + o_.grainSource + "); a model of " + model.shape +
-                                  " grains does not apply");
+      throw UnsupportedModel("DEM simulator: the grains are already the sand's (" + o_.shape +
+                             ": " + o_.grainSource + "); a model of " + model.shape +
+                             " grains does not apply");
     ModelSettings own = model;
     own.shape.clear();
     return ofShape(model.shape)(own, given, seed);
@@ -364,7 +372,7 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
     return curves;
   }
   if (model.form != "rigid" && model.form != "membrane")
-    throw std::invalid_argument("DEM simulator: unknown form " + model.form);
+    throw UnsupportedModel("DEM simulator: unknown form " + model.form);
   // The cylinder on its own porosity curve: at the periodic cell's compaction friction it packed
   // 0.04-0.06 looser than its test (and a Karlsruhe diagnosis named platen_rotation for it:
   // the looser cylinders contracted as the loose sand did where the denser periodic cells
@@ -415,6 +423,7 @@ TriaxialConfig DemSimulator::cylinderConfig(const ModelSettings& model, double p
   c.triaxial.contact = model.contact;
   c.triaxial.compactionFriction = friction;
   c.triaxial.seed = seed;
+  c.triaxial.mode = contactModeOf(o_);
   c.membrane.platenTilts = model.platenTilts;
   return c;
 }
@@ -507,6 +516,11 @@ GrainState placementsOf(const std::vector<double>& v, std::size_t librarySize,
 
 }  // namespace
 
+ContactMode contactModeOf(const DemSimulatorOptions& o) {
+  if (o.contactMode) return *o.contactMode;
+  return o.shape == "sand" || o.shape == "given" ? ContactMode::PerNode : ContactMode::PerPair;
+}
+
 std::string describe(const DemSimulatorOptions& o) {
   // "packing 2": packings with the reference contact law, seeds that place the avatars.
   std::string s = "packing 2 grains " + std::to_string(o.grains) + " cylinder_grains " +
@@ -543,6 +557,8 @@ std::string describe(const DemSimulatorOptions& o) {
   if (o.shape == "irregular") s += " graded 1";
   if (o.shape == "sand" || o.shape == "given")
     s += " grain_source " + grainSourceFingerprint({o.shape, o.grainSource});
+  // Per pair (all runs before the option): not written.
+  if (contactModeOf(o) == ContactMode::PerNode) s += " contact per_node";
   return s;
 }
 

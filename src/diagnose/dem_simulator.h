@@ -17,6 +17,7 @@
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -63,7 +64,15 @@ struct DemSimulatorOptions {
   /// looser than porosity 0.42 at a hundred grains, a sand like the Karlsruhe fine sand's as
   /// loose as 0.50 (e 1.0): its porosities would all clamp to the loosest packing.
   double minVoidRatio = 0.0, maxVoidRatio = 0.0;
+  /// Contacts of the periodic cell and the cylinders (narrow_phase.h). Unset: per node for
+  /// "sand" and "given" grains, per pair (spheres in closed form) for generic ones
+  /// (contactModeOf). Elongated grains with one contact per pair stay agitated and do not pack
+  /// (PeriodicPackingOptions::contactMode); per node k_n is each node's stiffness.
+  std::optional<ContactMode> contactMode;
 };
+
+/// The contact mode a simulator with these options runs: `contactMode`, or the shape's.
+ContactMode contactModeOf(const DemSimulatorOptions& options);
 
 /// The porosity of relative density I_D = (eMax - e0) / (eMax - eMin), e0 = porosity / (1 -
 /// porosity), between `loosest` (I_D 0) and `densest` (I_D 1) porosities, linear in I_D; beyond
@@ -78,7 +87,7 @@ std::string describe(const DemSimulatorOptions& options);
 class DemSimulator {
  public:
   explicit DemSimulator(const DemSimulatorOptions& options, std::ostream* progress = nullptr);
-  /// One realisation; throws std::invalid_argument for a form it cannot run.
+  /// One realisation; throws UnsupportedModel for a form or shape it cannot run.
   TriaxialCurves operator()(const ModelSettings& model, const TestCondition& test, uint32_t seed);
   /// The porosity packed at each of the options' frictionSteps at `pressure_Pa` (seed 1), packed
   /// on first use.

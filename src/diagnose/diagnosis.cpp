@@ -134,7 +134,7 @@ class Runner {
         TriaxialCurves c;
         try {
           c = simulate_(settings, conditions_[t], o_.seed + uint32_t(r));
-        } catch (const std::invalid_argument&) {
+        } catch (const UnsupportedModel&) {
           throw;  // the simulator cannot run this model at all: the caller skips it
         } catch (const std::runtime_error& failure) {
           // One run that failed (a cell squeezed below twice the grain reach, a servo that lost
@@ -416,7 +416,7 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
     ModelFit f;
     try {
       f = runner.fit(m, calibration, prediction, nullptr, &d.baseline);
-    } catch (const std::invalid_argument& e) {  // the simulator cannot run this mechanism
+    } catch (const UnsupportedModel& e) {  // the simulator cannot run this mechanism
       if (o.progress) *o.progress << "diagnose: " << id << " skipped: " << e.what() << "\n";
       f.id = id;
       f.predictionError = std::numeric_limits<double>::quiet_NaN();

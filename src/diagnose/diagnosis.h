@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,9 +30,18 @@ TestCondition conditionOf(const MeasuredTest& test, double maxAxialStrain = 0.0)
 /// tests read 50.4-54.3 kPa).
 void shareCellPressures(std::vector<TestCondition>& conditions, double relativeWidth);
 
-/// One realisation (seed) of a test under a model.
+/// One realisation (seed) of a test under a model. It throws UnsupportedModel for a model it
+/// cannot run at all (the diagnosis reports that candidate as not run), std::runtime_error for
+/// one run that failed (scored as failed, reported); anything else ends the diagnosis.
 using TestSimulator =
     std::function<TriaxialCurves(const ModelSettings&, const TestCondition&, uint32_t seed)>;
+
+/// A model a TestSimulator cannot run at all (a form it has no boundaries for, a shape of grains
+/// that does not apply). Its own type: before it, any std::invalid_argument from below a run (a
+/// setup error deep in a simulation) was taken for this, and a candidate skipped silently.
+struct UnsupportedModel : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
 
 struct DiagnosisOptions {
   std::vector<std::string> candidates = {"hertz", "rolling_resistance", "membrane",

@@ -234,6 +234,25 @@ TEST_CASE("DEM simulator options that change runs change what a checkpoint is va
   slowCylinders.cylinderStrainRate_1_s = 5.0;
   CHECK(describe(defaults).find("cylinder_strain_rate_1_s") != std::string::npos);
   CHECK(describe(slowCylinders).find("cylinder_strain_rate_1_s") == std::string::npos);
+  // Contacts per pair (every run before the option) not described; per node, the sand's grains'
+  // default, described. Generic grains stay per pair unless asked.
+  CHECK(contactModeOf(defaults) == ContactMode::PerPair);
+  DemSimulatorOptions irregular = defaults;
+  irregular.shape = "irregular";
+  CHECK(contactModeOf(irregular) == ContactMode::PerPair);
+  DemSimulatorOptions sand = defaults;
+  sand.shape = "sand";
+  CHECK(contactModeOf(sand) == ContactMode::PerNode);
+  sand.shape = "given";
+  CHECK(contactModeOf(sand) == ContactMode::PerNode);
+  sand.contactMode = ContactMode::PerPair;
+  CHECK(contactModeOf(sand) == ContactMode::PerPair);
+  DemSimulatorOptions perNode = defaults;
+  perNode.contactMode = ContactMode::PerNode;
+  DemSimulatorOptions perPair = defaults;
+  perPair.contactMode = ContactMode::PerPair;
+  CHECK(describe(perPair) == describe(defaults));
+  CHECK(describe(perNode) == describe(defaults) + " contact per_node");
 }
 
 TEST_CASE("each realisation is densified to the test's porosity by the friction ramp",

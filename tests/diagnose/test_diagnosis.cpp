@@ -37,7 +37,7 @@ namespace {
 // +6.9 %); here +1.5 on the critical stress ratio, +1.5 to +2.1 (densest) on the peak and more
 // dilatancy. Realisations differ by 1 % in the peak.
 TriaxialCurves analyticSimulation(const ModelSettings& s, const TestCondition& c, uint32_t seed) {
-  if (s.form == "rigid") throw std::invalid_argument("the analytic simulator has no rigid walls");
+  if (s.form == "rigid") throw UnsupportedModel("the analytic simulator has no rigid walls");
   const double density = (0.46 - c.porosity0) / 0.1, mu = s.contact.friction;
   const double rolling = s.contact.rollingFriction;
   const double stiffness = s.contact.normalLaw == "hertz" ? s.contact.youngModulus_Pa * 1e-6 *
@@ -77,7 +77,7 @@ TriaxialCurves analyticSimulation(const ModelSettings& s, const TestCondition& c
 // The same simulator without its boundary forms, as a grain-scale code without a cylinder.
 TriaxialCurves periodicOnlySimulation(const ModelSettings& s, const TestCondition& c,
                                       uint32_t seed) {
-  if (s.form != "periodic") throw std::invalid_argument("the analytic simulator has no boundaries");
+  if (s.form != "periodic") throw UnsupportedModel("the analytic simulator has no boundaries");
   return analyticSimulation(s, c, seed);
 }
 
@@ -175,6 +175,33 @@ TEST_CASE("boundary mechanisms a simulator cannot run are reported, not chosen",
   CHECK(std::isnan(d.candidates[2].predictionError));
   CHECK(std::isnan(d.candidates[3].predictionError));
   CHECK_FALSE(d.candidates[3].significant);
+}
+
+TEST_CASE("a setup error below a candidate's run ends the diagnosis, it is not a skipped model",
+          "[diagnose]") {
+  ModelSettings hidden = findModel("rolling_resistance").settings({3e4, 0.45, 0.12});
+  DiagnosisOptions o = options();
+  o.candidates = {"hertz", "rolling_resistance"};
+  // Hertz runs hit an argument error deep in the simulation (as a non-positive time step
+  // would): before UnsupportedModel the candidate was skipped as "cannot run" and the
+  // diagnosis went on to name another cause.
+  const TestSimulator broken = [](const ModelSettings& m, const TestCondition& c, uint32_t seed) {
+    if (m.contact.normalLaw == "hertz")
+      throw std::invalid_argument("simulation: the time step must be positive");
+    return analyticSimulation(m, c, seed);
+  };
+  CHECK_THROWS_WITH(diagnose(measuredWith(hidden), broken, o),
+                    Catch::Contains("time step must be positive"));
+  // The same candidate refused as a model the simulator cannot run: reported, not chosen.
+  const TestSimulator noHertz = [](const ModelSettings& m, const TestCondition& c, uint32_t seed) {
+    if (m.contact.normalLaw == "hertz") throw UnsupportedModel("no Hertz law here");
+    return analyticSimulation(m, c, seed);
+  };
+  const Diagnosis d = diagnose(measuredWith(hidden), noHertz, o);
+  INFO(d.summary);
+  REQUIRE(d.candidates[0].id == "hertz");
+  CHECK(std::isnan(d.candidates[0].predictionError));
+  CHECK(d.cause == "rolling_resistance");
 }
 
 // The boundary mechanisms hidden in turn: the baseline's periodic cell cannot lower the dilatancy

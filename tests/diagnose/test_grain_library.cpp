@@ -112,6 +112,7 @@ TEST_CASE("the sand's own avatars run as the generated grains they are", "[diagn
   DemSimulatorOptions go = so;
   go.shape = "given";
   go.grainSource = dir.string();
+  go.contactMode = ContactMode::PerPair;  // the spheres' mode (given avatars default per node)
   DemSimulator given(go);
   // The same avatars to the bit (the .vdb round trip is exact): the same run to the bit.
   const TriaxialCurves a = generated(ModelSettings{}, shortTest(), 1);
@@ -123,7 +124,7 @@ TEST_CASE("the sand's own avatars run as the generated grains they are", "[diagn
   // diagnosis reports the candidate as one this simulator cannot run.
   ModelSettings irregular;
   irregular.shape = "irregular";
-  CHECK_THROWS_AS(given(irregular, shortTest(), 1), std::invalid_argument);
+  CHECK_THROWS_AS(given(irregular, shortTest(), 1), UnsupportedModel);
   CHECK_THROWS_WITH(given(irregular, shortTest(), 1), Catch::Contains("already the sand's"));
 }
 
