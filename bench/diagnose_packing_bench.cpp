@@ -49,7 +49,7 @@ void runDiagnosePacking(const std::string& shape, std::size_t grains, std::size_
   for (const AvatarPtr& a : library)
     elongation = std::max(elongation,
                           a->boundingRadius_m() / (0.5 * std::cbrt(6.0 * a->volume_m3() / M_PI)));
-  PeriodicTriaxialOptions p;  // DemSimulator::packing's: reference law, strain 1e-4
+  PeriodicTriaxialOptions p;  // DemSimulator::packing's: reference law (strain 1e-4 unless given)
   p.grains = grains;
   p.cellPressure_Pa = 1e5;
   p.compactionFriction = compactionFriction;

@@ -29,11 +29,12 @@ struct PeriodicPackingOptions {
   double timeStep_s = 4.14e-5;
   double maxStrainRate_1_s = 2.0;
   /// PerPair (one contact at the deepest point, spheres in closed form) or PerNode (every
-  /// penetrating node, the thesis's LS-DEM). Elongated grains need PerNode: with one point per
-  /// pair their contacts rock between the ends of a side-by-side overlap and the packing stays
-  /// agitated (300 Hamburg-sand-like grains: 10 x the kinetic energy of spheres, coordination
-  /// 1-3, 100 kPa not held). Per node the stress steps as nodes touch and part (+-2 % at a few
-  /// hundred grains), so its rest test looks at the mean stress over the calm window.
+  /// penetrating node, the thesis's LS-DEM). Elongated grains need PerNode: per pair the packing
+  /// stays agitated (300 Hamburg-sand-like grains: 10 x the kinetic energy of spheres,
+  /// coordination 1-3, 100 kPa not held; the same at 0.7 of the time step), likely as the one
+  /// point jumps between the ends of a side-by-side overlap and its moment rocks the grains. Per
+  /// node the stress steps as nodes touch and part (+-2 % at a few hundred grains), so its rest
+  /// test looks at the mean stress over the calm window.
   ContactMode contactMode = ContactMode::PerPair;
   std::size_t maxSteps = 20000;
   uint32_t seed = 1;
@@ -48,8 +49,9 @@ struct PeriodicPacking {
   std::size_t steps = 0;
   /// The compaction (at the compaction friction) came to rest at the pressure; false: it ended
   /// at its step limit (half of maxSteps) and the loading friction took it the rest of the way,
-  /// so the packing is looser than the compaction friction packs (300 Hamburg-like grains per
-  /// node, frictionless: 0.341 at 50,000 steps, 0.329 at rest after 70,000).
+  /// so its porosity is not the compaction friction's (300 Hamburg-like grains per node,
+  /// frictionless: 0.341 at 50,000 steps, 0.329 at rest after 70,000; below the loading
+  /// friction it is looser, above it may be denser).
   bool compactionAtRest = false;
 };
 

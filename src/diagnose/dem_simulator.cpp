@@ -137,8 +137,8 @@ const GrainState& DemSimulator::packing(double pressure_Pa, double friction, uin
     *progress_ << "diagnose: warning: the packing at " << pressure_Pa << " Pa, compaction friction "
                << friction << ", seed " << seed << " did not come to rest in half of "
                << o_.maxIsotropicSteps
-               << " steps; the loading friction finished it, looser than the compaction friction "
-                  "packs (give more --max-isotropic-steps)\n";
+               << " steps; the loading friction finished it, so its porosity is not the "
+                  "compaction friction's (give more --max-isotropic-steps)\n";
   return packings_[key] = made.packing;
 }
 
