@@ -92,6 +92,12 @@ std::size_t DemSimulator::runs() const {
 
 namespace {
 
+double largestBoundingRadius_m(const std::vector<AvatarPtr>& library) {
+  double reach = 0.0;
+  for (const AvatarPtr& a : library) reach = std::max(reach, a->boundingRadius_m());
+  return reach;
+}
+
 // runPeriodicTriaxial, its failures told in the diagnosis's terms: a cell too small for the
 // avatars is the user's grain count to change (elongated grains, a sand's L up to twice D, need
 // several times the spheres' cell), a packing short of steps --max-isotropic-steps.
@@ -102,12 +108,11 @@ PeriodicTriaxialResult runCell(const std::vector<AvatarPtr>& library,
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
     if (what.rfind("periodic cell: side", 0) == 0) {
-      double reach = 0.0;
-      for (const AvatarPtr& a : library) reach = std::max(reach, a->boundingRadius_m());
       throw std::runtime_error("DEM simulator: " + what + ": " + std::to_string(p.grains) +
                                " grains make too small a cell for these avatars (largest "
                                "bounding radius " +
-                               std::to_string(reach) + " m); give more grains (--grains)");
+                               std::to_string(largestBoundingRadius_m(library)) +
+                               " m); give more grains (--grains)");
     }
     if (what.find("raise max_isotropic_steps") != std::string::npos)
       throw std::runtime_error(what + " (avatar diagnose: --max-isotropic-steps)");
@@ -182,11 +187,9 @@ void DemSimulator::warnOfSmallCell(double axialStrain) {
   // The cell at porosity 0.3 (denser than any packing here) shortened by the axial strain
   // against the four largest bounding radii the contact search needs (the skin left out): a
   // lower bound, so a warning means the run will fail, after minutes of packing.
-  double volume = 0.0, reach = 0.0;
-  for (const AvatarPtr& a : library_) {
-    volume += a->volume_m3() / double(library_.size());
-    reach = std::max(reach, a->boundingRadius_m());
-  }
+  double volume = 0.0;
+  for (const AvatarPtr& a : library_) volume += a->volume_m3() / double(library_.size());
+  const double reach = largestBoundingRadius_m(library_);
   const double side = std::cbrt(double(o_.grains) * volume / 0.7) * (1.0 - axialStrain);
   if (side < 4.0 * reach) {
     warnedOfSmallCell_ = true;
@@ -342,7 +345,7 @@ TriaxialCurves DemSimulator::operator()(const ModelSettings& model, const TestCo
   if (!model.shape.empty() && model.shape != o_.shape) {
     // particle_shape puts generic irregular grains in place of spheres; in place of the sand's
     // own shape it would test nothing the user asked.
-    if (o_.shape == "sand" || o_.shape == "given")
+    if (isTheSandsGrains(o_.shape))
       throw UnsupportedModel("DEM simulator: the grains are already the sand's (" + o_.shape +
                              ": " + o_.grainSource + "); a model of " + model.shape +
                              " grains does not apply");
@@ -518,7 +521,7 @@ GrainState placementsOf(const std::vector<double>& v, std::size_t librarySize,
 
 ContactMode contactModeOf(const DemSimulatorOptions& o) {
   if (o.contactMode) return *o.contactMode;
-  return o.shape == "sand" || o.shape == "given" ? ContactMode::PerNode : ContactMode::PerPair;
+  return isTheSandsGrains(o.shape) ? ContactMode::PerNode : ContactMode::PerPair;
 }
 
 std::string describe(const DemSimulatorOptions& o) {
@@ -555,7 +558,7 @@ std::string describe(const DemSimulatorOptions& o) {
     s += " void_ratio_range " + exactText(o.minVoidRatio) + " " + exactText(o.maxVoidRatio);
   // Irregular grains graded as the spheres are (before: all of D50).
   if (o.shape == "irregular") s += " graded 1";
-  if (o.shape == "sand" || o.shape == "given")
+  if (isTheSandsGrains(o.shape))
     s += " grain_source " + grainSourceFingerprint({o.shape, o.grainSource});
   // Per pair (all runs before the option): not written.
   if (contactModeOf(o) == ContactMode::PerNode) s += " contact per_node";

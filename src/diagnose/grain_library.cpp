@@ -68,7 +68,7 @@ std::vector<AvatarPtr> diagnosisGrains(const GrainSource& grains, std::size_t co
   const std::string& shape = grains.shape;
   if (shape != "sphere" && shape != "irregular" && shape != "sand" && shape != "given")
     throw std::invalid_argument("DEM simulator: shape " + shape + " (" + kGrainShapes + ")");
-  if ((shape == "sand" || shape == "given") && grains.source.empty())
+  if (isTheSandsGrains(shape) && grains.source.empty())
     throw std::invalid_argument("DEM simulator: shape " + shape + " needs its " +
                                 (shape == "sand" ? "Sand Atlas table" : "avatar folder"));
   std::vector<AvatarPtr> library;
@@ -101,7 +101,7 @@ std::vector<AvatarPtr> diagnosisGrains(const GrainSource& grains, std::size_t co
 }
 
 std::string grainSourceFingerprint(const GrainSource& grains) {
-  if (grains.shape != "sand" && grains.shape != "given") return "";
+  if (!isTheSandsGrains(grains.shape)) return "";
   uint64_t h = 0xcbf29ce484222325ull;
   if (grains.shape == "sand") {
     fnv1a(h, fileBytes(grains.source));
@@ -118,7 +118,7 @@ std::string grainSourceFingerprint(const GrainSource& grains) {
 
 std::string grainLibraryNote(const GrainSource& grains, const std::vector<AvatarPtr>& library,
                              double d50_m, double voxelsPerDiameter) {
-  if (grains.shape != "sand" && grains.shape != "given") return "";
+  if (!isTheSandsGrains(grains.shape)) return "";
   std::vector<double> f, e, s, c;
   for (const AvatarPtr& a : library) {
     const ShapeStatistics st = shapeStatistics(*a);

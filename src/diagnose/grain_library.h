@@ -19,6 +19,12 @@ struct GrainSource {
   std::string source;
 };
 
+/// sand or given: grains from the sand's own information (a Sand Atlas table or its avatars), not
+/// generic ones.
+inline bool isTheSandsGrains(const std::string& shape) {
+  return shape == "sand" || shape == "given";
+}
+
 /// The shapes a library can be made of, for messages.
 constexpr const char* kGrainShapes = "sphere, irregular, sand (--sand-atlas) or given (--avatars)";
 
