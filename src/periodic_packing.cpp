@@ -84,6 +84,9 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
 
   PeriodicPacking out;
   auto meanStress = [&] { return sim.contactStress_Pa().trace() / 3.0; };
+  auto coordination = [&] {  // 2 x touching pairs / grains
+    return 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size());
+  };
   // The rest test: the pressure within 2 % of the target and the coordination above 3.5 for
   // kCalmSteps steps running. Per node the pressure is the mean of the last kCalmSteps steps
   // (its steps scatter +-2 % as nodes touch and part), counted once that many are in.
@@ -109,8 +112,7 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
     held = heldPressure();
     // Coordination above 3.5, not 4: a packing compacted with friction 1 is at rest near 4
     // (measured: 100 spheres at 200 kPa never reached 4.0 in 100,000 steps).
-    return std::abs(held - o.pressure_Pa) < 0.02 * o.pressure_Pa &&
-           2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) > 3.5;
+    return std::abs(held - o.pressure_Pa) < 0.02 * o.pressure_Pa && coordination() > 3.5;
   };
   for (const Body& b : sim.bodies()) solid += b.avatar->volume_m3();
   auto porosity = [&] { return 1.0 - solid / sim.periodicCell().volume_m3(); };
@@ -132,17 +134,14 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
       // 200 kPa: 55,000 steps to the first contact), so the compaction friction never acted and
       // the packings were unfinished. Affine approach at 20 x 50 / s meets at ~0.3 m/s: overlaps
       // below 0.1 % of D at 1e5 N/m.
-      const double coordination =
-          2.0 * double(sim.statistics().touchingPairs) / double(bodies.size());
       sim.periodicCell().maxStrainRate_1_s =
-          (phase == 0 && coordination < 1.0 ? 20.0 : 1.0) * o.maxStrainRate_1_s;
+          (phase == 0 && coordination() < 1.0 ? 20.0 : 1.0) * o.maxStrainRate_1_s;
       sim.step();
       ++out.steps;
       calm = atRest() ? calm + 1 : 0;
       if (o.progress && out.steps % 500 == 0)
         *o.progress << "packing: step " << out.steps << "  p = " << meanStress()
-                    << " Pa  coordination "
-                    << 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size()) << "\n"
+                    << " Pa  coordination " << coordination() << "\n"
                     << std::flush;
       if (calm >= kCalmSteps) {
         if (phase == 0) out.compactionAtRest = true;
@@ -151,7 +150,7 @@ PeriodicPacking packPeriodic(const std::vector<AvatarPtr>& avatars,
     }
   }
   out.pressure_Pa = perNode && recent.size() == kCalmSteps ? held : meanStress();
-  out.coordination = 2.0 * double(sim.statistics().touchingPairs) / double(bodies.size());
+  out.coordination = coordination();
   out.solidFraction = solid / sim.periodicCell().volume_m3();
   out.state.periodicCell_m = sim.periodicCell().size_m;
   for (std::size_t n = 0; n < sim.bodies().size(); ++n) {
