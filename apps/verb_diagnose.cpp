@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -73,6 +74,13 @@ int runDiagnose(int argc, char** argv) {
   o.realisations = std::size_t(args.number("realisations", "", true, 2));
   o.evaluationsPerParameter = std::size_t(args.number("evaluations-per-parameter", "", true, 15));
   o.maxAxialStrain = args.number("max-axial-strain", "", true, 0.15);
+  // The baseline's least identified parameters profiled for their share of each discrepancy's
+  // confidence (2-5 runs per parameter, test and realisation); 0: off.
+  const double profiled =
+      args.number("profiled-parameters", "", false, double(o.profiledParameters));
+  if (!(profiled >= 0) || profiled != std::floor(profiled))
+    throw UsageError("--profiled-parameters takes a count of parameters, e.g. 1 (0: off)");
+  o.profiledParameters = std::size_t(profiled);
   // 0: each test at its own measured pressure (what checkpoints before the sharing hold).
   o.pressureGroupWidth = args.number("pressure-group", "", false, o.pressureGroupWidth);
   if (o.pressureGroupWidth < 0)

@@ -116,8 +116,8 @@ int main(int argc, char** argv) {
          "[GRAINS] [EVALUATIONS_PER_PARAMETER]\n"
          "         [REALISATIONS] [MAX_AXIAL_STRAIN] [MEASURED_REALISATIONS] [OUT] [curves]\n"
          "       | diagnose-signatures [POROSITY] [CELL_PRESSURE_Pa] [SEEDS]\n"
-         "       | diagnose-probe DIAGNOSIS_DIR EMIN,EMAX|- MAX_AXIAL_STRAIN KN,MU,MU_R "
-         "FILE...\n"
+         "       | diagnose-probe DIAGNOSIS_DIR EMIN,EMAX|- MAX_AXIAL_STRAIN KN,MU,MU_R\n"
+         "         [sand-atlas=TABLE] [grains=N] [max-isotropic-steps=N] FILE...\n"
          "       | diagnose-packing sphere|irregular|sand|given GRAINS MAX_STEPS "
          "[TABLE|AVATAR_DIR]\n"
          "         [per-pair|per-node] [strain=AXIAL_STRAIN] [friction=COMPACTION_FRICTION]\n";

@@ -99,6 +99,93 @@ void GaussianProcess::predict(const Eigen::VectorXd& at, double& mean, double& s
   sd = scale_ * std::sqrt(std::max(1e-12, 1.0 - v.squaredNorm()));
 }
 
+// The inverse of unitCoordinates.
+static std::vector<double> parametersAt(const ParameterBox& box, const Eigen::VectorXd& u) {
+  std::vector<double> p(box.dimensions());
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    const double t = u[Eigen::Index(a)];
+    p[a] = box.logScale[a]
+               ? std::pow(10.0, std::log10(box.lower[a]) +
+                                    t * (std::log10(box.upper[a]) - std::log10(box.lower[a])))
+               : box.lower[a] + t * (box.upper[a] - box.lower[a]);
+  }
+  return p;
+}
+
+Eigen::VectorXd unitCoordinates(const ParameterBox& box, const std::vector<double>& p) {
+  const std::size_t d = box.dimensions();
+  Eigen::VectorXd u(static_cast<Eigen::Index>(d));
+  for (std::size_t a = 0; a < d; ++a) {
+    const double t = box.logScale[a] ? (std::log10(p[a]) - std::log10(box.lower[a])) /
+                                           (std::log10(box.upper[a]) - std::log10(box.lower[a]))
+                                     : (p[a] - box.lower[a]) / (box.upper[a] - box.lower[a]);
+    u[Eigen::Index(a)] = std::clamp(t, 0.0, 1.0);  // rounding at the bounds
+  }
+  return u;
+}
+
+// The surrogate, not more runs: a calibration's runs are the diagnosis's cost, and the GP fitted
+// to them already says where the objective is flat (its length scale along a parameter the
+// data do not see is long). Scanned in steps of 1 % of the box; the objective modelled as the
+// optimiser models it (its log when all values are positive).
+std::vector<IndifferenceInterval> indifferenceIntervals(const OptimiserResult& r,
+                                                        const ParameterBox& box, double tolerance) {
+  std::vector<IndifferenceInterval> out;
+  const std::size_t d = box.dimensions();
+  if (d == 0 || r.evaluated.size() < 2) return out;
+  const bool positive =
+      std::all_of(r.values.begin(), r.values.end(), [](double v) { return v > 0; });
+  std::vector<Eigen::VectorXd> unit;
+  std::vector<double> modelled;
+  for (std::size_t k = 0; k < r.evaluated.size(); ++k) {
+    unit.push_back(unitCoordinates(box, r.evaluated[k]));
+    modelled.push_back(positive ? std::log(r.values[k]) : r.values[k]);
+  }
+  const GaussianProcess gp(unit, modelled);
+  auto value = [&](const Eigen::VectorXd& u) {
+    double mean, sd;
+    gp.predict(u, mean, sd);
+    return positive ? std::exp(mean) : mean;
+  };
+  const Eigen::VectorXd best = unitCoordinates(box, r.best);
+  const double limit = value(best) + tolerance;
+  for (std::size_t a = 0; a < d; ++a) {
+    const auto axis = Eigen::Index(a);
+    double ends[2];
+    for (int side = 0; side < 2; ++side) {
+      const double direction = side == 0 ? -1.0 : 1.0;
+      Eigen::VectorXd u = best;
+      ends[side] = best[axis];
+      for (double t = best[axis] + 0.01 * direction; t >= -1e-12 && t <= 1 + 1e-12;
+           t += 0.01 * direction) {
+        u[axis] = std::clamp(t, 0.0, 1.0);
+        if (!(value(u) <= limit)) break;
+        ends[side] = u[axis];
+      }
+    }
+    IndifferenceInterval i;
+    i.axis = a;
+    i.unitWidth = ends[1] - ends[0];
+    Eigen::VectorXd lo = best, hi = best;
+    lo[axis] = ends[0];
+    hi[axis] = ends[1];
+    // The best's own coordinate where an end did not move (the best at a bound, or a sharp
+    // valley): exact, so that end is the best run again, not a new simulation.
+    i.lowerEnd = ends[0] < best[axis] ? parametersAt(box, lo) : r.best;
+    i.upperEnd = ends[1] > best[axis] ? parametersAt(box, hi) : r.best;
+    if (ends[0] < best[axis]) i.samples.push_back(i.lowerEnd);
+    const int between = int(std::ceil(i.unitWidth / 0.25 - 1e-9)) - 1;
+    for (int k = 1; k <= between; ++k) {
+      Eigen::VectorXd u = best;
+      u[axis] = ends[0] + i.unitWidth * double(k) / double(between + 1);
+      i.samples.push_back(parametersAt(box, u));
+    }
+    if (ends[1] > best[axis]) i.samples.push_back(i.upperEnd);
+    out.push_back(i);
+  }
+  return out;
+}
+
 OptimiserResult minimiseBayesian(const std::function<double(const std::vector<double>&)>& objective,
                                  const ParameterBox& box, const OptimiserOptions& o) {
   const std::size_t d = box.dimensions();
@@ -108,28 +195,8 @@ OptimiserResult minimiseBayesian(const std::function<double(const std::vector<do
     if (!(box.upper[a] > box.lower[a]) || (box.logScale[a] && !(box.lower[a] > 0)))
       throw std::invalid_argument("optimiser: parameter " + std::to_string(a) +
                                   " needs lower < upper (and lower > 0 on a log scale)");
-  auto toParameters = [&](const Eigen::VectorXd& u) {
-    std::vector<double> p(d);
-    for (std::size_t a = 0; a < d; ++a) {
-      const double t = u[Eigen::Index(a)];
-      p[a] = box.logScale[a]
-                 ? std::pow(10.0, std::log10(box.lower[a]) +
-                                      t * (std::log10(box.upper[a]) - std::log10(box.lower[a])))
-                 : box.lower[a] + t * (box.upper[a] - box.lower[a]);
-    }
-    return p;
-  };
-  // The inverse of toParameters, for a point inside the box.
-  auto toUnit = [&](const std::vector<double>& p) {
-    Eigen::VectorXd u(static_cast<Eigen::Index>(d));
-    for (std::size_t a = 0; a < d; ++a) {
-      const double t = box.logScale[a] ? (std::log10(p[a]) - std::log10(box.lower[a])) /
-                                             (std::log10(box.upper[a]) - std::log10(box.lower[a]))
-                                       : (p[a] - box.lower[a]) / (box.upper[a] - box.lower[a]);
-      u[Eigen::Index(a)] = std::clamp(t, 0.0, 1.0);  // rounding at the bounds
-    }
-    return u;
-  };
+  auto toParameters = [&](const Eigen::VectorXd& u) { return parametersAt(box, u); };
+  auto toUnit = [&](const std::vector<double>& p) { return unitCoordinates(box, p); };
   OptimiserResult r;
   std::vector<Eigen::VectorXd> unit;
   // `exact`: the parameters themselves where u came from them (a start point), so a start run

@@ -47,6 +47,26 @@ struct OptimiserResult {
 OptimiserResult minimiseBayesian(const std::function<double(const std::vector<double>&)>& objective,
                                  const ParameterBox& box, const OptimiserOptions& options = {});
 
+/// A point's coordinates in the unit box (log10 on log-scale axes), clamped into [0, 1].
+Eigen::VectorXd unitCoordinates(const ParameterBox& box, const std::vector<double>& point);
+
+/// Along one parameter axis from the best point, the ends of the interval where the GP
+/// surrogate of the evaluated values stays within `tolerance` of its value at the best (the
+/// other parameters held at the best's): what the calibration data cannot tell from the best.
+/// A parameter they do not see spans the box; a sharply found one, a step or two. Ends in the
+/// parameters' units (an end that did not move is the best itself, to the bit); unitWidth in
+/// the unit box (log10 on log-scale axes). `samples`: the points to run to know what the
+/// interval holds, its ends that moved and, a feature not being monotone along it, points
+/// between them no more than a quarter of the box apart (a full-box interval: 5 points).
+struct IndifferenceInterval {
+  std::size_t axis = 0;
+  std::vector<double> lowerEnd, upperEnd;
+  double unitWidth = 0.0;
+  std::vector<std::vector<double>> samples;
+};
+std::vector<IndifferenceInterval> indifferenceIntervals(const OptimiserResult& result,
+                                                        const ParameterBox& box, double tolerance);
+
 /// The GP surrogate on points in [0, 1]^d, exposed for tests and plots.
 class GaussianProcess {
  public:

@@ -208,12 +208,69 @@ class Runner {
     f.predicted = e.meanCurves;
     f.testErrors = e.errors;
     f.testLeaveOneOutErrors = e.leaveOneOut;
-    if (features) *features = e.features;
+    if (features) {
+      *features = e.features;
+      double calibrationMean, calibrationStandardError;
+      e.summarise(calibration, calibrationMean, calibrationStandardError);
+      parameterRange(model, best, calibrationStandardError, all, f, *features);
+    }
     if (o_.progress)
       *o_.progress << "diagnose: " << model.id << " calibration error " << f.calibrationError
                    << ", prediction error " << f.predictionError << "\n"
                    << std::flush;
     return f;
+  }
+
+  // The calibrated parameters' share of each feature's uncertainty. Where the calibration tests
+  // leave a parameter free, the best point's value of it is the optimiser's chance, and a test
+  // that depends on it is mispredicted by that chance: a discrepancy of the calibration, not of
+  // the model. Each profiled parameter's indifference interval is run on every test at its
+  // samples (its ends, and points between them no more than a quarter of the box apart; the
+  // same seeds and packings as the best, so the change is the parameter's, not the cells'), and
+  // the features' range over the best and those points is what the model simulates with
+  // parameters the calibration cannot tell apart (discrepancies: only a miss beyond it counts). Not
+  // told from the best: within twice the calibration error's standard error over the realisations,
+  // floored at 2 % of the best (one realisation has no standard error, a deterministic simulator
+  // none either, yet a valley flat along a parameter the calibration tests do not see leaves it
+  // unknown all the same).
+  void parameterRange(const Mechanism& model, const OptimiserResult& calibrated,
+                      double calibrationStandardError, const std::vector<std::size_t>& all,
+                      ModelFit& fit, std::vector<FeatureScatter>& features) {
+    if (o_.profiledParameters == 0 || model.parameters.empty()) return;
+    fit.indifferenceTolerance =
+        std::max(2.0 * calibrationStandardError, 0.02 * calibrated.bestValue);
+    std::vector<IndifferenceInterval> intervals =
+        indifferenceIntervals(calibrated, parameterBox(model), fit.indifferenceTolerance);
+    std::stable_sort(intervals.begin(), intervals.end(),
+                     [](const IndifferenceInterval& a, const IndifferenceInterval& b) {
+                       return a.unitWidth > b.unitWidth;  // the least identified first
+                     });
+    intervals.resize(std::min(intervals.size(), o_.profiledParameters));
+    for (FeatureScatter& f : features) {
+      f.parameterRange = true;
+      f.parameterLow = f.parameterHigh = f.mean;
+    }
+    for (const IndifferenceInterval& interval : intervals) {
+      bool ran = false;
+      for (const std::vector<double>& point : interval.samples) {
+        Evaluation e;
+        try {
+          e = evaluate(model, point, all, true);
+        } catch (const std::runtime_error&) {
+          continue;  // every realisation of a test failed there: counted and reported
+        }
+        ran = true;
+        for (std::size_t t = 0; t < features.size(); ++t)
+          for (int k = 0; k < CurveFeatures::kCount; ++k) {
+            const double x = e.features[t].mean[k];
+            FeatureScatter& f = features[t];
+            if (!std::isfinite(x)) continue;
+            f.parameterLow[k] = std::min(f.parameterLow[k], x);
+            f.parameterHigh[k] = std::max(f.parameterHigh[k], x);
+          }
+      }
+      if (ran) fit.parameterIntervals.push_back(interval);
+    }
   }
 
   const std::vector<TestCondition>& conditions() const { return conditions_; }
@@ -444,22 +501,29 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
     if (f.significant && (!best || f.gain > best->gain)) best = &f;
   bool beyondScatter = false;
   const Discrepancy* worst = nullptr;
+  // The size that counts is the miss beyond what the parameters the calibration cannot tell
+  // apart simulate (the whole error where they were not profiled).
   for (const Discrepancy& x : d.discrepancies)
-    if (x.confidence > 0.95 && std::abs(x.relativeError) > 0.1) {
+    if (x.confidence > 0.95 && std::abs(x.relativeMiss) > 0.1) {
       beyondScatter = true;
-      if (!worst || std::abs(x.relativeError) > std::abs(worst->relativeError)) worst = &x;
+      if (!worst || std::abs(x.relativeMiss) > std::abs(worst->relativeMiss)) worst = &x;
     }
   // A cause is named only for a baseline that misses the data beyond scatter; an adequate one
   // is `none` whatever a candidate with more freedom gains on it.
   d.cause = !beyondScatter ? "none" : best ? best->id : "unexplained";
 
   std::ostringstream s;
-  if (worst)
+  if (worst) {
     s << "the baseline's " << worst->feature << " is " << percent(std::abs(worst->relativeError))
       << (worst->relativeError < 0 ? " low" : " high") << " on " << worst->test << " (confidence "
-      << std::setprecision(3) << worst->confidence << ")\n";
-  else
+      << std::setprecision(3) << worst->confidence;
+    if (worst->relativeMiss != worst->relativeError)
+      s << "; " << percent(std::abs(worst->relativeMiss))
+        << " beyond what the parameters the calibration cannot tell apart simulate";
+    s << ")\n";
+  } else {
     s << "the baseline matches every test within its scatter\n";
+  }
   for (const DiscrepancyTrend& t : d.trends)
     if (t.confidence > 0.95 && worst && t.feature == worst->feature)
       s << "the " << t.feature << " error changes with " << t.variable << " (slope " << t.slope
@@ -470,6 +534,12 @@ Diagnosis diagnose(const std::vector<MeasuredTest>& tests, const TestSimulator& 
       << "to calibrate " << std::setprecision(3) << d.baseline.predictionError << " -> "
       << best->predictionError;
   s << "\n";
+  for (const IndifferenceInterval& i : d.baseline.parameterIntervals)
+    s << "parameter uncertainty: the calibration tests do not tell "
+      << d.baseline.parameterNames[i.axis] << " " << std::setprecision(3) << i.lowerEnd[i.axis]
+      << "-" << i.upperEnd[i.axis] << " from the best " << d.baseline.parameters[i.axis]
+      << " (calibration error within " << d.baseline.indifferenceTolerance
+      << "); what that changes on each test is in its discrepancies' confidence\n";
   if (narrow)
     s << "note: the calibration tests span porosity " << std::setprecision(3) << calibrationLo
       << "-" << calibrationHi << " of the tests' " << lo << "-" << hi
@@ -508,7 +578,15 @@ void writeDiagnosisJson(const std::string& path, const Diagnosis& d) {
         << ", \"calibration_error\": " << number(d.baseline.calibrationError)
         << ", \"prediction_error\": " << number(d.baseline.predictionError)
         << ", \"prediction_standard_error\": " << number(d.baseline.predictionStandardError)
-        << "},\n"
+        << ", \"indifference_tolerance\": " << number(d.baseline.indifferenceTolerance)
+        << ", \"parameter_intervals\": [";
+    for (std::size_t k = 0; k < d.baseline.parameterIntervals.size(); ++k) {
+      const IndifferenceInterval& i = d.baseline.parameterIntervals[k];
+      out << (k ? ", " : "") << "{\"param\": \"" << d.baseline.parameterNames[i.axis]
+          << "\", \"lower\": " << number(i.lowerEnd[i.axis])
+          << ", \"upper\": " << number(i.upperEnd[i.axis]) << "}";
+    }
+    out << "]},\n"
         << "  \"candidates\": [";
     for (std::size_t k = 0; k < d.candidates.size(); ++k) {
       const ModelFit& f = d.candidates[k];
@@ -527,7 +605,9 @@ void writeDiagnosisJson(const std::string& path, const Diagnosis& d) {
       out << (k ? ",\n    " : "\n    ") << "{\"test\": \"" << x.test << "\", \"feature\": \""
           << x.feature << "\", \"measured\": " << number(x.measured)
           << ", \"simulated\": " << number(x.simulated)
-          << ", \"relative_error\": " << number(x.relativeError)
+          << ", \"relative_error\": " << number(x.relativeError) << ", \"simulated_range\": ["
+          << number(x.simulatedLow) << ", " << number(x.simulatedHigh)
+          << "], \"relative_miss\": " << number(x.relativeMiss)
           << ", \"confidence\": " << number(x.confidence) << "}";
     }
     out << "\n  ]\n}\n";

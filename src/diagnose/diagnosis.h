@@ -58,6 +58,15 @@ struct DiagnosisOptions {
   /// Tests whose cell pressures lie within this fraction are simulated at one pressure
   /// (shareCellPressures); 0: each at its own.
   double pressureGroupWidth = 0.1;
+  /// The calibrated parameters' uncertainty in the discrepancies' confidence: this many of the
+  /// baseline's parameters, the least identified first, are profiled. Each one's indifference
+  /// interval (indifferenceIntervals: where the calibration's surrogate stays within twice the
+  /// calibration error's standard error of the best, or 2 % of it, whichever is larger) is run
+  /// on every test at its samples (2 to 5 points, by its width), and a discrepancy counts only
+  /// as far as the measured feature lies beyond what those parameters simulate. 0: off (the
+  /// realisations' and the measurement's scatter only). Cost: the samples' runs on every test
+  /// and realisation (a parameter found sharply: 2).
+  std::size_t profiledParameters = 1;
   FeatureOptions features;
   uint32_t seed = 1;
   std::ostream* progress = nullptr;
@@ -77,6 +86,11 @@ struct ModelFit {
   std::vector<double> testErrors;         ///< per test, the mean curves' curve error
   /// Per test, that error with each realisation left out in turn (jackknife; empty for one).
   std::vector<std::vector<double>> testLeaveOneOutErrors;
+  /// The baseline: its profiled parameters' indifference intervals, whose samples were run on
+  /// every test for the parameters' share of the confidence (DiagnosisOptions::profiledParameters),
+  /// and the calibration error within which a parameter set is not told from the best.
+  std::vector<IndifferenceInterval> parameterIntervals;
+  double indifferenceTolerance = 0.0;
   /// Candidates: standard error of the baseline's prediction error minus this one's (the
   /// significance test's), paired over the realisations (see dropStandardError).
   double dropStandardError = 0.0;

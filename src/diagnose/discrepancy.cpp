@@ -119,13 +119,28 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
     const double noise = std::isfinite(measurementSd[k]) ? measurementSd[k] : 0.0;
     const double measurementVariance = noise * noise;
     const double variance = realisationVariance + measurementVariance;
-    // Welch-Satterthwaite: all the uncertainty in the estimated variance is the realisations'.
+    // The calibrated parameters' share: where the calibration tests leave a parameter free, the
+    // equally good parameters simulate this test over a range, and only the miss beyond it is
+    // the model's.
+    d.simulatedLow = d.simulatedHigh = d.simulated;
+    double miss = difference;
+    if (simulatedHasIt && simulated.parameterRange && std::isfinite(simulated.parameterLow[k]) &&
+        std::isfinite(simulated.parameterHigh[k])) {
+      d.simulatedLow = std::min(d.simulated, simulated.parameterLow[k]);
+      d.simulatedHigh = std::max(d.simulated, simulated.parameterHigh[k]);
+      miss = d.measured < d.simulatedLow    ? d.simulatedLow - d.measured
+             : d.measured > d.simulatedHigh ? d.simulatedHigh - d.measured
+                                            : 0.0;
+    }
+    d.relativeMiss = miss / CurveFeatures::scale(k, measured);
+    // Welch-Satterthwaite: all the uncertainty in the estimated variance is the realisations'
+    // (the bootstrap's taken as known).
     const double nu = simulated.degreesOfFreedom > 0 ? simulated.degreesOfFreedom : n - 1;
     const double dof = realisationVariance > 0 && nu > 0
                            ? variance * variance / (realisationVariance * realisationVariance / nu)
                            : std::numeric_limits<double>::infinity();
-    d.confidence = variance > 0 ? studentConfidence(difference / std::sqrt(variance), dof)
-                                : (difference != 0 ? 1.0 : 0.0);
+    d.confidence =
+        variance > 0 ? studentConfidence(miss / std::sqrt(variance), dof) : (miss != 0 ? 1.0 : 0.0);
     // A measured curve without a peak (a plateau: a loose specimen) has no strain at its peak
     // to miss: reported, never held against the model. In the 400-grain hidden-mechanism
     // control a plateau 1.4 % above its critical state was "163 % high, confidence 0.996"

@@ -29,6 +29,11 @@ struct FeatureScatter {
   std::size_t realisations = 0;
   /// Of the variance sd^2: realisations - 1, unless pooled over tests (poolScatter).
   double degreesOfFreedom = 0.0;
+  /// The calibrated parameters' share, where estimated (parameterRange): the least and largest
+  /// of the mean curve's features over the best parameters and the samples of the parameters'
+  /// indifference intervals (Diagnosis: what the calibration tests cannot tell from the best).
+  bool parameterRange = false;
+  CurveFeatures parameterLow, parameterHigh;
 };
 FeatureScatter featureScatter(const std::vector<CurveFeatures>& realisations);
 
@@ -48,8 +53,17 @@ struct Discrepancy {
   /// the realisations' variance (1 + 1/n) plus the measurement's (featureNoise), and the
   /// Welch-Satterthwaite degrees of freedom of that sum (n - 1 for the realisations' variance;
   /// the bootstrap's taken as known). A variance from two realisations is one degree of freedom:
-  /// a normal confidence trusts it as if it were exact and flags scatter as discrepancy.
+  /// a normal confidence trusts it as if it were exact and flags scatter as discrepancy. Where
+  /// the calibrated parameters' range is known (FeatureScatter::parameterRange), d is the miss
+  /// beyond the range of what those parameters simulate (0 within it): a miss that another
+  /// parameter set the calibration tests cannot tell from the best removes is the
+  /// calibration's, not the model's.
   double confidence = 0.0;
+  /// What the parameters the calibration cannot tell apart simulate (both `simulated` without
+  /// a range), and the miss beyond that range relative to the scale (relativeError without
+  /// one; 0 within it): the part of the error no such parameter set removes.
+  double simulatedLow = 0.0, simulatedHigh = 0.0;
+  double relativeMiss = 0.0;
 };
 /// How far a measured peak stress ratio must rise above the critical-state ratio (relative) for
 /// the strain at the peak to be compared: below it the curve is a plateau and that

@@ -100,6 +100,7 @@ expect_error "--shape makes generic grains" diagnose --measured "$dir/m1.csv" "$
 expect_error "$dir/none: no such avatar folder" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --avatars "$dir/none" -o "$dir/dg"
 expect_error "atlas.csv: cannot open the Sand Atlas table" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --sand-atlas "$dir/atlas.csv" -o "$dir/dg"
 expect_error "--contact-mode must be per-pair or per-node" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --contact-mode nodes -o "$dir/dg"
+expect_error "--profiled-parameters takes a count of parameters" diagnose --measured "$dir/m1.csv" "$dir/m2.csv" --profiled-parameters 1.5 -o "$dir/dg"
 [[ -e "$dir/dg" ]] && { echo "FAIL: diagnose left output (or a checkpoint) after an error"; fail=1; }
 # A checkpoint written with other simulator options is refused, not replayed.
 mkdir -p "$dir/dg2" && printf '# avatar diagnosis checkpoint 1\noptions grains 7\n' > "$dir/dg2/checkpoint.txt"

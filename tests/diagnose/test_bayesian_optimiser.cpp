@@ -126,3 +126,35 @@ TEST_CASE("Gaussian process fits a length scale per axis", "[diagnose]") {
   gp.predict(at, mean, sd);
   CHECK(mean == Approx(std::sin(8 * 0.4)).margin(0.05));
 }
+
+TEST_CASE("indifference intervals: a parameter the objective does not see spans its box",
+          "[diagnose]") {
+  // f(x, y) = 1 + 100 (y - 0.5)^2: blind to x. Within 0.02 of the best, y may move by
+  // sqrt(0.02 / 100) = 0.014 (in the unit box: the same), x anywhere.
+  const ParameterBox box{{0.0, 0.0}, {1.0, 1.0}, {false, false}};
+  auto f = [](const std::vector<double>& p) { return 1.0 + 100.0 * (p[1] - 0.5) * (p[1] - 0.5); };
+  OptimiserOptions o;
+  o.evaluations = 30;
+  const OptimiserResult r = minimiseBayesian(f, box, o);
+  REQUIRE(r.bestValue < 1.001);
+  const std::vector<IndifferenceInterval> intervals = indifferenceIntervals(r, box, 0.02);
+  REQUIRE(intervals.size() == 2);
+  const IndifferenceInterval& x = intervals[0];
+  const IndifferenceInterval& y = intervals[1];
+  CHECK(x.axis == 0);
+  CHECK(x.lowerEnd[0] < 0.02);
+  CHECK(x.upperEnd[0] > 0.98);
+  CHECK(x.lowerEnd[1] == r.best[1]);  // the other parameter held at the best's
+  // The surrogate's valley, not the exact one: y's interval about 0.5 within a few steps.
+  CHECK(y.lowerEnd[1] < 0.5);
+  CHECK(y.upperEnd[1] > 0.5);
+  CHECK(y.unitWidth < 0.1);
+  CHECK(f(y.lowerEnd) < 1.0 + 0.02 * 2);
+  CHECK(f(y.upperEnd) < 1.0 + 0.02 * 2);
+  // Samples: a full-box interval its two ends and three points between (a quarter of the box
+  // apart at most); a narrow one its ends only.
+  REQUIRE(x.samples.size() == 5);
+  for (std::size_t k = 1; k < x.samples.size(); ++k)
+    CHECK(x.samples[k][0] - x.samples[k - 1][0] <= 0.25 + 1e-9);
+  CHECK(y.samples.size() == 2);
+}

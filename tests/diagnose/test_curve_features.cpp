@@ -174,6 +174,32 @@ TEST_CASE("discrepancy confidence and trends in closed form", "[diagnose]") {
   peaked.peakStressRatio = 2.0 * (1.0 + 0.5 * kPeakProminence);  // within the prominence
   CHECK(discrepancies("T", peaked, noise, sim)[2].confidence == 0.0);
 
+  // With the calibrated parameters' range: only the miss beyond what they simulate counts. The
+  // peak 2.15 simulated at the best, 2.05-2.2 over the parameters the calibration cannot tell
+  // apart, 2.0 measured: the miss is 0.05, one standard deviation (t = 1), 2.5 % of the
+  // measured; the size reported is still the best's 7.5 %. A range holding the measured value
+  // leaves no miss.
+  FeatureScatter ranged = sim;
+  ranged.parameterRange = true;
+  ranged.parameterLow = ranged.parameterHigh = sim.mean;
+  ranged.parameterLow[1] = 2.05;
+  ranged.parameterHigh[1] = 2.2;
+  const Discrepancy within = discrepancies("T", measured, noise, ranged)[1];
+  CHECK(within.relativeError == Approx(0.075));
+  CHECK(within.relativeMiss == Approx(0.025));
+  CHECK(within.simulatedLow == 2.05);
+  CHECK(within.simulatedHigh == 2.2);
+  CHECK(within.confidence ==
+        Approx(studentConfidence(1.0, 0.0025 * 0.0025 / (0.0016 * 0.0016 / 3))).epsilon(1e-9));
+  ranged.parameterLow[1] = 1.95;
+  const Discrepancy covered = discrepancies("T", measured, noise, ranged)[1];
+  CHECK(covered.relativeError == Approx(0.075));
+  CHECK(covered.relativeMiss == 0.0);
+  CHECK(covered.confidence == 0.0);
+  // Without a range the miss is the whole error.
+  CHECK(d[1].relativeMiss == d[1].relativeError);
+  CHECK(d[1].simulatedLow == d[1].simulated);
+
   // Without measurement noise the degrees of freedom are the realisations' n - 1, and Student's
   // t has closed forms: n = 3, two-sided t / sqrt(2 + t^2); n = 2 (Cauchy), (2 / pi) atan t;
   // many realisations, the normal's erf(t / sqrt 2).

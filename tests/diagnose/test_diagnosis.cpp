@@ -402,6 +402,75 @@ TEST_CASE("diagnosis of baseline data: none, and report.json", "[diagnose]") {
                     Catch::Contains("T9"));
 }
 
+// The stiffness leaves no trace on tests below 100 kPa (the strain to the peak there is
+// fixed), so a calibration on those alone cannot find it, and the tests above mispredict by
+// however far the optimiser's choice lies from the truth.
+TriaxialCurves stiffnessUnseenAtLowPressure(const ModelSettings& s, const TestCondition& c,
+                                            uint32_t seed) {
+  ModelSettings seen = s;
+  if (c.cellPressure_Pa < 1e5) seen.contact.normalStiffness_N_m = 3e4;
+  return analyticSimulation(seen, c, seed);
+}
+
+TEST_CASE("a parameter the calibration tests leave free is uncertainty, not discrepancy",
+          "[diagnose]") {
+  const ModelSettings hidden = findModel("baseline").settings({3e4, 0.5});
+  const std::vector<MeasuredTest> tests = measuredWith(hidden, stiffnessUnseenAtLowPressure);
+  DiagnosisOptions o = options();
+  o.candidates = {};
+  o.calibrationTests = {"T1", "T3", "T5"};  // 50 kPa; T2, T4, T6 at 200 kPa predicted
+  o.profiledParameters = 0;
+  const Diagnosis blind = diagnose(tests, stiffnessUnseenAtLowPressure, o);
+  o.profiledParameters = 1;
+  const Diagnosis d = diagnose(tests, stiffnessUnseenAtLowPressure, o);
+  INFO(blind.summary << "\n" << d.summary);
+  // Friction, seen by every test, is found; the stiffness is where the optimiser left it.
+  CHECK(d.baseline.parameters[1] == Approx(0.5).margin(0.05));
+  CHECK(d.baseline.parameters == blind.baseline.parameters);
+  // Without the parameters' share the optimiser's chance is a model error: the 200 kPa tests'
+  // strain at the peak and dilatancy missed at confidence 1, cause `unexplained`.
+  CHECK(blind.cause == "unexplained");
+  CHECK(blind.baseline.parameterIntervals.empty());
+  // Profiled, the stiffness is found free over its whole box (2e3-2e5 N/m), and every miss on
+  // the predicted tests lies within what it simulates there, or beyond by under 10 %: `none`.
+  CHECK(d.cause == "none");
+  REQUIRE(d.baseline.parameterIntervals.size() == 1);
+  const IndifferenceInterval& stiffness = d.baseline.parameterIntervals[0];
+  CHECK(stiffness.axis == 0);
+  CHECK(stiffness.lowerEnd[0] < 3e3);
+  CHECK(stiffness.upperEnd[0] > 1.5e5);
+  CHECK(d.summary.find("do not tell normal_stiffness_N_m") != std::string::npos);
+  // Its samples' runs: every test and realisation once per sample.
+  CHECK(d.simulations - blind.simulations == stiffness.samples.size() * tests.size() * 2);
+  bool rangeOnPredicted = false;
+  for (const Discrepancy& x : d.discrepancies) {
+    const bool calibrated = x.test == "T1" || x.test == "T3" || x.test == "T5";
+    if (calibrated) {
+      // The 50 kPa tests do not see the stiffness: no range, the miss is the error.
+      CHECK(x.simulatedLow == Approx(x.simulated));
+      CHECK(x.simulatedHigh == Approx(x.simulated));
+      CHECK(x.relativeMiss == Approx(x.relativeError));
+    } else if (x.feature == "axial_strain_at_peak") {
+      rangeOnPredicted = true;
+      CHECK(x.simulatedLow < x.measured);  // the measured strain at the peak within the range
+      CHECK(x.simulatedHigh > x.measured);
+      CHECK(std::abs(x.relativeError) > 1.0);  // the best's miss: over 100 %
+      CHECK(x.relativeMiss == 0.0);
+    }
+    CHECK(!(x.confidence > 0.95 && std::abs(x.relativeMiss) > 0.1));
+  }
+  CHECK(rangeOnPredicted);
+  const std::string dir = test::tempFolder("diagnosis-parameter-range");
+  writeDiagnosisJson(dir + "/report.json", d);
+  std::ifstream in(dir + "/report.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  CHECK(text.str().find("\"parameter_intervals\": [{\"param\": \"normal_stiffness_N_m\"") !=
+        std::string::npos);
+  CHECK(text.str().find("\"relative_miss\":") != std::string::npos);
+  CHECK(text.str().find("\"simulated_range\": [") != std::string::npos);
+}
+
 TEST_CASE("the gain's standard error is paired over the realisations (common seeds)",
           "[diagnose]") {
   // Two predicted tests (positions 1 and 2; 0 is a calibration test), two realisations each:
