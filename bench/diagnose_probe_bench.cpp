@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -84,15 +85,17 @@ void runDiagnoseProbe(const std::string& dir, const std::string& voidRatios, dou
   for (std::size_t t = 0; t < tests.size(); ++t) {
     const CurveFeatures x = curveFeatures(simulate(model, conditions[t], 1), fo, tests[t].id);
     const CurveFeatures m = curveFeatures(tests[t].curves, fo, tests[t].path);
-    const auto matched = simulator->matched().find(tests[t].id);
+    // matched() is a copy: find and end on one map (two temporaries' iterators printed another
+    // test's porosity).
+    const std::map<std::string, double> porosities = simulator->matched();
+    const auto matched = porosities.find(tests[t].id);
     std::printf(
         "BENCH probe test=%s simulated_porosity=%.4f peak_stress_ratio=%.3f "
         "critical_stress_ratio=%.3f final_volumetric_strain=%.4f measured_peak_stress_ratio=%.3f "
         "measured_final_volumetric_strain=%.4f\n",
         tests[t].id.c_str(),
-        matched != simulator->matched().end() ? matched->second : conditions[t].porosity0,
-        x.peakStressRatio, x.criticalStressRatio, x.finalVolumetricStrain, m.peakStressRatio,
-        m.finalVolumetricStrain);
+        matched != porosities.end() ? matched->second : conditions[t].porosity0, x.peakStressRatio,
+        x.criticalStressRatio, x.finalVolumetricStrain, m.peakStressRatio, m.finalVolumetricStrain);
     std::fflush(stdout);
   }
 }
