@@ -75,4 +75,12 @@ double Args::number(const std::string& name, const std::string& unit, bool posit
   return has(name) ? number(name, unit, positive) : fallback;
 }
 
+std::optional<ContactMode> contactModeFlag(const Args& args, const std::string& name) {
+  if (!args.has(name)) return std::nullopt;
+  const std::string mode = args.text(name);
+  if (mode != "per-pair" && mode != "per-node")
+    throw UsageError("--" + name + " must be per-pair or per-node (got " + mode + ")");
+  return mode == "per-node" ? ContactMode::PerNode : ContactMode::PerPair;
+}
+
 }  // namespace avatar::cli

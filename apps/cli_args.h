@@ -1,7 +1,10 @@
 // A tiny "--flag value" parser for the avatar verbs: every flag is named, every value checked.
 #pragma once
 
+#include "avatar/dem/narrow_phase.h"
+
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,6 +28,10 @@ class Args {
   std::map<std::string, std::string> values_;
   std::vector<std::string> positional_;
 };
+
+/// --`name` per-pair|per-node as a contact mode; none where the flag is not given. Throws
+/// UsageError naming the flag and the accepted values for anything else.
+std::optional<ContactMode> contactModeFlag(const Args& args, const std::string& name);
 
 /// Thrown for bad usage; main prints it and exits with status 2.
 struct UsageError : std::runtime_error {

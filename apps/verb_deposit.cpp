@@ -40,10 +40,7 @@ int runDeposit(int argc, char** argv) {
   o.contact.friction = args.number("mu", "friction coefficient", false, 0.5);
   o.timeStep_s = args.number("dt", "s (0 = critical estimate)", false, 0.0);
   o.seed = uint32_t(args.number("seed", "integer", false, 1.0));
-  const std::string mode = args.text("mode", "per-node");
-  if (mode != "per-node" && mode != "per-pair")
-    throw UsageError("--mode must be per-node or per-pair");
-  o.mode = mode == "per-node" ? ContactMode::PerNode : ContactMode::PerPair;
+  o.mode = contactModeFlag(args, "mode").value_or(ContactMode::PerNode);
   o.allowUnstableTimeStep = args.has("force-time-step");
   Simulation sim = makeBoxDeposition(library, o);
   std::filesystem::create_directories(dir + "/avatars");

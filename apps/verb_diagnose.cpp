@@ -105,7 +105,7 @@ int runDiagnose(int argc, char** argv) {
   if (args.has("sand-atlas")) {
     so.shape = "sand";
     so.grainSource = args.text("sand-atlas");
-    so.shapes = 16;  // a sample of the table's shapes, not four of them
+    so.shapes = defaultDistinctGrains(so.shape);  // a sample of the table's shapes, not four
   } else if (args.has("avatars")) {
     so.shape = "given";
     so.grainSource = args.text("avatars");
@@ -130,12 +130,7 @@ int runDiagnose(int argc, char** argv) {
   if (args.has("shape") && so.shape != "sphere" && so.shape != "irregular")
     throw UsageError("--shape must be sphere or irregular");
   // Unset: per node for the sand's grains, per pair for generic ones (contactModeOf).
-  if (args.has("contact-mode")) {
-    const std::string mode = args.text("contact-mode");
-    if (mode != "per-pair" && mode != "per-node")
-      throw UsageError("--contact-mode must be per-pair or per-node (got " + mode + ")");
-    so.contactMode = mode == "per-node" ? ContactMode::PerNode : ContactMode::PerPair;
-  }
+  so.contactMode = contactModeFlag(args, "contact-mode");
   auto simulator = std::make_shared<DemSimulator>(so, &std::cerr);
   const std::string grainNote = grainLibraryNote({so.shape, so.grainSource}, simulator->grains(),
                                                  so.d50_m, so.voxelsPerDiameter);

@@ -44,7 +44,7 @@ void runDiagnosePacking(const std::string& shape, std::size_t grains, std::size_
   }
   if (!(axialStrain > 0)) throw std::invalid_argument("strain= takes a positive axial strain");
   const std::vector<AvatarPtr> library =
-      diagnosisGrains({shape, source}, shape == "sand" ? 16 : 4, 3.4e-4, 8.0, 2650.0);
+      diagnosisGrains({shape, source}, defaultDistinctGrains(shape), 3.4e-4, 8.0, 2650.0);
   double elongation = 0.0;
   for (const AvatarPtr& a : library)
     elongation = std::max(elongation,

@@ -13,6 +13,7 @@
 //         final_volumetric_strain=X measured_peak_stress_ratio=X measured_final_volumetric_strain=X
 #include "avatar/dem/diagnose/curve_features.h"
 #include "avatar/dem/diagnose/dem_simulator.h"
+#include "avatar/dem/diagnose/grain_library.h"
 #include "avatar/dem/diagnose/mechanisms.h"
 #include "avatar/dem/diagnose/simulation_checkpoint.h"
 
@@ -58,7 +59,7 @@ void runDiagnoseProbe(const std::string& dir, const std::string& voidRatios, dou
     if (key == "sand-atlas") {
       so.shape = "sand";
       so.grainSource = f.substr(eq + 1);
-      so.shapes = 16;
+      so.shapes = defaultDistinctGrains(so.shape);
     } else if (key == "grains" || key == "max-isotropic-steps") {
       if (!parseExact(f.substr(eq + 1), n) || !(n >= 1)) throw std::invalid_argument(f);
       (key == "grains" ? so.grains : so.maxIsotropicSteps) = std::size_t(n);

@@ -25,6 +25,12 @@ inline bool isTheSandsGrains(const std::string& shape) {
   return shape == "sand" || shape == "given";
 }
 
+/// Distinct avatars generated when none are asked for: a sample of a Sand Atlas table's shapes
+/// (16), four of a generic shape (DemSimulatorOptions::shapes); given avatars are all used.
+inline std::size_t defaultDistinctGrains(const std::string& shape) {
+  return shape == "sand" ? 16 : 4;
+}
+
 /// The shapes a library can be made of, for messages.
 constexpr const char* kGrainShapes = "sphere, irregular, sand (--sand-atlas) or given (--avatars)";
 

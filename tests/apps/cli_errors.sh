@@ -36,6 +36,7 @@ expect_error "missing --voxel-size" step-bench --avatars "$dir/avatars" --state 
 printf 'rock 0.001 0.002 0.003 1 0 0 0\n' > "$dir/unknown_state.txt"
 expect_error "'rock'" step-bench --avatars "$dir/avatars" --state "$dir/unknown_state.txt" --voxel-size 1e-4
 expect_error "exceeds the critical estimate" deposit --grains 20 --steps 10 --dt 1 -o "$dir/dt"
+expect_error "--mode must be per-pair or per-node (got nodes)" deposit --grains 20 --steps 10 --mode nodes -o "$dir/mode"
 whole=$("$app" deposit --grains 40 --steps 600 --checkpoint-every 300 --output-every 300 -o "$dir/whole" 2>/dev/null | grep DEPOSIT)
 "$app" deposit --grains 40 --steps 300 --checkpoint-every 300 --output-every 300 -o "$dir/part" > /dev/null 2>&1
 resumed=$("$app" deposit --grains 40 --steps 600 --checkpoint-every 300 --output-every 300 --resume "$dir/part/checkpoint.bin" -o "$dir/part" 2>/dev/null | grep DEPOSIT)
