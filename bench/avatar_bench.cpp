@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
          "         [sand-atlas=TABLE] [grains=N] [max-isotropic-steps=N] FILE...\n"
          "       | diagnose-packing sphere|irregular|sand|given GRAINS MAX_STEPS "
          "[TABLE|AVATAR_DIR]\n"
-         "         [per-pair|per-node] [strain=AXIAL_STRAIN] [friction=COMPACTION_FRICTION]\n";
+         "         [per-pair|per-node] [strain=AXIAL_STRAIN] [friction=COMPACTION_FRICTION]\n"
+         "         [step=FRACTION_OF_THE_CRITICAL_STEP]\n";
   return 2;
 }

@@ -97,7 +97,11 @@ double Simulation::criticalTimeStep_s() const {
     }
     if (!(k > 0.0)) continue;
     const double K = springs * k;
-    const double r = b.avatar->boundingRadius_m();
+    // Those springs at the surface point and in the direction that turn the body hardest, against
+    // its least moment (Avatar::turningRadius_vox). The bounding radius there shortened an
+    // elongated grain's step for nothing: its least moment is about its long axis, which no force
+    // turns over its whole length (Hamburg-like grains: a 1.38 times longer step).
+    const double r = b.avatar->turningRadius_vox() * b.avatar->voxelSize_m();
     dt = std::min(dt, 2.0 * std::sqrt(b.mass_kg / K));
     dt = std::min(dt, 2.0 * std::sqrt(b.inertia_kgm2.minCoeff() / (K * r * r)));
   }

@@ -67,9 +67,10 @@ class Simulation {
   using ExternalForces = std::function<void(const Simulation&, std::vector<Eigen::Vector3d>&)>;
   void setExternalForces(ExternalForces f) { external_ = std::move(f); }
 
-  /// Critical time step estimate (s): 2 sqrt(m / K) and its rotational analogue over all bodies,
-  /// K the stiffness of the springs a grain carries in a dense packing (12 contacts per grain, 2
-  /// nodes per contact in per-node mode) at an overlap of 1 % of its diameter.
+  /// Critical time step estimate (s): 2 sqrt(m / K) and its rotational analogue
+  /// 2 sqrt(I_min / (K r^2)), r the avatar's turning radius, over all bodies; K the stiffness of
+  /// the springs a grain carries in a dense packing (12 contacts per grain, 2 nodes per contact in
+  /// per-node mode) at an overlap of 1 % of its diameter.
   double criticalTimeStep_s() const;
 
   /// One step. Throws std::runtime_error when the time step exceeds the critical estimate (unless

@@ -1,5 +1,8 @@
 #include "avatar/vdb/avatar.h"
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -15,6 +18,34 @@ void validate(const AvatarMaterial& m) {
   positive(m.voxelSize_m, "voxel size (voxel_size_m)", "give the voxel edge in metres, e.g. 1.47e-5");
   positive(m.density_kg_m3, "density (density_kg_m3)", "give the grain density in kg/m3, e.g. 2650");
 }
+
+namespace {
+
+/// See Avatar::turningRadius_vox. Principal moments along the frame's x, y, z (ascending), as
+/// the integrator takes them. Why a loop of our own: Eigen gives each node's 3 x 3 eigenvalues
+/// (computeDirect), nothing gives the bound itself.
+float turningRadiusOf_vox(const std::vector<Eigen::Vector3f>& nodes,
+                          const Eigen::Vector3d& principalMoments, float nodeExtent_vox,
+                          float boundingRadius_vox, bool sphere) {
+  // A sphere's moments are equal by symmetry (its level set's differ by the discretisation's
+  // 1e-4, no reason to move its time step): its arm is its radius.
+  if (sphere || nodes.empty() || !(nodeExtent_vox > 0.f) || !(principalMoments.minCoeff() > 0.0))
+    return boundingRadius_vox;
+  const Eigen::Matrix3d inverseInertia = principalMoments.cwiseInverse().asDiagonal();
+  double largest = 0.0;  // max over nodes of lambda_max([p]x^T I^-1 [p]x), 1 / voxel^3
+  for (const Eigen::Vector3f& node : nodes) {
+    const Eigen::Vector3d p = node.cast<double>();
+    Eigen::Matrix3d cross;  // [p]x: cross * n = p x n
+    cross << 0.0, -p.z(), p.y(), p.z(), 0.0, -p.x(), -p.y(), p.x(), 0.0;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+    eigen.computeDirect(cross.transpose() * inverseInertia * cross, Eigen::EigenvaluesOnly);
+    largest = std::max(largest, eigen.eigenvalues().maxCoeff());
+  }
+  const double arm = std::sqrt(principalMoments.minCoeff() * largest);
+  return std::min(boundingRadius_vox, float(arm * boundingRadius_vox / nodeExtent_vox));
+}
+
+}  // namespace
 
 Avatar::Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
                const std::vector<Eigen::Vector3f>& nodesFrame_vox, const AvatarMaterial& material,
@@ -75,6 +106,8 @@ Avatar::Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
         r2max = std::max(r2max, x.squaredNorm());
       }
   boundingRadius_vox_ = std::sqrt(r2max) + halfDiagonal;
+  turningRadius_vox_ = turningRadiusOf_vox(nodesFrame_vox, mass_.principalMoments_vox5,
+                                           nodeExtent_vox_, boundingRadius_vox_, isSphere());
 }
 
 std::vector<Eigen::Vector3f> Avatar::nodes() const {

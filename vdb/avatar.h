@@ -67,6 +67,13 @@ class Avatar {
   const std::vector<Eigen::Vector4f>& nodeClusters() const { return clusters_; }
   /// Radius of a sphere about the origin that encloses the whole grain, voxels.
   float boundingRadius_vox() const { return boundingRadius_vox_; }
+  /// The lever arm over which a force anywhere on the surface turns the grain hardest, measured
+  /// against its least principal moment (voxels): r^2 / I_min is the largest of
+  /// (p x n)^T I^-1 (p x n) over the surface nodes p and force directions n, widened by
+  /// boundingRadius / nodeExtent for the surface beyond the nodes. A sphere's is its bounding
+  /// radius; an elongated grain's is shorter: its least moment is about its long axis, which a
+  /// force turns it about only over its short radius. The critical time step's rotation bound.
+  float turningRadius_vox() const { return turningRadius_vox_; }
   /// Largest distance of a surface node from the origin, voxels: the surface between nodes
   /// reaches beyond it by at most about spacing^2 / (8 R). Contact culling uses it.
   float nodeExtent_vox() const { return nodeExtent_vox_; }
@@ -109,6 +116,7 @@ class Avatar {
   float boundingRadius_vox_ = 0.f;
   float nodeExtent_vox_ = 0.f;
   float nodeGap_vox_ = 0.f;
+  float turningRadius_vox_ = 0.f;
   float sphereRadius_vox_ = 0.f;
 };
 

@@ -560,6 +560,9 @@ std::string describe(const DemSimulatorOptions& o) {
   if (o.shape == "irregular") s += " graded 1";
   if (isTheSandsGrains(o.shape))
     s += " grain_source " + grainSourceFingerprint({o.shape, o.grainSource});
+  // Grains other than spheres step at the critical step of their turning radius
+  // (Avatar::turningRadius_vox), longer than the bounding radius's before it: other runs.
+  if (o.shape != "sphere") s += " time_step turning_radius";
   // Per pair (all runs before the option): not written.
   if (contactModeOf(o) == ContactMode::PerNode) s += " contact per_node";
   return s;

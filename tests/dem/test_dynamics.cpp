@@ -195,6 +195,54 @@ TEST_CASE("torque-free rotation of an asymmetric grain conserves energy and angu
   CHECK((momentum(sim.bodies()[0]) - l0).norm() < 0.005 * l0.norm());
 }
 
+TEST_CASE(
+    "an elongated grain striking a wall tip first at the critical step estimate keeps its energy",
+    "[dem][dynamics]") {
+  // The estimate's rotational bound uses the turning radius (about half the bounding radius of
+  // this 20 x 8 x 8 voxel ellipsoid): the step is the longest an elongated grain is given, so
+  // an undamped, spinning, oblique impact per node must neither gain energy (an unstable step
+  // gains it) nor, frictionless, lose it.
+  AvatarOptions ao;
+  ao.material.voxelSize_m = 1e-4;
+  const AvatarPtr prolate = makeEllipsoidAvatar(Eigen::Vector3d(20, 8, 8), ao);
+  for (const char* law : {"none", "coulomb"}) {
+    ContactParameters wall;
+    wall.normalStiffness_N_m = 100.0;
+    wall.shearStiffness_N_m = 70.0;
+    wall.friction = 0.5;
+    wall.tangentialLaw = law;
+    Body b = makeBody(prolate, Eigen::Vector3d(0, 0, 2.2e-3),
+                      Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitY())));
+    b.velocity_m_s = Eigen::Vector3d(0.01, 0, -0.05);
+    b.setAngularVelocity(Eigen::Vector3d(3.0, 20.0, -5.0));
+    SimulationOptions o;
+    o.narrowPhase.mode = ContactMode::PerNode;
+    Simulation probe({b}, o);
+    probe.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wall));
+    o.timeStep_s = probe.criticalTimeStep_s();
+    Simulation sim({b}, o);
+    sim.addWall(probe.walls()[0]);
+    const double before = sim.kineticEnergy_J();
+    bool touched = false;
+    std::size_t freeSteps = 0;
+    for (int n = 0; n < 20000 && freeSteps < 200; ++n) {
+      sim.step();
+      const bool touching = sim.wallNormalForce_N(0) > 0.0;
+      touched = touched || touching;
+      freeSteps = touched && !touching ? freeSteps + 1 : 0;
+    }
+    INFO(law << ": " << sim.kineticEnergy_J() / before << " of the energy, step " << o.timeStep_s
+             << " s");
+    REQUIRE(touched);
+    REQUIRE(freeSteps == 200);  // it struck and flew off
+    CHECK(sim.bodies()[0].velocity_m_s.z() > 0.0);
+    if (std::string(law) == "none")
+      CHECK(sim.kineticEnergy_J() == Approx(before).epsilon(0.01));
+    else
+      CHECK(sim.kineticEnergy_J() < 1.005 * before);
+  }
+}
+
 TEST_CASE("a time step above the critical estimate is refused with the limit", "[dem][dynamics]") {
   const AvatarPtr s = test::sphereAvatar(23);
   SimulationOptions o;

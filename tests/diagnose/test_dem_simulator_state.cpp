@@ -253,6 +253,10 @@ TEST_CASE("DEM simulator options that change runs change what a checkpoint is va
   perPair.contactMode = ContactMode::PerPair;
   CHECK(describe(perPair) == describe(defaults));
   CHECK(describe(perNode) == describe(defaults) + " contact per_node");
+  // Grains other than spheres step at their turning radius's critical step since 2026-12-21:
+  // checkpoints of such grains from before it hold runs at a shorter step.
+  CHECK(describe(defaults).find("time_step turning_radius") == std::string::npos);
+  CHECK(describe(irregular).find("time_step turning_radius") != std::string::npos);
 }
 
 TEST_CASE("each realisation is densified to the test's porosity by the friction ramp",

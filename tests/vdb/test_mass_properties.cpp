@@ -89,6 +89,30 @@ TEST_CASE("ellipsoid mass properties and principal axes", "[vdb]") {
   }
 }
 
+TEST_CASE(
+    "turning radius: a sphere's bounding radius, a prolate ellipsoid's a sqrt(2 b^2 / (a^2 + b^2))",
+    "[vdb]") {
+  // A force at surface point p along n turns the grain at I^-1 (p x n). For a solid prolate
+  // ellipsoid (semi-axes a > b = c) the largest (p x n)^T I^-1 (p x n) is at the tip, across the
+  // long axis: a^2 / I_b with I_b = V (a^2 + b^2) / 5, and I_min = V 2 b^2 / 5 (about the long
+  // axis), so r^2 = I_min a^2 / I_b = a^2 2 b^2 / (a^2 + b^2). The avatar's is widened by
+  // boundingRadius / nodeExtent (the surface beyond the nodes).
+  const AvatarPtr sphere = makeSphereAvatar(20.0);
+  CHECK(sphere->turningRadius_vox() == sphere->boundingRadius_vox());
+  const double a = 20.0, b = 8.0;
+  const AvatarPtr prolate = makeEllipsoidAvatar(Eigen::Vector3d(a, b, b));
+  const double onNodes =
+      prolate->turningRadius_vox() * prolate->nodeExtent_vox() / prolate->boundingRadius_vox();
+  CHECK(onNodes == Approx(a * std::sqrt(2.0 * b * b / (a * a + b * b))).epsilon(0.02));
+  // Half the bounding radius: the rotational step bound 1.9 times longer than the bounding
+  // radius gave.
+  CHECK(prolate->turningRadius_vox() < 0.55 * prolate->boundingRadius_vox());
+  // A triaxial ellipsoid lies between: never beyond the bounding radius.
+  const AvatarPtr triaxial = makeEllipsoidAvatar(Eigen::Vector3d(14, 10, 7));
+  CHECK(triaxial->turningRadius_vox() < triaxial->boundingRadius_vox());
+  CHECK(triaxial->turningRadius_vox() > 0.5 * triaxial->boundingRadius_vox());
+}
+
 TEST_CASE("superquadric volume and inertia match the closed forms", "[vdb]") {
   const Eigen::Vector3d ax(13.0, 10.0, 8.0);
   for (const auto& e : {std::pair<double, double>(1.0, 1.0), {0.6, 0.8}, {0.8, 0.6}}) {
