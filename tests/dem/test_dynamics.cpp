@@ -217,11 +217,9 @@ TEST_CASE(
     b.setAngularVelocity(Eigen::Vector3d(3.0, 20.0, -5.0));
     SimulationOptions o;
     o.narrowPhase.mode = ContactMode::PerNode;
-    Simulation probe({b}, o);
-    probe.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wall));
-    o.timeStep_s = probe.criticalTimeStep_s();
     Simulation sim({b}, o);
-    sim.addWall(probe.walls()[0]);
+    sim.addWall(planeWall(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), wall));
+    sim.setTimeStep(sim.criticalTimeStep_s());  // with the wall's springs
     const double before = sim.kineticEnergy_J();
     bool touched = false;
     std::size_t freeSteps = 0;
@@ -231,8 +229,8 @@ TEST_CASE(
       touched = touched || touching;
       freeSteps = touched && !touching ? freeSteps + 1 : 0;
     }
-    INFO(law << ": " << sim.kineticEnergy_J() / before << " of the energy, step " << o.timeStep_s
-             << " s");
+    INFO(law << ": " << sim.kineticEnergy_J() / before << " of the energy, step "
+             << sim.options().timeStep_s << " s");
     REQUIRE(touched);
     REQUIRE(freeSteps == 200);  // it struck and flew off
     CHECK(sim.bodies()[0].velocity_m_s.z() > 0.0);
