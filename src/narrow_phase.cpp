@@ -29,6 +29,12 @@ void keepNearest(NodeHit* nearest, const NodeHit& h) {
   if (nearest && h.overlap_m > nearest->overlap_m) *nearest = h;
 }
 
+/// Distance (voxels) from y to the box [lo, hi]; 0 inside it.
+float outsideBox_vox(const Eigen::Vector3f& y, const Eigen::Vector3f& lo,
+                     const Eigen::Vector3f& hi) {
+  return (lo - y).cwiseMax(y - hi).cwiseMax(0.f).norm();
+}
+
 double sphereRadius_m(const Avatar& a) { return double(a.sphereRadius_vox()) * a.voxelSize_m(); }
 
 /// phi (m, positive outside) and its unit gradient of a side known in closed form: a wall, or a
@@ -94,17 +100,20 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
   const Eigen::Matrix3f r = rot.cast<float>();
   const Eigen::Vector3f t = shift.cast<float>();
   const Eigen::Vector3f origin = s.originIndex();
-  // Which nodes are worth a sample: inside the sphere that holds S's surface (its node extent plus
-  // the bulge between nodes and, per pair, the search gap), and whose nearest voxel is near or
-  // inside S's surface (one cached lookup instead of a 20-value stencil).
+  // Which nodes are worth a sample: within the gap (per pair, the search gap) of where S's field
+  // can read inside (a sphere about its origin and a box in its frame, Avatar::insideReach_vox),
+  // and whose nearest voxel is near or inside S's surface (one cached lookup instead of a
+  // 20-value stencil). A culled node is at least `gap` from S's inside.
   const float gap = nearest ? searchGap_vox(m) : 0.f;
-  const float reach = s.nodeExtent_vox() + 0.25f + gap;
+  const float reach = s.insideReach_vox() + gap;
   const float reach2 = reach * reach;
+  const Eigen::Vector3f boxLo = s.insideBoxLo_vox() - Eigen::Vector3f::Constant(gap);
+  const Eigen::Vector3f boxHi = s.insideBoxHi_vox() + Eigen::Vector3f::Constant(gap);
   const float screen = gap + kHalfDiagonal_vox;
-  // A node outside the culling sphere is at least (reach - s.nodeExtent - bulge) from S.
-  float lowest = reach - s.nodeExtent_vox() - 0.25f;
-  // Cheap rejection of the whole grain: no node of M can be inside that sphere.
-  const float apart = t.norm() - (reach + m.nodeExtent_vox() * float(voxM / voxS));
+  float lowest = gap;
+  // Cheap rejection of the whole grain: no node of M can be within either.
+  const float extentM = m.nodeExtent_vox() * float(voxM / voxS);
+  const float apart = std::max(t.norm() - reach, outsideBox_vox(t, boxLo, boxHi)) - extentM;
   if (apart > 0.f) {
     clearance_m = std::min(clearance_m, double(apart + lowest) * voxS);
     return;
@@ -113,17 +122,20 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
   const std::vector<Eigen::Vector4f>& clusters = m.nodeClusters();
   const float scale = float(voxM / voxS);
   for (std::size_t c = 0; c < clusters.size(); ++c) {
-    // A whole run of nodes outside the culling sphere is skipped on its bounding sphere.
+    // A whole run of nodes beyond the sphere or the box is skipped on its bounding sphere.
     const Eigen::Vector3f yc = r * clusters[c].head<3>() + t;
-    const float far = yc.norm() - scale * clusters[c].w() - reach;
+    const float far =
+        std::max(yc.norm() - reach, outsideBox_vox(yc, boxLo, boxHi)) - scale * clusters[c].w();
     if (far > 0.f) {
-      lowest = std::min(lowest, far + reach - s.nodeExtent_vox() - 0.25f);
+      lowest = std::min(lowest, far + gap);
       continue;
     }
     const std::size_t end = std::min(count, (c + 1) * Avatar::kClusterSize);
     for (std::size_t n = c * Avatar::kClusterSize; n < end; ++n) {
       const Eigen::Vector3f y = r * m.node(n) + t;
-      if (y.squaredNorm() > reach2) continue;
+      if (y.squaredNorm() > reach2 || (y.array() < boxLo.array()).any() ||
+          (y.array() > boxHi.array()).any())
+        continue;
       const float px = y.x() + origin.x(), py = y.y() + origin.y(), pz = y.z() + origin.z();
       const float near = acc.nearestValue(px, py, pz);
       if (near > screen) {

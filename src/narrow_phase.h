@@ -1,8 +1,9 @@
 // Node-to-surface contact between two sides (Kawamoto et al. 2016): the surface nodes of one grain
 // are moved into the frame of the other and its level set is sampled there; a node with phi < 0
 // is in contact, with overlap -phi and normal grad phi. Both grains' nodes are checked against the
-// other (the contact is symmetric and no grain's node resolution decides alone). Nodes outside the
-// other grain's bounding sphere are skipped before sampling.
+// other (the contact is symmetric and no grain's node resolution decides alone). Nodes beyond
+// where the other grain's field can read inside (Avatar::insideReach_vox and its inside box) are
+// skipped before sampling.
 //
 // Two ways to turn penetrating nodes into contacts (ContactMode):
 //   PerNode: every penetrating node is a contact with its own shear spring (the thesis's LS-DEM);

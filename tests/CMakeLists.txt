@@ -7,6 +7,7 @@ add_executable(avatar_tests
   test_main.cpp
   vdb/test_sparse_sdf.cpp
   vdb/test_sampling.cpp
+  vdb/test_inside_extent.cpp
   vdb/test_mass_properties.cpp
   vdb/test_nodes.cpp
   vdb/test_avatar_io.cpp

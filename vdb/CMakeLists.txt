@@ -6,6 +6,7 @@ add_library(avatar_vdb
   avatar_builders.cpp
   avatar_io.cpp
   float_grid.cpp
+  inside_extent.cpp
   level_set_mesh.cpp
   mass_properties.cpp
   mesh_io.cpp

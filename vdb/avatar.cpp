@@ -1,5 +1,7 @@
 #include "avatar/vdb/avatar.h"
 
+#include "avatar/vdb/inside_extent.h"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -106,6 +108,10 @@ Avatar::Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
         r2max = std::max(r2max, x.squaredNorm());
       }
   boundingRadius_vox_ = std::sqrt(r2max) + halfDiagonal;
+  const InsideExtent inside = insideExtentOf(field_, originIndex_);
+  insideReach_vox_ = inside.radius_vox;
+  insideLo_vox_ = inside.lo - originIndex_;
+  insideHi_vox_ = inside.hi - originIndex_;
   turningRadius_vox_ = turningRadiusOf_vox(nodesFrame_vox, mass_.principalMoments_vox5,
                                            nodeExtent_vox_, boundingRadius_vox_, isSphere());
 }

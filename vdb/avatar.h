@@ -75,8 +75,14 @@ class Avatar {
   /// force turns it about only over its short radius. The critical time step's rotation bound.
   float turningRadius_vox() const { return turningRadius_vox_; }
   /// Largest distance of a surface node from the origin, voxels: the surface between nodes
-  /// reaches beyond it by at most about spacing^2 / (8 R). Contact culling uses it.
+  /// reaches beyond it by about spacing^2 / (8 R).
   float nodeExtent_vox() const { return nodeExtent_vox_; }
+  /// Where the sampled field can read inside (phi < 0), avatar frame, voxels: a radius about the
+  /// origin and a box (insideExtentOf: rigorous bounds, the box within ~0.1 voxel of the sampled
+  /// inside, the radius ~0.2). Contact culling skips what lies beyond.
+  float insideReach_vox() const { return insideReach_vox_; }
+  const Eigen::Vector3f& insideBoxLo_vox() const { return insideLo_vox_; }
+  const Eigen::Vector3f& insideBoxHi_vox() const { return insideHi_vox_; }
   /// How much closer than its nearest node two such surfaces can come between nodes, voxels:
   /// s^2 / r for a node spacing s (from the node count and extent) on a grain of equivalent
   /// radius r touching its like (R* = r / 2, a surface point up to s from a node).
@@ -115,6 +121,9 @@ class Avatar {
   MassProperties mass_;
   float boundingRadius_vox_ = 0.f;
   float nodeExtent_vox_ = 0.f;
+  float insideReach_vox_ = 0.f;
+  Eigen::Vector3f insideLo_vox_ = Eigen::Vector3f::Zero();
+  Eigen::Vector3f insideHi_vox_ = Eigen::Vector3f::Zero();
   float nodeGap_vox_ = 0.f;
   float turningRadius_vox_ = 0.f;
   float sphereRadius_vox_ = 0.f;

@@ -260,6 +260,10 @@ class Runner {
           continue;  // every realisation of a test failed there: counted and reported
         }
         ran = true;
+        for (std::size_t t = 0; t < features.size(); ++t) {
+          features[t].parameterSamples.push_back(e.features[t].mean);
+          features[t].parameterSampleInterval.push_back(int(fit.parameterIntervals.size()));
+        }
         for (std::size_t t = 0; t < features.size(); ++t)
           for (int k = 0; k < CurveFeatures::kCount; ++k) {
             const double x = e.features[t].mean[k];

@@ -133,6 +133,11 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
                                             : 0.0;
     }
     d.relativeMiss = miss / CurveFeatures::scale(k, measured);
+    d.sampleInterval = simulated.parameterSampleInterval;
+    for (const CurveFeatures& sample : simulated.parameterSamples)
+      d.sampleRelativeErrors.push_back(
+          std::isfinite(sample[k]) ? (sample[k] - d.measured) / CurveFeatures::scale(k, measured)
+                                   : std::numeric_limits<double>::quiet_NaN());
     // Welch-Satterthwaite: all the uncertainty in the estimated variance is the realisations'
     // (the bootstrap's taken as known).
     const double nu = simulated.degreesOfFreedom > 0 ? simulated.degreesOfFreedom : n - 1;
@@ -153,6 +158,35 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
   return out;
 }
 
+namespace {
+
+/// Least-squares slope of y on x, its standard error and the confidence that it is not zero.
+void fitTrend(const std::vector<double>& x, const std::vector<double>& y, DiscrepancyTrend& t) {
+  const double n = double(x.size());
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    mx += x[i] / n;
+    my += y[i] / n;
+  }
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  t.slope = t.standardError = t.confidence = 0.0;
+  if (!(sxx > 1e-12 * (1 + mx * mx))) return;  // all tests at one state: no trend to read
+  t.slope = sxy / sxx;
+  double sse = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double r = y[i] - my - t.slope * (x[i] - mx);
+    sse += r * r;
+  }
+  t.standardError = std::sqrt(sse / (n - 2) / sxx);
+  t.confidence = t.standardError > 0 ? studentConfidence(t.slope / t.standardError, n - 2) : 1.0;
+}
+
+}  // namespace
+
 std::vector<DiscrepancyTrend> discrepancyTrends(
     const std::vector<TestState>& states, const std::vector<std::vector<Discrepancy>>& perTest) {
   if (states.size() != perTest.size())
@@ -162,43 +196,62 @@ std::vector<DiscrepancyTrend> discrepancyTrends(
   for (int k = 0; k < CurveFeatures::kCount; ++k)
     for (const char* variable : {"density", "pressure"}) {
       const std::string feature = CurveFeatures::names()[std::size_t(k)];
-      std::vector<double> x, y;
+      std::vector<double> x;
+      std::vector<const Discrepancy*> found;
       for (std::size_t t = 0; t < states.size(); ++t) {
         const auto has = std::find_if(perTest[t].begin(), perTest[t].end(),
                                       [&](const Discrepancy& d) { return d.feature == feature; });
         if (has == perTest[t].end()) continue;  // an observation this test does not have
         x.push_back(std::string(variable) == "density" ? states[t].porosity0
                                                        : std::log10(states[t].cellPressure_Pa));
-        y.push_back(has->relativeError);
+        found.push_back(&*has);
       }
       if (x.size() < 3) continue;
-      const double n = double(x.size());
-      double mx = 0, my = 0;
-      for (std::size_t i = 0; i < x.size(); ++i) {
-        mx += x[i] / n;
-        my += y[i] / n;
-      }
-      double sxx = 0, sxy = 0;
-      for (std::size_t i = 0; i < x.size(); ++i) {
-        sxx += (x[i] - mx) * (x[i] - mx);
-        sxy += (x[i] - mx) * (y[i] - my);
-      }
       DiscrepancyTrend t;
       t.feature = feature;
       t.variable = variable;
-      if (!(sxx > 1e-12 * (1 + mx * mx))) {  // all tests at one state: no trend to read
-        out.push_back(t);
-        continue;
+      std::vector<double> y;
+      for (const Discrepancy* d : found) y.push_back(d->relativeError);
+      fitTrend(x, y, t);
+      // At each parameter sample every test has, and between consecutive samples of one
+      // interval: the least confident slope is kept.
+      const Discrepancy& first = *found.front();
+      const std::size_t samples = first.sampleRelativeErrors.size();
+      auto usable = [&](std::size_t s) {
+        for (const Discrepancy* d : found)
+          if (d->sampleRelativeErrors.size() != samples ||
+              !std::isfinite(d->sampleRelativeErrors[s]))
+            return false;
+        return true;
+      };
+      for (std::size_t s = 0; s < samples; ++s) {
+        if (first.sampleInterval.size() != samples || !usable(s)) continue;
+        const bool segment = s + 1 < samples &&
+                             first.sampleInterval[s] == first.sampleInterval[s + 1] &&
+                             usable(s + 1);
+        auto along = [&](double w) {
+          y.clear();
+          for (const Discrepancy* d : found)
+            y.push_back(w == 0.0 ? d->sampleRelativeErrors[s]
+                                 : (1 - w) * d->sampleRelativeErrors[s] +
+                                       w * d->sampleRelativeErrors[s + 1]);
+          DiscrepancyTrend alternative = t;
+          fitTrend(x, y, alternative);
+          return alternative;
+        };
+        // The slope is linear in w: where it changes sign between the samples, a parameter there
+        // has none (of a nearly noiseless simulator even a slope 1e-3 is confident).
+        std::vector<double> weights = {0.0};  // the sample itself
+        if (segment) {
+          const double s0 = along(0.0).slope, s1 = along(1.0).slope;
+          for (int eighth = 1; eighth <= 8; ++eighth) weights.push_back(eighth / 8.0);
+          if (s0 * s1 < 0) weights.push_back(s0 / (s0 - s1));
+        }
+        for (double w : weights) {
+          const DiscrepancyTrend alternative = along(w);
+          if (alternative.confidence < t.confidence) t = alternative;
+        }
       }
-      t.slope = sxy / sxx;
-      double sse = 0;
-      for (std::size_t i = 0; i < x.size(); ++i) {
-        const double r = y[i] - my - t.slope * (x[i] - mx);
-        sse += r * r;
-      }
-      t.standardError = std::sqrt(sse / (n - 2) / sxx);
-      t.confidence =
-          t.standardError > 0 ? studentConfidence(t.slope / t.standardError, n - 2) : 1.0;
       out.push_back(t);
     }
   return out;

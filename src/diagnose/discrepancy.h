@@ -34,6 +34,10 @@ struct FeatureScatter {
   /// indifference intervals (Diagnosis: what the calibration tests cannot tell from the best).
   bool parameterRange = false;
   CurveFeatures parameterLow, parameterHigh;
+  /// The mean curve's features at each of those samples, in the same order for every test
+  /// (each interval's along its axis), and which interval each sample is of.
+  std::vector<CurveFeatures> parameterSamples;
+  std::vector<int> parameterSampleInterval;
 };
 FeatureScatter featureScatter(const std::vector<CurveFeatures>& realisations);
 
@@ -64,6 +68,11 @@ struct Discrepancy {
   /// one; 0 within it): the part of the error no such parameter set removes.
   double simulatedLow = 0.0, simulatedHigh = 0.0;
   double relativeMiss = 0.0;
+  /// The relative error at each of the parameter samples (FeatureScatter::parameterSamples;
+  /// NaN where a sample did not give the feature) and the sample's interval: the trends'
+  /// alternatives to the best's.
+  std::vector<double> sampleRelativeErrors;
+  std::vector<int> sampleInterval;
 };
 /// How far a measured peak stress ratio must rise above the critical-state ratio (relative) for
 /// the strain at the peak to be compared: below it the curve is a plateau and that
@@ -79,7 +88,14 @@ std::vector<Discrepancy> discrepancies(const std::string& test, const CurveFeatu
 /// How a feature's relative error changes across tests with a state variable (initial porosity
 /// for density, log10 of the cell pressure for pressure): least-squares slope, its standard
 /// error, and the confidence that the slope is not zero (two-sided Student t, tests - 2 degrees
-/// of freedom); over the tests that have the feature, where at least three do.
+/// of freedom); over the tests that have the feature, where at least three do. Where the
+/// calibrated parameters were profiled (Discrepancy::sampleRelativeErrors), the slope is also
+/// fitted at each sample and along each indifference interval (each test's error interpolated
+/// linearly between
+/// consecutive samples: eighths of the way, and where the slope changes sign), and the least
+/// confident is reported: a trend that
+/// a parameter set the calibration tests cannot tell from the best removes (a stiffness they do
+/// not see, mispredicting the other pressure's tests) is the calibration's, not the model's.
 struct DiscrepancyTrend {
   std::string feature, variable;  ///< variable: "density" (per unit porosity) | "pressure"
   double slope = 0.0, standardError = 0.0, confidence = 0.0;

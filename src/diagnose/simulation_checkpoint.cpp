@@ -66,6 +66,10 @@ std::string SimulationCheckpoint::key(const ModelSettings& m, const TestConditio
     << ";eps=" << exactText(t.maxAxialStrain) << ";seed=" << seed;
   // Added with the particle_shape mechanism: keys of the simulator's own grains are as before.
   if (!m.shape.empty()) k << ";shape=" << token(m.shape);
+  // A candidate's grains other than spheres step at their turning radius's critical step (from
+  // 2026-12-21, as describe(DemSimulatorOptions) says for the simulator's own): its records of
+  // before are other runs.
+  if (!m.shape.empty() && m.shape != "sphere") k << ";step=turning_radius";
   // Cylinders packed to their test's density on their own porosity curve, their sizes shuffled
   // over the lattice sites by the seed (DemSimulator, rigid_triaxial.cpp, from 2026-12-21): the
   // cylinder records of before (";cylinder=matched", and none) are other runs. Periodic records

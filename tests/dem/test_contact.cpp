@@ -3,6 +3,12 @@
 #include "../test_helpers.h"
 #include "dem_fixtures.h"
 
+#include "avatar/dem/box_deposition.h"
+#include "avatar/vdb/shape/sand_grains.h"
+
+#include <algorithm>
+#include <random>
+
 #include <catch2/catch.hpp>
 
 using namespace avatar;
@@ -300,4 +306,90 @@ TEST_CASE("a grain against a sphere: the sphere in closed form agrees with both 
       }
     }
   }
+}
+
+namespace {
+
+/// phi (voxels of `surface`) at node n of `master`, sampled directly: the reference for culling.
+float nodePhi_vox(const Body& master, std::size_t n, const Body& surface) {
+  const Avatar& m = *master.avatar;
+  const Avatar& s = *surface.avatar;
+  const Eigen::Vector3d world =
+      master.position_m + master.orientation * (m.node(n).cast<double>() * m.voxelSize_m());
+  const Eigen::Vector3d frame =
+      surface.orientation.conjugate() * (world - surface.position_m) / s.voxelSize_m();
+  return s.sampleFrame(float(frame.x()), float(frame.y()), float(frame.z())).phi;
+}
+
+/// The nodes of each side that the other's level set reads inside (phi < limit), as record keys.
+std::vector<uint32_t> nodesInside(const Body& a, const Body& b, float limit_vox) {
+  std::vector<uint32_t> keys;
+  const Body* sides[2] = {&a, &b};
+  for (int side = 0; side < 2; ++side)
+    for (std::size_t n = 0; n < sides[side]->avatar->nodeCount(); ++n)
+      if (nodePhi_vox(*sides[side], n, *sides[1 - side]) < limit_vox)
+        keys.push_back(uint32_t(n) | (side ? ContactRecord::kSideBit : 0u));
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+}  // namespace
+
+// The culls of the node loop (sphere, box, cluster, whole grain) must skip no node the level set
+// reads inside: an independent computation samples every node of both grains. The poses are the
+// hard case: elongated rough grains meeting tip first, 0-0.3 voxel past first touch, where the
+// interpolated surface reaches up to ~0.5 voxel beyond the nodes' box. Tolerance: nodes within
+// 1e-3 voxel of the surface may fall either side (the loop transforms in float).
+TEST_CASE("per node, contact culling skips no node the other level set reads inside",
+          "[dem][contact]") {
+  SandGrainModel model;
+  model.roughness = 0.15;
+  model.ratios = {{0.6, 0.55}};
+  const std::vector<AvatarPtr> grains = {makeSandGrain(model, 8.0, 1), makeSandGrain(model, 8.0, 2),
+                                         makeIrregularGrain(8.0, 3)};
+  ContactParameters p;
+  p.normalStiffness_N_m = 1e3;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int poses = 0, touching = 0, missed = 0, spurious = 0;
+  for (int k = 0; k < 240; ++k) {
+    const AvatarPtr& ga = grains[k % grains.size()];
+    const AvatarPtr& gb = grains[(k / grains.size()) % grains.size()];
+    const double vox = ga->voxelSize_m();
+    const Eigen::Quaterniond qa(Eigen::AngleAxisd(M_PI * unit(rng), test::randomDirection(rng)));
+    const Eigen::Quaterniond qb(Eigen::AngleAxisd(M_PI * unit(rng), test::randomDirection(rng)));
+    // Along A's long axis (its least moment's, x) half of the time, tilted up to ~17 degrees.
+    Eigen::Vector3d dir =
+        k % 2 ? test::randomDirection(rng)
+              : Eigen::Vector3d(qa * Eigen::Vector3d::UnitX() + 0.3 * test::randomDirection(rng));
+    dir.normalize();
+    auto bodiesAt = [&](double distance_vox) {
+      return std::make_pair(makeBody(ga, Eigen::Vector3d::Zero(), qa),
+                            makeBody(gb, dir * (distance_vox * vox), qb));
+    };
+    // First touch by bisection on the direct count, then 0-0.3 voxel closer.
+    double apart = ga->boundingRadius_vox() + gb->boundingRadius_vox() + 1.0, deep = 0.0;
+    for (int it = 0; it < 30; ++it) {
+      const double mid = 0.5 * (apart + deep);
+      const auto [a, b] = bodiesAt(mid);
+      (nodesInside(a, b, 0.f).empty() ? apart : deep) = mid;
+    }
+    const auto [a, b] = bodiesAt(apart - 0.3 * unit(rng));
+    std::vector<ContactRecord> records;
+    test::contactOf(a, b, p, ContactMode::PerNode, &records);
+    std::vector<uint32_t> found;
+    for (const ContactRecord& r : records) found.push_back(r.key);
+    std::sort(found.begin(), found.end());
+    const std::vector<uint32_t> certain = nodesInside(a, b, -1e-3f);
+    const std::vector<uint32_t> possible = nodesInside(a, b, 1e-3f);
+    ++poses;
+    touching += !certain.empty();
+    for (uint32_t key : certain) missed += !std::binary_search(found.begin(), found.end(), key);
+    for (uint32_t key : found)
+      spurious += !std::binary_search(possible.begin(), possible.end(), key);
+  }
+  INFO("poses " << poses << " touching " << touching);
+  CHECK(touching >= poses / 2);
+  CHECK(missed == 0);
+  CHECK(spurious == 0);
 }

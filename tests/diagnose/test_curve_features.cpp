@@ -233,4 +233,36 @@ TEST_CASE("discrepancy confidence and trends in closed form", "[diagnose]") {
   CHECK(trends[3].variable == std::string("pressure"));
   // Pressure alternates between the tests: its slope (-0.13 per decade) is within its error.
   CHECK(trends[3].confidence < 0.9);
+
+  // Profiled parameters: two samples of one interval. Offsets alone leave the slope (the least
+  // confident of the fits along the interval: still > 0.999); slopes +4 and -2 at the two
+  // samples cross zero two thirds of the way ((1 - w) 4 - 2 w = 0: the fit's slope is linear in
+  // the interpolation weight w), where a parameter removes the trend.
+  auto withSamples = [&](double slope0, double offset0, double slope1, double offset1) {
+    std::vector<std::vector<Discrepancy>> rows = perTest;
+    for (int t = 0; t < 6; ++t)
+      for (Discrepancy& x : rows[std::size_t(t)]) {
+        const double jitter = 0.001 * ((t * 7) % 3);
+        x.sampleRelativeErrors = {slope0 * (porosity[t] - 0.4) + offset0 + jitter,
+                                  slope1 * (porosity[t] - 0.4) + offset1 + jitter};
+        x.sampleInterval = {0, 0};
+      }
+    return discrepancyTrends(states, rows)[2];
+  };
+  const DiscrepancyTrend shifted = withSamples(2.0, 0.3, 2.0, -0.2);
+  CHECK(shifted.slope == Approx(2.0).epsilon(0.02));
+  CHECK(shifted.confidence > 0.999);
+  const DiscrepancyTrend crossing = withSamples(4.0, 0.0, -2.0, 0.0);
+  CHECK(std::abs(crossing.slope) < 1e-9);
+  CHECK(crossing.confidence < 0.01);
+  // Samples of different intervals are not interpolated between: the least confident of the
+  // best and the two samples alone (slopes 2, 4, -2, all confident).
+  std::vector<std::vector<Discrepancy>> apart = perTest;
+  for (int t = 0; t < 6; ++t)
+    for (Discrepancy& x : apart[std::size_t(t)]) {
+      x.sampleRelativeErrors = {4.0 * (porosity[t] - 0.4) + 0.001 * ((t * 7) % 3),
+                                -2.0 * (porosity[t] - 0.4) + 0.001 * ((t * 7) % 3)};
+      x.sampleInterval = {0, 1};
+    }
+  CHECK(discrepancyTrends(states, apart)[2].confidence > 0.99);
 }

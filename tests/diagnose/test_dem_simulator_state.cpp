@@ -3,6 +3,7 @@
 // same curves to the bit as the simulator that made it.
 #include "avatar/dem/diagnose/dem_simulator.h"
 #include "avatar/dem/diagnose/observations.h"
+#include "avatar/dem/diagnose/simulation_checkpoint.h"
 
 #include <catch2/catch.hpp>
 
@@ -257,6 +258,16 @@ TEST_CASE("DEM simulator options that change runs change what a checkpoint is va
   // checkpoints of such grains from before it hold runs at a shorter step.
   CHECK(describe(defaults).find("time_step turning_radius") == std::string::npos);
   CHECK(describe(irregular).find("time_step turning_radius") != std::string::npos);
+  // So do a particle_shape candidate's irregular grains inside a sphere diagnosis: its records
+  // carry the step in their key (the options line describes the simulator's own grains only).
+  ModelSettings own, candidate;
+  candidate.shape = "irregular";
+  const TestCondition test = shortTest(0.4);
+  const std::string token = ";step=turning_radius";
+  CHECK(SimulationCheckpoint::key(own, test, 1).find(token) == std::string::npos);
+  CHECK(SimulationCheckpoint::key(candidate, test, 1).find(token) != std::string::npos);
+  candidate.shape = "sphere";
+  CHECK(SimulationCheckpoint::key(candidate, test, 1).find(token) == std::string::npos);
 }
 
 TEST_CASE("each realisation is densified to the test's porosity by the friction ramp",

@@ -460,6 +460,22 @@ TEST_CASE("a parameter the calibration tests leave free is uncertainty, not disc
     CHECK(!(x.confidence > 0.95 && std::abs(x.relativeMiss) > 0.1));
   }
   CHECK(rangeOnPredicted);
+  // The trends too: the best's strain at the peak is right at 50 kPa and over 100 % off at
+  // 200 kPa, a trend with pressure; a stiffness the calibration cannot tell from the best
+  // removes it: along its interval the slope changes sign, and that (confidence ~0, from 1
+  // unprofiled) is reported.
+  auto trendOf = [](const Diagnosis& x, const std::string& feature) {
+    for (const DiscrepancyTrend& t : x.trends)
+      if (t.feature == feature && t.variable == "pressure") return t;
+    FAIL("no pressure trend of " << feature);
+    return DiscrepancyTrend{};
+  };
+  for (const std::string feature : {"axial_strain_at_peak", "max_dilatancy_rate"}) {
+    INFO(feature << ": blind " << trendOf(blind, feature).confidence << " profiled "
+                 << trendOf(d, feature).confidence);
+    CHECK(trendOf(blind, feature).confidence > 0.95);
+    CHECK(trendOf(d, feature).confidence < 0.95);
+  }
   const std::string dir = test::tempFolder("diagnosis-parameter-range");
   writeDiagnosisJson(dir + "/report.json", d);
   std::ifstream in(dir + "/report.json");
