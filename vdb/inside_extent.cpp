@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <vector>
 
@@ -15,8 +14,8 @@ constexpr double kRounding_vox = 1e-4;
 /// Boxes whose objective is within a tolerance of the best found so far are not refined, and the
 /// result is raised by it (still a bound). The radius's is coarser: every surface cell of a round
 /// grain comes within a few hundredths of its largest radius, and refining them all to 1/32
-/// voxel took 0.35 s on a D = 40 sphere (1/8: see the README's Benchmarks); the box, whose faces
-/// few cells approach, does the fine cull.
+/// voxel took 0.35 s on a D = 40 sphere (at 1/8: 0.14 s); the box, whose faces few cells
+/// approach, does the fine cull.
 constexpr double kAxisTolerance_vox = 1.0 / 32.0;
 constexpr double kRadiusTolerance_vox = 1.0 / 8.0;
 
