@@ -5,6 +5,7 @@ add_library(avatar_dem
   box_deposition.cpp
   broad_phase.cpp
   checkpoint.cpp
+  cluster_transform.cpp
   contact_law_registry.cpp
   contact_laws.cpp
   contact_side.cpp

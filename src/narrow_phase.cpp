@@ -1,5 +1,7 @@
 #include "avatar/dem/narrow_phase.h"
 
+#include "avatar/dem/cluster_transform.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,12 +29,6 @@ constexpr float kHalfDiagonal_vox = 0.8660254f;
 /// Keeps the node nearest to touching (largest overlap, negative for a gap) in `nearest`.
 void keepNearest(NodeHit* nearest, const NodeHit& h) {
   if (nearest && h.overlap_m > nearest->overlap_m) *nearest = h;
-}
-
-/// Distance (voxels) from y to the box [lo, hi]; 0 inside it.
-float outsideBox_vox(const Eigen::Vector3f& y, const Eigen::Vector3f& lo,
-                     const Eigen::Vector3f& hi) {
-  return (lo - y).cwiseMax(y - hi).cwiseMax(0.f).norm();
 }
 
 double sphereRadius_m(const Avatar& a) { return double(a.sphereRadius_vox()) * a.voxelSize_m(); }
@@ -106,9 +102,9 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
   // 20-value stencil). A culled node is at least `gap` from S's inside.
   const float gap = nearest ? searchGap_vox(m) : 0.f;
   const float reach = s.insideReach_vox() + gap;
-  const float reach2 = reach * reach;
   const Eigen::Vector3f boxLo = s.insideBoxLo_vox() - Eigen::Vector3f::Constant(gap);
   const Eigen::Vector3f boxHi = s.insideBoxHi_vox() + Eigen::Vector3f::Constant(gap);
+  const ClusterCull cull{r, t, reach, boxLo, boxHi};
   const float screen = gap + kHalfDiagonal_vox;
   float lowest = gap;
   // Cheap rejection of the whole grain: no node of M can be within either.
@@ -121,21 +117,28 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
   SparseSdf::Accessor acc(s.field());
   const std::vector<Eigen::Vector4f>& clusters = m.nodeClusters();
   const float scale = float(voxM / voxS);
+  // A whole run of nodes beyond the sphere or the box is skipped on its bounding sphere (the
+  // runs' distances a chunk at a time, on the stack).
+  constexpr std::size_t kChunk = 64;
+  float farOf[kChunk];
   for (std::size_t c = 0; c < clusters.size(); ++c) {
-    // A whole run of nodes beyond the sphere or the box is skipped on its bounding sphere.
-    const Eigen::Vector3f yc = r * clusters[c].head<3>() + t;
-    const float far =
-        std::max(yc.norm() - reach, outsideBox_vox(yc, boxLo, boxHi)) - scale * clusters[c].w();
+    if (c % kChunk == 0)
+      clusterDistances(clusters.data() + c, std::min(kChunk, clusters.size() - c), cull, scale,
+                       farOf);
+    const float far = farOf[c % kChunk];
     if (far > 0.f) {
       lowest = std::min(lowest, far + gap);
       continue;
     }
-    const std::size_t end = std::min(count, (c + 1) * Avatar::kClusterSize);
-    for (std::size_t n = c * Avatar::kClusterSize; n < end; ++n) {
-      const Eigen::Vector3f y = r * m.node(n) + t;
-      if (y.squaredNorm() > reach2 || (y.array() < boxLo.array()).any() ||
-          (y.array() > boxHi.array()).any())
-        continue;
+    const std::size_t first = c * Avatar::kClusterSize;
+    alignas(16) float xs[Avatar::kClusterSize], ys[Avatar::kClusterSize], zs[Avatar::kClusterSize];
+    for (uint32_t keep = transformCluster(m.clusterNodes(c),
+                                          unsigned(std::min(count - first, Avatar::kClusterSize)),
+                                          cull, xs, ys, zs);
+         keep != 0; keep &= keep - 1) {
+      const unsigned i = unsigned(__builtin_ctz(keep));
+      const std::size_t n = first + i;
+      const Eigen::Vector3f y(xs[i], ys[i], zs[i]);
       const float px = y.x() + origin.x(), py = y.y() + origin.y(), pz = y.z() + origin.z();
       const float near = acc.nearestValue(px, py, pz);
       if (near > screen) {

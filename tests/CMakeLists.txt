@@ -15,6 +15,7 @@ add_executable(avatar_tests
   vdb/test_mesh.cpp
   vdb/shape/test_sand_grains.cpp
   dem/test_scene.cpp
+  dem/test_cluster_transform.cpp
   dem/test_contact.cpp
   dem/test_deposition.cpp
   dem/test_dynamics.cpp

@@ -59,16 +59,20 @@ Avatar::Avatar(SparseSdf field, const Eigen::Vector3f& originIndex,
   validate(material_);
   if (!(sphereRadius_vox >= 0.f) || !std::isfinite(sphereRadius_vox))
     throw std::invalid_argument("Avatar: sphere radius must be 0 (not a sphere) or positive");
-  nodes_.reserve(nodesFrame_vox.size() * 3);
-  for (const Eigen::Vector3f& n : nodesFrame_vox)
-    for (int a = 0; a < 3; ++a) {
-      const long q = std::lround(double(n[a]) / kNodeStep_vox);
+  nodeCount_ = nodesFrame_vox.size();
+  const std::size_t runs = (nodeCount_ + kClusterSize - 1) / kClusterSize;
+  nodes_.assign(3 * kClusterSize * runs, 0);
+  for (std::size_t slot = 0; slot < runs * kClusterSize; ++slot) {
+    const Eigen::Vector3f& n = nodesFrame_vox[std::min(slot, nodeCount_ - 1)];  // pad: the last
+    for (std::size_t a = 0; a < 3; ++a) {
+      const long q = std::lround(double(n[int(a)]) / kNodeStep_vox);
       if (q < -32767 || q > 32767)
         throw std::length_error("Avatar: a surface node lies more than 255 voxels from the "
                                 "centroid; use a coarser voxel size");
-      nodes_.push_back(int16_t(q));
+      nodes_[(slot / kClusterSize) * 3 * kClusterSize + a * kClusterSize + slot % kClusterSize] =
+          int16_t(q);
     }
-  nodes_.shrink_to_fit();
+  }
   for (const Eigen::Vector3f& n : nodesFrame_vox) nodeExtent_vox_ = std::max(nodeExtent_vox_, n.norm());
   for (std::size_t first = 0; first < nodeCount(); first += kClusterSize) {
     const std::size_t last = std::min(nodeCount(), first + kClusterSize);

@@ -55,16 +55,23 @@ class Avatar {
   // --- shape ---
   const SparseSdf& field() const { return field_; }
   const Eigen::Vector3f& originIndex() const { return originIndex_; }
-  std::size_t nodeCount() const { return nodes_.size() / 3; }
+  std::size_t nodeCount() const { return nodeCount_; }
   /// Node n in the avatar frame, voxels (stored as 1/128-voxel fixed point).
   Eigen::Vector3f node(std::size_t n) const {
-    return Eigen::Vector3f(nodes_[3 * n], nodes_[3 * n + 1], nodes_[3 * n + 2]) * kNodeStep_vox;
+    const int16_t* run = clusterNodes(n / kClusterSize);
+    const std::size_t i = n % kClusterSize;
+    return Eigen::Vector3f(run[i], run[kClusterSize + i], run[2 * kClusterSize + i]) *
+           kNodeStep_vox;
   }
   std::vector<Eigen::Vector3f> nodes() const;
   /// Nodes in runs of kClusterSize consecutive ones (compact: nodes are in Morton order), each
   /// with a bounding sphere (centre xyz, radius w; voxels): contact culling skips whole runs.
   static constexpr std::size_t kClusterSize = 16;
   const std::vector<Eigen::Vector4f>& nodeClusters() const { return clusters_; }
+  /// Run c's nodes in kNodeStep_vox fixed point, by coordinate: kClusterSize x, then as many y,
+  /// then z (what transformCluster reads four at a time). The last run is padded to the full
+  /// size with copies of the last node.
+  const int16_t* clusterNodes(std::size_t c) const { return nodes_.data() + 3 * kClusterSize * c; }
   /// Radius of a sphere about the origin that encloses the whole grain, voxels.
   float boundingRadius_vox() const { return boundingRadius_vox_; }
   /// The lever arm over which a force anywhere on the surface turns the grain hardest, measured
@@ -115,7 +122,8 @@ class Avatar {
  private:
   SparseSdf field_;
   Eigen::Vector3f originIndex_;
-  std::vector<int16_t> nodes_;  ///< x y z per node, in kNodeStep_vox
+  std::vector<int16_t> nodes_;  ///< per run of kClusterSize: x..., y..., z... (clusterNodes)
+  std::size_t nodeCount_ = 0;
   std::vector<Eigen::Vector4f> clusters_;
   AvatarMaterial material_;
   MassProperties mass_;
