@@ -46,7 +46,9 @@ void clusterDistancesScalar(const Eigen::Vector4f* clusters, std::size_t count,
 // not at all), and this needs four nodes per lane set plus a bit mask of the comparisons.
 // The operations mirror Eigen's scalar ones exactly: the node scaled, each row of the product
 // summed as r0 x + (r1 y + r2 z) (Eigen's unrolled reduction), then the shift; the squared norm
-// as x^2 + (y^2 + z^2). IEEE arithmetic per lane is the scalar's, so the result is bit for bit.
+// as x^2 + (y^2 + z^2). IEEE arithmetic per lane is the scalar's, so the result is bit for bit,
+// as long as neither side is contracted into fused multiply-adds: the default x86-64 target has
+// none; a build with -march=native and -ffp-contract=fast may fuse the two differently.
 namespace {
 __m128 loadNodes(const int16_t* q) {
   const __m128i four = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q));
