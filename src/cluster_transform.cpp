@@ -12,6 +12,12 @@ namespace avatar {
 namespace {
 constexpr unsigned kRun = unsigned(Avatar::kClusterSize);
 static_assert(kRun == 16, "transformCluster handles runs of 16 nodes (4 x 4 lanes)");
+
+/// Distance (voxels) from y to the box [lo, hi]; 0 inside it.
+float outsideBox_vox(const Eigen::Vector3f& y, const Eigen::Vector3f& lo,
+                     const Eigen::Vector3f& hi) {
+  return (lo - y).cwiseMax(y - hi).cwiseMax(0.f).norm();
+}
 }  // namespace
 
 uint32_t transformClusterScalar(const int16_t* nodes, unsigned count, const ClusterCull& cull,
@@ -66,6 +72,18 @@ __m128 row(const Eigen::Matrix3f& r, int i, __m128 nx, __m128 ny, __m128 nz, flo
 /// std::max(a, b) lane by lane, NaN and signed zeros included: (a < b) ? b : a.
 __m128 stdMax(__m128 a, __m128 b) { return _mm_max_ps(b, a); }
 
+/// The cull's box, each bound in all four lanes.
+struct BoxLanes {
+  explicit BoxLanes(const ClusterCull& cull)
+      : loX(_mm_set1_ps(cull.boxLo.x())),
+        loY(_mm_set1_ps(cull.boxLo.y())),
+        loZ(_mm_set1_ps(cull.boxLo.z())),
+        hiX(_mm_set1_ps(cull.boxHi.x())),
+        hiY(_mm_set1_ps(cull.boxHi.y())),
+        hiZ(_mm_set1_ps(cull.boxHi.z())) {}
+  __m128 loX, loY, loZ, hiX, hiY, hiZ;
+};
+
 __m128 squaredNorm(__m128 x, __m128 y, __m128 z) {
   return _mm_add_ps(_mm_mul_ps(x, x), _mm_add_ps(_mm_mul_ps(y, y), _mm_mul_ps(z, z)));
 }
@@ -74,10 +92,7 @@ __m128 squaredNorm(__m128 x, __m128 y, __m128 z) {
 uint32_t transformCluster(const int16_t* nodes, unsigned count, const ClusterCull& cull, float* x,
                           float* y, float* z) {
   const __m128 reach2 = _mm_set1_ps(cull.reach * cull.reach);
-  const __m128 loX = _mm_set1_ps(cull.boxLo.x()), loY = _mm_set1_ps(cull.boxLo.y()),
-               loZ = _mm_set1_ps(cull.boxLo.z());
-  const __m128 hiX = _mm_set1_ps(cull.boxHi.x()), hiY = _mm_set1_ps(cull.boxHi.y()),
-               hiZ = _mm_set1_ps(cull.boxHi.z());
+  const BoxLanes box(cull);
   uint32_t keep = 0;
   for (unsigned g = 0; g < kRun; g += 4) {
     const __m128 nx = loadNodes(nodes + g), ny = loadNodes(nodes + kRun + g),
@@ -91,9 +106,9 @@ uint32_t transformCluster(const int16_t* nodes, unsigned count, const ClusterCul
     const __m128 norm2 = squaredNorm(px, py, pz);
     // Culled where a comparison holds (false for NaN, as in the scalar's).
     __m128 culled = _mm_cmpgt_ps(norm2, reach2);
-    culled = _mm_or_ps(culled, _mm_or_ps(_mm_cmplt_ps(px, loX), _mm_cmpgt_ps(px, hiX)));
-    culled = _mm_or_ps(culled, _mm_or_ps(_mm_cmplt_ps(py, loY), _mm_cmpgt_ps(py, hiY)));
-    culled = _mm_or_ps(culled, _mm_or_ps(_mm_cmplt_ps(pz, loZ), _mm_cmpgt_ps(pz, hiZ)));
+    culled = _mm_or_ps(culled, _mm_or_ps(_mm_cmplt_ps(px, box.loX), _mm_cmpgt_ps(px, box.hiX)));
+    culled = _mm_or_ps(culled, _mm_or_ps(_mm_cmplt_ps(py, box.loY), _mm_cmpgt_ps(py, box.hiY)));
+    culled = _mm_or_ps(culled, _mm_or_ps(_mm_cmplt_ps(pz, box.loZ), _mm_cmpgt_ps(pz, box.hiZ)));
     keep |= uint32_t(~_mm_movemask_ps(culled) & 0xF) << g;
   }
   // Lanes beyond the run's nodes (the last run's padding) are never kept.
@@ -102,10 +117,7 @@ uint32_t transformCluster(const int16_t* nodes, unsigned count, const ClusterCul
 void clusterDistances(const Eigen::Vector4f* clusters, std::size_t count, const ClusterCull& cull,
                       float scale, float* far) {
   const __m128 reach = _mm_set1_ps(cull.reach), zero = _mm_setzero_ps();
-  const __m128 loX = _mm_set1_ps(cull.boxLo.x()), loY = _mm_set1_ps(cull.boxLo.y()),
-               loZ = _mm_set1_ps(cull.boxLo.z());
-  const __m128 hiX = _mm_set1_ps(cull.boxHi.x()), hiY = _mm_set1_ps(cull.boxHi.y()),
-               hiZ = _mm_set1_ps(cull.boxHi.z());
+  const BoxLanes box(cull);
   std::size_t c = 0;
   for (; c + 4 <= count; c += 4) {
     // Four runs' centre x, y, z and radius, one register each.
@@ -117,11 +129,11 @@ void clusterDistances(const Eigen::Vector4f* clusters, std::size_t count, const 
     const __m128 pz = row(cull.rotation, 2, cx, cy, cz, cull.shift.z());
     const __m128 sphere = _mm_sub_ps(_mm_sqrt_ps(squaredNorm(px, py, pz)), reach);
     // outsideBox_vox: per axis max(max(lo - p, p - hi), 0), then the norm.
-    const __m128 dx = stdMax(stdMax(_mm_sub_ps(loX, px), _mm_sub_ps(px, hiX)), zero);
-    const __m128 dy = stdMax(stdMax(_mm_sub_ps(loY, py), _mm_sub_ps(py, hiY)), zero);
-    const __m128 dz = stdMax(stdMax(_mm_sub_ps(loZ, pz), _mm_sub_ps(pz, hiZ)), zero);
-    const __m128 box = _mm_sqrt_ps(squaredNorm(dx, dy, dz));
-    _mm_storeu_ps(far + c, _mm_sub_ps(stdMax(sphere, box), _mm_mul_ps(_mm_set1_ps(scale), w)));
+    const __m128 dx = stdMax(stdMax(_mm_sub_ps(box.loX, px), _mm_sub_ps(px, box.hiX)), zero);
+    const __m128 dy = stdMax(stdMax(_mm_sub_ps(box.loY, py), _mm_sub_ps(py, box.hiY)), zero);
+    const __m128 dz = stdMax(stdMax(_mm_sub_ps(box.loZ, pz), _mm_sub_ps(pz, box.hiZ)), zero);
+    const __m128 outside = _mm_sqrt_ps(squaredNorm(dx, dy, dz));
+    _mm_storeu_ps(far + c, _mm_sub_ps(stdMax(sphere, outside), _mm_mul_ps(_mm_set1_ps(scale), w)));
   }
   clusterDistancesScalar(clusters + c, count - c, cull, scale, far + c);
 }

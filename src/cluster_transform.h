@@ -40,10 +40,4 @@ void clusterDistances(const Eigen::Vector4f* clusters, std::size_t count, const 
 void clusterDistancesScalar(const Eigen::Vector4f* clusters, std::size_t count,
                             const ClusterCull& cull, float scale, float* far);
 
-/// Distance (voxels) from y to the box [lo, hi]; 0 inside it.
-inline float outsideBox_vox(const Eigen::Vector3f& y, const Eigen::Vector3f& lo,
-                            const Eigen::Vector3f& hi) {
-  return (lo - y).cwiseMax(y - hi).cwiseMax(0.f).norm();
-}
-
 }  // namespace avatar

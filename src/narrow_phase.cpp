@@ -107,16 +107,18 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
   const ClusterCull cull{r, t, reach, boxLo, boxHi};
   const float screen = gap + kHalfDiagonal_vox;
   float lowest = gap;
-  // Cheap rejection of the whole grain: no node of M can be within either.
-  const float extentM = m.nodeExtent_vox() * float(voxM / voxS);
-  const float apart = std::max(t.norm() - reach, outsideBox_vox(t, boxLo, boxHi)) - extentM;
+  const float scale = float(voxM / voxS);
+  // Cheap rejection of the whole grain, as one run about M's origin spanning all its nodes: no
+  // node of M can be within either.
+  const Eigen::Vector4f wholeGrain(0.f, 0.f, 0.f, m.nodeExtent_vox());
+  float apart;
+  clusterDistancesScalar(&wholeGrain, 1, cull, scale, &apart);
   if (apart > 0.f) {
     clearance_m = std::min(clearance_m, double(apart + lowest) * voxS);
     return;
   }
   SparseSdf::Accessor acc(s.field());
   const std::vector<Eigen::Vector4f>& clusters = m.nodeClusters();
-  const float scale = float(voxM / voxS);
   // A whole run of nodes beyond the sphere or the box is skipped on its bounding sphere (the
   // runs' distances a chunk at a time, on the stack).
   constexpr std::size_t kChunk = 64;
@@ -131,7 +133,7 @@ void findNodeHits(const ContactSide& master, const ContactSide& surface, uint32_
       continue;
     }
     const std::size_t first = c * Avatar::kClusterSize;
-    alignas(16) float xs[Avatar::kClusterSize], ys[Avatar::kClusterSize], zs[Avatar::kClusterSize];
+    float xs[Avatar::kClusterSize], ys[Avatar::kClusterSize], zs[Avatar::kClusterSize];
     for (uint32_t keep = transformCluster(m.clusterNodes(c),
                                           unsigned(std::min(count - first, Avatar::kClusterSize)),
                                           cull, xs, ys, zs);
